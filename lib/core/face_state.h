@@ -1,0 +1,23 @@
+#pragma once
+
+#include <glm/vec2.hpp>
+#include <vector>
+
+namespace faceanim::core {
+
+/// Everything that moves the face in one frame: the output of the animation stage and
+/// the input of the deformation. Muscle displacements are linear in the contractions,
+/// so interpolating states between keyframes interpolates the skin too.
+struct FaceState {
+  /// One contraction per muscle, in the order of the face's muscle list
+  /// (face::Face::muscles). Missing trailing entries count as 0.
+  std::vector<float> contractions;
+  /// Jaw opening in degrees about the axis through the jaw joints; 0 is closed,
+  /// positive opens the mouth.
+  float jawDeg = 0.0f;
+  /// Where both eyes look, in degrees: x turns about the vertical axis (positive to the
+  /// viewer's right, i.e. +x), y about the horizontal axis (positive up). Never about z.
+  glm::vec2 gazeDeg{0.0f, 0.0f};
+};
+
+}  // namespace faceanim::core

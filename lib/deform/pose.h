@@ -1,0 +1,19 @@
+#pragma once
+
+#include <array>
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+#include <vector>
+
+namespace faceanim::deform {
+
+/// A deformed face: what the renderer draws for one frame. Produced by
+/// deform::deform(rest face, face state); the rest face supplies the topology.
+struct Pose {
+  std::vector<glm::vec3> skinPositions;  ///< one per face.skin vertex
+  std::vector<glm::vec3> skinNormals;    ///< unit length, one per face.skin vertex
+  glm::mat4 lowerTeeth{1.0f};            ///< rigid transform of face.lowerTeeth
+  std::array<glm::mat4, 2> eyes{glm::mat4{1.0f}, glm::mat4{1.0f}};  ///< eyeball → world, per face.eyes
+};
+
+}  // namespace faceanim::deform

@@ -1,0 +1,7 @@
+add_library(faceanim_face STATIC
+  face.cpp)
+target_include_directories(faceanim_face PUBLIC ${PROJECT_SOURCE_DIR}/lib)
+target_link_libraries(faceanim_face PUBLIC faceanim_core)
+
+faceanim_add_test(faceanim_face_test face_test.cpp)
+target_link_libraries(faceanim_face_test PRIVATE faceanim_face)

@@ -1,0 +1,116 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <glm/vec3.hpp>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace faceanim::face {
+
+// Coordinate frame of every face (ours, and Waters' after import): millimetres,
+// right-handed, +y up, +z out of the face towards a frontal viewer, +x to that
+// viewer's right (the face's own left), the sagittal plane is x = 0. The origin is on
+// the midline at the height and depth of the two eyeball centres.
+
+/// Which muscle actions and motions move a skin vertex (paper section 4.1, Table 1).
+enum class VertexTag : std::uint8_t { kUpper, kLower, kBoth, kNone, kJawRot };
+
+/// Which vertices a muscle or motion acts on (paper section 4.1, Table 1). kJawRot is
+/// the jaw rotation, which is a motion, not a muscle.
+enum class MotionTag : std::uint8_t { kUpper, kLower, kBoth, kJawRot };
+
+/// The regions of the paper's Figure 1: the upper face, the lower face (which the jaw
+/// carries) and the intermediate band between them that keeps the skin continuous.
+enum class Region : std::uint8_t { kUpper, kIntermediate, kLower };
+
+/// Surface materials; scene files give each one its look by these names
+/// (see materialName).
+enum class Material : std::uint8_t {
+  kSkin, kLips, kBrow, kHair, kCavity, kTongue, kGums, kTeeth, kSclera, kIris, kPupil,
+  kCount
+};
+
+/// "skin", "lips", "brow", "hair", "cavity", "tongue", "gums", "teeth", "sclera",
+/// "iris", "pupil".
+std::string_view materialName(Material m);
+/// The Material of a name, or Material::kCount when there is none.
+Material materialFromName(std::string_view name);
+
+std::string_view tagName(VertexTag t);   ///< "UPPER", "LOWER", "BOTH", "NONE", "JAWROT"
+std::string_view tagName(MotionTag t);   ///< "UPPER", "LOWER", "BOTH", "JAWROT"
+std::string_view regionName(Region r);   ///< "upper", "intermediate", "lower"
+
+/// Table 1 of the paper: whether a muscle (or the jaw motion) with tag `motion` moves
+/// a vertex tagged `vertex`.
+bool moves(MotionTag motion, VertexTag vertex);
+
+/// An indexed triangle mesh with one material per triangle. Triangles wind
+/// counter-clockwise seen from outside.
+struct TriMesh {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::uvec3> triangles;
+  std::vector<Material> materials;  ///< one per triangle
+};
+
+/// A linear muscle (Waters 1987; paper section 4.2, Figure 3).
+struct Muscle {
+  std::string name;  ///< lower_snake_case; paired muscles end in "_l" / "_r"
+  glm::vec3 v1{};    ///< bony attachment: the apex of the zone of influence (V1)
+  glm::vec3 v2{};    ///< insertion in the skin (V2); the muscle pulls towards V1
+  float zoneDeg = 0; ///< θ: a vertex is inside when the angle between V1→P and V1→V2 ≤ θ
+  float fallStart = 0;   ///< Rs, distance from V1
+  float fallFinish = 0;  ///< Rf, distance from V1; Rf > Rs > 0
+  float springK = 1;     ///< k, the spring constant (mm of displacement per unit of contraction)
+  float clampMin = 0;    ///< lowest allowed contraction
+  float clampMax = 1;    ///< highest allowed contraction
+  MotionTag tag = MotionTag::kBoth;  ///< UPPER, LOWER or BOTH
+  int mirror = -1;       ///< index of the left/right partner; -1 for a midline muscle
+};
+
+/// The lower jaw turns about the axis through the two jaw joints (paper section 4.3).
+struct Jaw {
+  glm::vec3 jointRight{};  ///< the condyle on the face's right side (x < 0)
+  glm::vec3 jointLeft{};   ///< the condyle on the face's left side (x > 0)
+  float maxOpenDeg = 30;   ///< largest opening the rig allows
+};
+
+/// One eyeball, rigid; both turn together about x and y (paper section 4.4).
+struct Eye {
+  glm::vec3 centre{};
+  float radiusMm = 12;
+};
+
+/// A face ready to deform: the rest pose and its rig.
+struct Face {
+  std::string name;    ///< shown by `faceanim info`
+  std::string source;  ///< where it was loaded from
+
+  /// The deformable surface: skin, lips, brows, mouth cavity, tongue and gums. Every
+  /// per-vertex array below has one entry per skin.positions entry.
+  TriMesh skin;
+  std::vector<VertexTag> vertexTags;
+  std::vector<Region> regions;
+  /// Share of the jaw rotation a vertex follows, 0..1: 1 on the chin, 0 on the upper
+  /// face, smooth across the intermediate region so the cheeks stretch, never tear.
+  std::vector<float> jawWeights;
+  /// The mirror partner of each vertex (x → −x); a midline vertex is its own partner.
+  std::vector<std::uint32_t> mirrorOf;
+
+  TriMesh upperTeeth;  ///< rigid, never moves (tag NONE)
+  TriMesh lowerTeeth;  ///< rigid, turns with the jaw (tag JAWROT)
+  /// One eyeball centred at the origin looking down +z (sclera, iris, pupil), placed at
+  /// each of `eyes` by an instance transform.
+  TriMesh eyeball;
+  std::array<Eye, 2> eyes{};  ///< [0] the face's right eye (x < 0), [1] its left eye
+
+  std::vector<Muscle> muscles;
+  Jaw jaw;
+
+  /// Index of a muscle by name, or -1.
+  int findMuscle(std::string_view name) const;
+  std::vector<std::string> muscleNames() const;
+};
+
+}  // namespace faceanim::face

@@ -1,0 +1,1 @@
+# End-to-end and golden tests live here; unit tests sit beside their modules in lib/.

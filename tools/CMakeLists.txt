@@ -1,0 +1,1 @@
+# Programs that make the project's data (committed output lives in data/).
