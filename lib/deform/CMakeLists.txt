@@ -1,4 +1,7 @@
 add_library(faceanim_deform STATIC
-  placeholder.cpp)
+  normals.cpp)
 target_include_directories(faceanim_deform PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(faceanim_deform PUBLIC faceanim_face)
+
+faceanim_add_test(faceanim_deform_test normals_test.cpp)
+target_link_libraries(faceanim_deform_test PRIVATE faceanim_deform)
