@@ -1,0 +1,102 @@
+#pragma once
+
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "core/source_loc.h"
+
+namespace faceanim::anim {
+
+/// What a data file may ask of one muscle: its name and the contraction range the rig
+/// allows (face::Muscle::clampMin/clampMax). The list's order is the face's muscle
+/// order, so an index into it is an index into core::FaceState::contractions.
+struct MuscleLimit {
+  std::string name;
+  float minValue = 0.0f;
+  float maxValue = 1.0f;
+};
+
+/// The rig as the animation databases see it: muscles and the jaw's range.
+struct RigLimits {
+  std::vector<MuscleLimit> muscles;
+  float maxJawDeg = 30.0f;
+
+  /// Index of a muscle by name, or -1.
+  int find(std::string_view name) const;
+};
+
+/// The 34 muscle names of the paper's rig (4 orbicularis oris parts + 15 pairs), in the
+/// order the default face lists them, each with the range 0..1. For tests and for
+/// checking a data file without loading a face.
+RigLimits standardRig();
+
+/// One mouth shape of the letter database (paper section 5.1: muscle contractions and a
+/// jaw rotation angle), shared by the letters that look alike.
+struct MouthShape {
+  std::string name;
+  std::string note;                 ///< the file's free-text description
+  std::vector<float> contractions;  ///< one per RigLimits::muscles entry; unset ones are 0
+  /// Per muscle: true when the shape marks it articulation-critical ("hold"): the
+  /// shape's value wins over the expressions' (see speech.h for the rule).
+  std::vector<bool> held;
+  float jawDeg = 0.0f;
+  core::SourceLoc loc;              ///< where the shape is defined
+};
+
+/// What a letter shows on the face.
+struct LetterEntry {
+  /// Index into LetterDatabase::shapes(); -1 when the letter keeps the previous shape
+  /// (Turkish ğ lengthens the vowel before it and has no shape of its own).
+  int shape = -1;
+  core::SourceLoc loc;
+};
+
+/// The letter database (data/letters.toml; its header documents the format).
+class LetterDatabase {
+ public:
+  /// The 29 letters of the Turkish alphabet, in alphabetical order.
+  static const std::vector<char32_t>& turkishLetters();
+
+  /// Reads and validates a letter file against a rig. Every problem (unknown key,
+  /// unknown muscle, shape or letter, wrong type, value out of range, a missing letter)
+  /// is collected and thrown together as core::InputError with file:line:column;
+  /// a file that cannot be read is a core::IoError.
+  static LetterDatabase load(const std::filesystem::path& path, const RigLimits& rig);
+  /// The same from text; `sourceName` names it in messages.
+  static LetterDatabase parse(std::string_view text, const std::string& sourceName,
+                              const RigLimits& rig);
+
+  const std::vector<MouthShape>& shapes() const { return shapes_; }
+  /// Index of a shape by name, or -1.
+  int findShape(std::string_view name) const;
+  const MouthShape& shape(int index) const { return shapes_.at(static_cast<size_t>(index)); }
+
+  /// The entry of a (lower-case Turkish) letter, or nullptr when the file has none.
+  const LetterEntry* letter(char32_t c) const;
+  /// Every letter of the file, in code point order.
+  const std::map<char32_t, LetterEntry>& letters() const { return letters_; }
+
+  int restShape() const { return rest_; }        ///< the neutral mouth before and after speech
+  int shortPauseShape() const { return shortPause_; }  ///< , ; : lips relaxing
+  int longPauseShape() const { return longPause_; }    ///< . ? ! towards the neutral mouth
+
+  const std::string& source() const { return source_; }
+
+ private:
+  std::string source_;
+  std::vector<MouthShape> shapes_;
+  std::map<char32_t, LetterEntry> letters_;
+  int rest_ = -1;
+  int shortPause_ = -1;
+  int longPause_ = -1;
+};
+
+/// dataDir()/letters.toml.
+std::filesystem::path defaultLettersPath();
+
+}  // namespace faceanim::anim

@@ -1,0 +1,161 @@
+#include "anim/letters.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/utf8.h"
+
+namespace faceanim::anim {
+namespace {
+
+using ::testing::HasSubstr;
+
+/// The bundled file, against the paper's 34-muscle rig.
+const LetterDatabase& bundled() {
+  static const LetterDatabase db = LetterDatabase::load(defaultLettersPath(), standardRig());
+  return db;
+}
+
+/// The first error message of parsing `text`, or "" when it parses.
+std::string firstError(const std::string& text, const RigLimits& rig = standardRig()) {
+  try {
+    LetterDatabase::parse(text, "letters.toml", rig);
+  } catch (const core::InputError& e) {
+    if (!e.diagnostics().all().empty()) {
+      const core::Diagnostic& d = e.diagnostics().all().front();
+      return d.loc.str() + ": " + d.message;
+    }
+    return e.what();
+  }
+  return {};
+}
+
+/// A minimal valid file with the letters all mapped to one shape, plus `extra`.
+std::string minimal(const std::string& shapeBody = "jaw_deg = 1.0", const std::string& extra = "") {
+  std::string s = "[shapes.x]\n" + shapeBody + "\n[pauses]\nrest = \"x\"\nshort = \"x\"\nlong = \"x\"\n";
+  s += "[letters]\n";
+  for (char32_t c : LetterDatabase::turkishLetters()) {
+    const std::string u8 = core::toUtf8(c);
+    s += "\"" + u8 + "\" = \"x\"\n";
+  }
+  return s + extra;
+}
+
+TEST(Letters, EveryTurkishLetterHasAShapeOrKeepsThePrevious) {
+  const LetterDatabase& db = bundled();
+  EXPECT_EQ(LetterDatabase::turkishLetters().size(), 29u);
+  for (char32_t c : LetterDatabase::turkishLetters()) {
+    const LetterEntry* e = db.letter(c);
+    ASSERT_NE(e, nullptr) << static_cast<unsigned>(c);
+    if (c == U'ğ') {
+      EXPECT_EQ(e->shape, -1) << "ğ lengthens the previous vowel";
+    } else {
+      EXPECT_GE(e->shape, 0) << static_cast<unsigned>(c);
+    }
+  }
+  EXPECT_GE(db.restShape(), 0);
+  EXPECT_GE(db.shortPauseShape(), 0);
+  EXPECT_GE(db.longPauseShape(), 0);
+}
+
+TEST(Letters, AboutTwentySoundDefinitions) {
+  EXPECT_GE(bundled().shapes().size(), 16u);
+  EXPECT_LE(bundled().shapes().size(), 24u);
+}
+
+TEST(Letters, TableTwoLowVowelsOpenTheJawMoreThanHighOnes) {
+  const LetterDatabase& db = bundled();
+  auto jaw = [&](char32_t c) { return db.shape(db.letter(c)->shape).jawDeg; };
+  for (char32_t low : {U'a', U'e', U'o', U'ö'})
+    for (char32_t high : {U'ı', U'i', U'u', U'ü'}) EXPECT_GT(jaw(low), jaw(high));
+  // About 0.55 degrees per mm at the incisors: a opens 10-15 mm, high vowels 3-5 mm.
+  EXPECT_GT(jaw(U'a'), 5.5f);
+  EXPECT_LT(jaw(U'a'), 8.5f);
+  EXPECT_LT(jaw(U'i'), 3.0f);
+}
+
+TEST(Letters, BmpShareTheClosedShapeAndHoldTheLips) {
+  const LetterDatabase& db = bundled();
+  const int closed = db.letter(U'b')->shape;
+  EXPECT_EQ(db.letter(U'm')->shape, closed);
+  EXPECT_EQ(db.letter(U'p')->shape, closed);
+  const MouthShape& s = db.shape(closed);
+  const RigLimits rig = standardRig();
+  EXPECT_TRUE(s.held[static_cast<size_t>(rig.find("orbicularis_oris_upper"))]);
+  EXPECT_TRUE(s.held[static_cast<size_t>(rig.find("orbicularis_oris_lower"))]);
+  EXPECT_GT(s.contractions[static_cast<size_t>(rig.find("orbicularis_oris_upper"))], 0.3f);
+  EXPECT_EQ(db.letter(U'f')->shape, db.letter(U'v')->shape);
+}
+
+TEST(Letters, RoundVowelsUseTheHorizontalOrbicularis) {
+  const LetterDatabase& db = bundled();
+  const RigLimits rig = standardRig();
+  const auto orb = static_cast<size_t>(rig.find("orbicularis_oris_l"));
+  for (char32_t round : {U'o', U'ö', U'u', U'ü'})
+    for (char32_t flat : {U'a', U'e', U'ı', U'i'})
+      EXPECT_GT(db.shape(db.letter(round)->shape).contractions[orb],
+                db.shape(db.letter(flat)->shape).contractions[orb] + 0.3f);
+}
+
+TEST(Letters, MinimalFileParses) {
+  EXPECT_EQ(firstError(minimal()), "");
+  const LetterDatabase db = LetterDatabase::parse(minimal("jaw_deg = 2\nmuscles = { risorius_l = 0.5 }\nhold = [\"mentalis_r\"]"),
+                                                  "t", standardRig());
+  const RigLimits rig = standardRig();
+  EXPECT_FLOAT_EQ(db.shape(0).jawDeg, 2.0f);
+  EXPECT_FLOAT_EQ(db.shape(0).contractions[static_cast<size_t>(rig.find("risorius_l"))], 0.5f);
+  EXPECT_TRUE(db.shape(0).held[static_cast<size_t>(rig.find("mentalis_r"))]);
+  EXPECT_FALSE(db.shape(0).held[static_cast<size_t>(rig.find("mentalis_l"))]);
+}
+
+TEST(Letters, ErrorsNameTheirPlace) {
+  EXPECT_EQ(firstError(minimal("jaw_deg = 1\njaw_degs = 2")),
+            "letters.toml:3:1: unknown key \"jaw_degs\" in shape \"x\" (did you mean \"jaw_deg\"?); "
+            "expected one of: jaw_deg, muscles, hold, note");
+  EXPECT_EQ(firstError(minimal("jaw_deg = 1\nmuscles = { risorious_l = 0.2 }")),
+            "letters.toml:3:13: shape \"x\": unknown muscle \"risorious_l\" (did you mean \"risorius_l\"?)");
+  EXPECT_EQ(firstError(minimal("jaw_deg = \"wide\"")),
+            "letters.toml:2:11: shape \"x\": jaw_deg must be a number, not a string");
+  EXPECT_EQ(firstError(minimal("jaw_deg = 45")),
+            "letters.toml:2:11: shape \"x\": jaw_deg 45 is out of range [0, 30]");
+  EXPECT_EQ(firstError(minimal("jaw_deg = 1\nmuscles = { mentalis_l = 1.5 }")),
+            "letters.toml:3:26: shape \"x\": contraction 1.5 of mentalis_l is out of its range [0, 1]");
+  EXPECT_EQ(firstError(minimal("jaw_deg = 1\nhold = [\"lips\"]")),
+            "letters.toml:3:9: shape \"x\": unknown muscle \"lips\" in hold");
+  EXPECT_EQ(firstError(minimal("note = \"no jaw\"")),
+            "letters.toml:1:9: shape \"x\" has no jaw_deg (the jaw angle in degrees)");
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1", "[extra]\n")), HasSubstr("unknown key \"extra\" in the letter database"));
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1", "[shapes.y]\njaw_deg = [1]\n")),
+              HasSubstr("jaw_deg must be a number, not an array"));
+  EXPECT_THAT(firstError("[shapes.x\njaw_deg = 1\n"), HasSubstr("letters.toml:1:"));
+}
+
+TEST(Letters, LetterErrors) {
+  std::string text = minimal();
+  // An unknown shape, a key that is not a Turkish letter, and a missing letter.
+  std::string bad = text;
+  bad.replace(bad.find("\"a\" = \"x\""), 9, "\"a\" = \"xx\"");
+  EXPECT_THAT(firstError(bad), HasSubstr("letter \"a\": unknown shape \"xx\" (did you mean \"x\"?)"));
+  bad = text + "\"q\" = \"x\"\n";
+  EXPECT_THAT(firstError(bad), HasSubstr("\"q\" is not a lower-case letter of the Turkish alphabet"));
+  bad = text;
+  bad.erase(bad.find("\"z\" = \"x\"\n"), 10);
+  EXPECT_THAT(firstError(bad), HasSubstr("letter \"z\" has no entry in [letters]"));
+}
+
+TEST(Letters, MuscleLimitsComeFromTheRig) {
+  RigLimits rig = standardRig();
+  rig.muscles[static_cast<size_t>(rig.find("mentalis_l"))].maxValue = 0.4f;
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1\nmuscles = { mentalis_l = 0.5 }"), rig),
+              HasSubstr("out of its range [0, 0.4]"));
+  rig.maxJawDeg = 1.0f;
+  EXPECT_THAT(firstError(minimal("jaw_deg = 2"), rig), HasSubstr("out of range [0, 1]"));
+}
+
+TEST(Letters, MissingFileIsAnIoError) {
+  EXPECT_THROW(LetterDatabase::load("/nonexistent/letters.toml", standardRig()), core::IoError);
+}
+
+}  // namespace
+}  // namespace faceanim::anim
