@@ -1,6 +1,7 @@
 #include "deform/normals.h"
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 namespace faceanim::deform {
 
@@ -24,6 +25,9 @@ Pose restPose(const face::Face& face) {
   Pose pose;
   pose.skinPositions = face.skin.positions;
   computeVertexNormals(pose.skinPositions, face.skin.triangles, pose.skinNormals);
+  // Pose::eyes maps the eyeball model (centred at the origin) into the world: at rest,
+  // a translation to each eye's centre.
+  for (size_t e = 0; e < 2; ++e) pose.eyes[e] = glm::translate(glm::mat4(1.0f), face.eyes[e].centre);
   return pose;
 }
 

@@ -15,7 +15,8 @@ namespace faceanim::deform {
 void computeVertexNormals(std::span<const glm::vec3> positions,
                           std::span<const glm::uvec3> triangles, std::vector<glm::vec3>& normals);
 
-/// The undeformed face as a Pose: rest positions, their normals, identity transforms.
+/// The undeformed face as a Pose: rest positions, their normals, the lower teeth at
+/// identity and each eye translated to its centre (looking straight ahead).
 Pose restPose(const face::Face& face);
 
 }  // namespace faceanim::deform
