@@ -2,3 +2,9 @@ add_library(faceanim_output STATIC
   placeholder.cpp)
 target_include_directories(faceanim_output PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(faceanim_output PUBLIC faceanim_render OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+
+# The timing sidecar, output-folder rules, progress and interrupts of `say` (helper "speech").
+target_sources(faceanim_output PRIVATE sidecar.cpp frame_dir.cpp progress.cpp interrupt.cpp)
+target_link_libraries(faceanim_output PUBLIC faceanim_core fmt::fmt)
+faceanim_add_test(faceanim_frame_dir_test frame_dir_test.cpp)
+target_link_libraries(faceanim_frame_dir_test PRIVATE faceanim_output)

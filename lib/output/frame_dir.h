@@ -1,0 +1,67 @@
+#pragma once
+
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace faceanim::output {
+
+/// The sidecar's file name in an output folder.
+inline constexpr std::string_view kSidecarName = "timing.json";
+/// Our record of a run in progress (its settings), written before the first frame and
+/// removed once timing.json is in place; `--resume` reads it after an interruption.
+inline constexpr std::string_view kRunRecordName = ".faceanim-run.json";
+
+/// True for the names `say` writes frames under: "frame_" + at least 5 digits +
+/// ".png" or ".exr" (output::frameFileName's pattern).
+bool isFrameFileName(std::string_view name);
+/// The number in a frame file name, or -1 when it is not one.
+int frameIndexOf(std::string_view name);
+/// True for our temporary files: a hidden name ending in ".tmp" that is a frame's or the
+/// sidecar's or the run record's temporary (".frame_00001.png.<pid>.tmp", …).
+bool isOurTempFileName(std::string_view name);
+
+/// What an output folder holds of ours. Nothing else in it is ever touched.
+struct OutputDirContents {
+  bool exists = false;
+  std::vector<std::filesystem::path> frames;  ///< frame files, sorted by name
+  std::vector<std::filesystem::path> temps;   ///< our temporary files
+  bool hasSidecar = false;
+  bool hasRunRecord = false;
+  /// True when the folder holds output of an earlier run (frames, sidecar or record).
+  bool hasEarlierRun() const { return !frames.empty() || hasSidecar || hasRunRecord; }
+};
+
+/// Lists our files in `dir` (which need not exist). core::IoError when it cannot be read
+/// or is not a folder.
+OutputDirContents scanOutputDir(const std::filesystem::path& dir);
+
+/// What to do with the output of an earlier run.
+enum class ExistingOutput { kRefuse, kOverwrite, kResume };
+
+/// Gets `dir` ready for a run, before any frame is written:
+///  - creates it if needed;
+///  - removes stale temporary files of ours;
+///  - kRefuse: when it holds an earlier run's output, throws core::InputError saying so
+///    (use --overwrite or --resume);
+///  - kOverwrite: deletes our frames, sidecar and run record (nothing else);
+///  - kResume: compares `settings` with the earlier run's (timing.json's or the run
+///    record's "settings"); throws core::InputError naming the settings that differ,
+///    or when there is no record of the earlier run. Returns the indices of the frames
+///    already there (1-based), which the caller skips; frames numbered beyond
+///    `frameCount` are an error.
+/// Finally writes the run record with `settings`. Returns the frames to skip (empty
+/// unless resuming).
+std::set<int> prepareOutputDir(const std::filesystem::path& dir, ExistingOutput policy,
+                               const nlohmann::json& settings, int frameCount);
+
+/// Removes our temporary files from `dir` (after an interruption); never throws.
+void removeOurTempFiles(const std::filesystem::path& dir) noexcept;
+
+/// Removes the run record once the sidecar is in place; never throws.
+void removeRunRecord(const std::filesystem::path& dir) noexcept;
+
+}  // namespace faceanim::output

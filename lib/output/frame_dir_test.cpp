@@ -1,0 +1,181 @@
+#include "output/frame_dir.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <fstream>
+
+#include "core/error.h"
+#include "output/progress.h"
+#include "output/sidecar.h"
+
+namespace faceanim::output {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+class TempDir : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() /
+           ("faceanim_frame_dir_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  void touch(const std::string& name, const std::string& text = "x") {
+    fs::create_directories(dir_);
+    std::ofstream(dir_ / name) << text;
+  }
+  std::string message(ExistingOutput policy, const nlohmann::json& settings, int count) {
+    try {
+      prepareOutputDir(dir_, policy, settings, count);
+    } catch (const core::InputError& e) {
+      return e.what();
+    }
+    return {};
+  }
+  fs::path dir_;
+};
+
+TEST(FrameNames, OnlyOurPattern) {
+  EXPECT_EQ(frameIndexOf("frame_00001.png"), 1);
+  EXPECT_EQ(frameIndexOf("frame_123456.exr"), 123456);
+  EXPECT_EQ(frameIndexOf("frame_0001.png"), -1);
+  EXPECT_EQ(frameIndexOf("frame_00001.jpg"), -1);
+  EXPECT_EQ(frameIndexOf("frame_0000a.png"), -1);
+  EXPECT_EQ(frameIndexOf("myframe_00001.png"), -1);
+  EXPECT_TRUE(isOurTempFileName(".frame_00001.png.1234.tmp"));
+  EXPECT_TRUE(isOurTempFileName(".timing.json.99.tmp"));
+  EXPECT_TRUE(isOurTempFileName(".faceanim-run.json.99.tmp"));
+  EXPECT_FALSE(isOurTempFileName(".notes.tmp"));
+  EXPECT_FALSE(isOurTempFileName("frame_00001.png.tmp"));
+}
+
+TEST_F(TempDir, CreatesAMissingFolderAndRecordsTheRun) {
+  const nlohmann::json settings = {{"fps", 25}};
+  EXPECT_TRUE(prepareOutputDir(dir_ / "sub", ExistingOutput::kRefuse, settings, 10).empty());
+  EXPECT_TRUE(fs::is_directory(dir_ / "sub"));
+  auto rec = readJson(dir_ / "sub" / std::string(kRunRecordName));
+  ASSERT_TRUE(rec);
+  EXPECT_EQ((*rec)["settings"], settings);
+}
+
+TEST_F(TempDir, RefusesAnEarlierRunAndTouchesNothing) {
+  touch("frame_00001.png");
+  touch("frame_00002.png");
+  touch("notes.txt");
+  EXPECT_THAT(message(ExistingOutput::kRefuse, {}, 10),
+              HasSubstr("holds 2 frames of an earlier run (frame_00001.png …); use --overwrite"));
+  EXPECT_TRUE(fs::exists(dir_ / "frame_00001.png"));
+  EXPECT_FALSE(fs::exists(dir_ / std::string(kRunRecordName)));
+}
+
+TEST_F(TempDir, ForeignFilesAloneAreNotAnEarlierRun) {
+  touch("notes.txt");
+  touch("frame_1.png");
+  EXPECT_EQ(message(ExistingOutput::kRefuse, {}, 10), "");
+}
+
+TEST_F(TempDir, OverwriteRemovesOnlyOurFiles) {
+  touch("frame_00001.png");
+  touch("frame_00007.exr");
+  touch("timing.json", "{}");
+  touch(".frame_00003.png.77.tmp");
+  touch("notes.txt");
+  touch("frame_1.png");
+  touch("frame_00001.jpg");
+  fs::create_directories(dir_ / "frame_00009.png");  // a folder is never ours
+  EXPECT_EQ(message(ExistingOutput::kOverwrite, {{"a", 1}}, 10), "");
+  EXPECT_FALSE(fs::exists(dir_ / "frame_00001.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "frame_00007.exr"));
+  EXPECT_FALSE(fs::exists(dir_ / "timing.json"));
+  EXPECT_FALSE(fs::exists(dir_ / ".frame_00003.png.77.tmp"));
+  EXPECT_TRUE(fs::exists(dir_ / "notes.txt"));
+  EXPECT_TRUE(fs::exists(dir_ / "frame_1.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "frame_00001.jpg"));
+  EXPECT_TRUE(fs::is_directory(dir_ / "frame_00009.png"));
+}
+
+TEST_F(TempDir, ResumeSkipsExistingFramesWhenTheSettingsMatch) {
+  const nlohmann::json settings = {{"fps", 25}, {"size", "64x48"}};
+  prepareOutputDir(dir_, ExistingOutput::kRefuse, settings, 5);
+  touch("frame_00001.png");
+  touch("frame_00003.png");
+  touch(".frame_00004.png.5.tmp");
+  EXPECT_EQ(prepareOutputDir(dir_, ExistingOutput::kResume, settings, 5), (std::set<int>{1, 3}));
+  EXPECT_FALSE(fs::exists(dir_ / ".frame_00004.png.5.tmp"));
+}
+
+TEST_F(TempDir, ResumeRefusesOtherSettingsAndNamesThem) {
+  prepareOutputDir(dir_, ExistingOutput::kRefuse, {{"fps", 25}, {"size", "64x48"}}, 5);
+  touch("frame_00001.png");
+  EXPECT_THAT(message(ExistingOutput::kResume, {{"fps", 30}, {"size", "64x48"}}, 5),
+              HasSubstr("other settings; use --overwrite to start again, or repeat the earlier options:\n"
+                        "  fps: was 25, now 30"));
+}
+
+TEST_F(TempDir, ResumeReadsACompleteRunsSidecar) {
+  Sidecar s;
+  s.settings = {{"fps", 25}};
+  fs::create_directories(dir_);
+  writeSidecar(dir_ / "timing.json", s);
+  touch("frame_00002.png");
+  EXPECT_EQ(prepareOutputDir(dir_, ExistingOutput::kResume, {{"fps", 25}}, 2), (std::set<int>{2}));
+  EXPECT_THAT(message(ExistingOutput::kResume, {{"fps", 25}}, 1), HasSubstr("frame_00002.png is not a frame of this run"));
+}
+
+TEST_F(TempDir, ResumeWithoutARecordRefuses) {
+  touch("frame_00001.png");
+  EXPECT_THAT(message(ExistingOutput::kResume, {}, 5), HasSubstr("cannot resume: the folder holds no readable record"));
+}
+
+TEST_F(TempDir, SidecarSchema) {
+  Sidecar s;
+  s.fps = 25;
+  s.durationSec = 0.08;
+  SidecarFrame f;
+  f.index = 1;
+  f.file = "frame_00001.png";
+  f.timeSec = 0.04;
+  f.letter = "m";
+  f.kind = "letter";
+  f.shape = "closed";
+  f.source = "1:13";
+  f.keyframe = true;
+  f.fraction = 1.0;
+  f.expressions = {{"SMILE", 3.0}};
+  f.jawDeg = 1.6;
+  s.frames = {f, f};
+  s.frames[1].index = 2;
+  fs::create_directories(dir_);
+  writeSidecar(dir_ / "timing.json", s);
+  auto doc = readJson(dir_ / "timing.json");
+  ASSERT_TRUE(doc);
+  EXPECT_EQ((*doc)["version"], kSidecarVersion);
+  EXPECT_EQ((*doc)["fps"], 25.0);
+  EXPECT_EQ((*doc)["frame_count"], 2);
+  EXPECT_DOUBLE_EQ((*doc)["duration_s"].get<double>(), 0.08);
+  const auto& j = (*doc)["frames"][0];
+  EXPECT_EQ(j["index"], 1);
+  EXPECT_EQ(j["file"], "frame_00001.png");
+  EXPECT_DOUBLE_EQ(j["time_s"].get<double>(), 0.04);
+  EXPECT_EQ(j["letter"], "m");
+  EXPECT_EQ(j["source"], "1:13");
+  EXPECT_EQ(j["keyframe"], true);
+  EXPECT_DOUBLE_EQ(j["expressions"]["SMILE"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(j["jaw_deg"].get<double>(), 1.6);
+  // Written through a temporary file: nothing else is left in the folder.
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
+}
+
+TEST(Progress, BarText) {
+  EXPECT_EQ(Progress::barText(50, 100, 4.0, 10), "[#####-----]  50/100 frames  12.5 fps  0:04 left");
+  EXPECT_EQ(Progress::barText(0, 7, 0.0, 4), "[----] 0/7 frames  0.0 fps  --:-- left");
+  EXPECT_EQ(Progress::barText(7, 7, 1.0, 4), "[####] 7/7 frames  7.0 fps  0:00 left");
+}
+
+}  // namespace
+}  // namespace faceanim::output
