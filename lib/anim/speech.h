@@ -1,0 +1,43 @@
+#pragma once
+
+#include <span>
+#include <vector>
+
+#include "anim/letters.h"
+#include "core/face_state.h"
+
+namespace faceanim::anim {
+
+/// The frame rule: how a letter shape and the active expressions make one face.
+///
+/// For one keyframe shape S and the summed expression contractions E (each active
+/// expression's muscle vector at its current, ramped degree, added muscle by muscle):
+///
+///     c[m] = clamp(S[m] + E[m], min[m], max[m])   for an ordinary muscle,
+///     c[m] = clamp(S[m],        min[m], max[m])   for a muscle S holds
+///                                                  (articulation-critical: b m p, f v).
+///
+/// Expressions add because the muscles' displacements are linear and additive (Waters),
+/// so a smile on top of "a" looks like a smiling "a"; taking the maximum instead would
+/// lose a smile whenever a letter uses the same muscle a little. Held muscles are the
+/// exception that keeps the speech readable: a smile may not pull the lips apart on
+/// b/m/p nor pull the lower lip off the teeth on f/v. Expressions never set the jaw: the
+/// jaw belongs to speech (jaw = the shape's jaw_deg).
+///
+/// A frame between keyframes A and B at cosine shape fraction s (the timeline's, paper
+/// section 5.2) is the linear blend of the two combined keyframes:
+///
+///     c = (1 − s)·rule(A, E) + s·rule(B, E),   jaw = (1 − s)·jawA + s·jawB,
+///
+/// with E taken at the frame's own time, so expression ramps stay smooth across
+/// keyframes and each keyframe (s = 1) shows exactly rule(B, E). The blend of two
+/// clamped vectors stays within the limits.
+std::vector<float> combineShape(const MouthShape& shape, std::span<const float> expressionSum,
+                                const RigLimits& rig);
+
+/// The face state of one frame between keyframe shapes `from` and `to` at shape fraction
+/// `fraction` (0 = from, 1 = to), with the summed expression contractions. Gaze stays 0.
+core::FaceState composeFrame(const MouthShape& from, const MouthShape& to, float fraction,
+                             std::span<const float> expressionSum, const RigLimits& rig);
+
+}  // namespace faceanim::anim

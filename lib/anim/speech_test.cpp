@@ -1,0 +1,85 @@
+#include "anim/speech.h"
+
+#include <gtest/gtest.h>
+
+namespace faceanim::anim {
+namespace {
+
+RigLimits smallRig() {
+  RigLimits rig;
+  rig.muscles = {{"lips", 0.0f, 1.0f}, {"smile", 0.0f, 1.0f}, {"brow", -0.5f, 0.5f}};
+  return rig;
+}
+
+MouthShape shape(std::vector<float> c, std::vector<bool> held, float jawDeg) {
+  MouthShape s;
+  s.contractions = std::move(c);
+  s.held = std::move(held);
+  s.jawDeg = jawDeg;
+  return s;
+}
+
+TEST(Speech, ExpressionsAddMuscleByMuscleAndClamp) {
+  const RigLimits rig = smallRig();
+  const MouthShape a = shape({0.2f, 0.1f, 0.0f}, {false, false, false}, 7.0f);
+  const std::vector<float> e = {0.1f, 0.95f, 0.7f};
+  const std::vector<float> c = combineShape(a, e, rig);
+  EXPECT_FLOAT_EQ(c[0], 0.3f);
+  EXPECT_FLOAT_EQ(c[1], 1.0f);  // 1.05 clamped to the muscle's maximum
+  EXPECT_FLOAT_EQ(c[2], 0.5f);  // 0.7 clamped
+}
+
+TEST(Speech, HeldMusclesIgnoreTheExpressions) {
+  const RigLimits rig = smallRig();
+  const MouthShape closed = shape({0.6f, 0.0f, 0.0f}, {true, true, false}, 1.5f);
+  const std::vector<float> smile = {0.4f, 0.8f, 0.2f};
+  const std::vector<float> c = combineShape(closed, smile, rig);
+  EXPECT_FLOAT_EQ(c[0], 0.6f);
+  EXPECT_FLOAT_EQ(c[1], 0.0f);  // held at 0: the smile cannot pull it
+  EXPECT_FLOAT_EQ(c[2], 0.2f);
+}
+
+TEST(Speech, FramesBlendTheCombinedKeyframesAndTheJaw) {
+  const RigLimits rig = smallRig();
+  const MouthShape a = shape({0.0f, 0.2f, 0.0f}, {false, false, false}, 8.0f);
+  const MouthShape b = shape({0.6f, 0.0f, 0.0f}, {true, true, false}, 2.0f);
+  const std::vector<float> smile = {0.0f, 0.5f, 0.0f};
+  const core::FaceState at0 = composeFrame(a, b, 0.0f, smile, rig);
+  EXPECT_FLOAT_EQ(at0.contractions[1], 0.7f);
+  EXPECT_FLOAT_EQ(at0.jawDeg, 8.0f);
+  const core::FaceState at1 = composeFrame(a, b, 1.0f, smile, rig);
+  EXPECT_FLOAT_EQ(at1.contractions[0], 0.6f);
+  EXPECT_FLOAT_EQ(at1.contractions[1], 0.0f);
+  EXPECT_FLOAT_EQ(at1.jawDeg, 2.0f);
+  const core::FaceState mid = composeFrame(a, b, 0.25f, smile, rig);
+  EXPECT_FLOAT_EQ(mid.contractions[0], 0.15f);
+  EXPECT_FLOAT_EQ(mid.contractions[1], 0.75f * 0.7f);
+  EXPECT_FLOAT_EQ(mid.jawDeg, 6.5f);
+  EXPECT_EQ(mid.gazeDeg.x, 0.0f);
+}
+
+TEST(Speech, ExpressionsNeverMoveTheJaw) {
+  const RigLimits rig = smallRig();
+  const MouthShape a = shape({0.0f, 0.0f, 0.0f}, {false, false, false}, 3.0f);
+  EXPECT_FLOAT_EQ(composeFrame(a, a, 0.5f, std::vector<float>{1.0f, 1.0f, 1.0f}, rig).jawDeg, 3.0f);
+}
+
+TEST(Speech, BundledClosedShapeHoldsAgainstASmile) {
+  const RigLimits rig = standardRig();
+  const LetterDatabase db = LetterDatabase::load(defaultLettersPath(), rig);
+  const MouthShape& closed = db.shape(db.letter(U'm')->shape);
+  std::vector<float> smile(rig.muscles.size(), 0.0f);
+  for (const char* m : {"zygomatic_major_l", "zygomatic_major_r", "levator_labii_superioris_l",
+                        "levator_labii_superioris_r", "depressor_labii_inferioris_l",
+                        "depressor_labii_inferioris_r", "orbicularis_oris_upper"})
+    smile[static_cast<size_t>(rig.find(m))] = 0.5f;
+  const std::vector<float> c = combineShape(closed, smile, rig);
+  EXPECT_FLOAT_EQ(c[static_cast<size_t>(rig.find("levator_labii_superioris_l"))], 0.0f);
+  EXPECT_FLOAT_EQ(c[static_cast<size_t>(rig.find("depressor_labii_inferioris_r"))], 0.0f);
+  EXPECT_FLOAT_EQ(c[static_cast<size_t>(rig.find("orbicularis_oris_upper"))],
+                  closed.contractions[static_cast<size_t>(rig.find("orbicularis_oris_upper"))]);
+  EXPECT_FLOAT_EQ(c[static_cast<size_t>(rig.find("zygomatic_major_l"))], 0.5f);  // the smile stays
+}
+
+}  // namespace
+}  // namespace faceanim::anim
