@@ -52,7 +52,12 @@ int frameIndexOf(std::string_view name) {
 bool isFrameFileName(std::string_view name) { return frameIndexOf(name) >= 0; }
 
 bool isOurTempFileName(std::string_view name) {
-  if (name.size() < 6 || name[0] != '.' || !endsWith(name, ".tmp")) return false;
+  if (!endsWith(name, ".tmp")) return false;
+  // output::writeImage's temporary: "frame_00001.png.tmp".
+  if (isFrameFileName(name.substr(0, name.size() - 4))) return true;
+  if (name.size() < 6 || name[0] != '.') return false;
+  // Hidden temporaries: ".frame_00001.png.<pid>.tmp", ".timing.json.<pid>.tmp",
+  // ".faceanim-run.json.<pid>.tmp".
   const std::string_view inner = name.substr(1);
   return inner.substr(0, 6) == "frame_" || inner.substr(0, kSidecarName.size()) == kSidecarName ||
          name.substr(0, kRunRecordName.size()) == kRunRecordName;

@@ -20,8 +20,9 @@ inline constexpr std::string_view kRunRecordName = ".faceanim-run.json";
 bool isFrameFileName(std::string_view name);
 /// The number in a frame file name, or -1 when it is not one.
 int frameIndexOf(std::string_view name);
-/// True for our temporary files: a hidden name ending in ".tmp" that is a frame's or the
-/// sidecar's or the run record's temporary (".frame_00001.png.<pid>.tmp", …).
+/// True for our temporary files: a frame's ("frame_00001.png.tmp", as writeImage names
+/// it) or a hidden one ending in ".tmp" of a frame, the sidecar or the run record
+/// (".timing.json.<pid>.tmp", …).
 bool isOurTempFileName(std::string_view name);
 
 /// What an output folder holds of ours. Nothing else in it is ever touched.

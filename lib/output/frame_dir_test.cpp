@@ -51,7 +51,9 @@ TEST(FrameNames, OnlyOurPattern) {
   EXPECT_TRUE(isOurTempFileName(".timing.json.99.tmp"));
   EXPECT_TRUE(isOurTempFileName(".faceanim-run.json.99.tmp"));
   EXPECT_FALSE(isOurTempFileName(".notes.tmp"));
-  EXPECT_FALSE(isOurTempFileName("frame_00001.png.tmp"));
+  EXPECT_TRUE(isOurTempFileName("frame_00001.png.tmp"));
+  EXPECT_FALSE(isOurTempFileName("frame_1.png.tmp"));
+  EXPECT_FALSE(isOurTempFileName("notes.png.tmp"));
 }
 
 TEST_F(TempDir, CreatesAMissingFolderAndRecordsTheRun) {
