@@ -1,0 +1,166 @@
+#include "text/script.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "core/utf8.h"
+#include "text/test_catalogue.h"
+
+namespace faceanim::text {
+namespace {
+
+using testing::testCatalogue;
+
+Script parseOk(const std::string& text, core::Diagnostics* out = nullptr) {
+  core::Diagnostics diags;
+  Script s = parseScript("t.txt", text, testCatalogue(), diags);
+  EXPECT_FALSE(diags.hasErrors()) << (diags.all().empty() ? "" : core::format(diags.all()[0]));
+  if (out) *out = diags;
+  return s;
+}
+
+/// The script in a compact form: letters as themselves, "|" word break, "," short
+/// pause, "." long pause, "[SMILE=3]" an expression change.
+std::string compact(const Script& s) {
+  std::string out;
+  for (const Item& it : s.items) {
+    switch (it.kind) {
+      case ItemKind::kLetter: core::appendUtf8(out, it.letter); break;
+      case ItemKind::kWordBreak: out += '|'; break;
+      case ItemKind::kPause: out += it.pause == PauseKind::kLong ? '.' : ','; break;
+      case ItemKind::kExpression:
+        out += "[" + it.expression.name + "=" + std::to_string(it.expression.degreeAfter) + "]";
+        break;
+    }
+  }
+  return out;
+}
+
+TEST(Script, PaperExample) {
+  const Script s = parseOk(
+      "\\b{SMILE 3} merhaba, nasılsın? \\e{SMILE 1}\n"
+      "\\b{EYEBROW 4} yeni araban nasıl? \\e{SMILE -1}\n");
+  EXPECT_EQ(compact(s), "[SMILE=3]merhaba,nasılsın.[SMILE=2][EYEBROW=4]yeni|araban|nasıl.[SMILE=0]");
+  EXPECT_EQ(s.letterCount(), 30);
+  const auto final = s.finalDegrees();
+  ASSERT_EQ(final.size(), 1u);
+  EXPECT_EQ(final.at("EYEBROW"), 4);
+  // Every item knows where it came from.
+  EXPECT_EQ(s.items[0].loc.str(), "t.txt:1:1");
+  EXPECT_EQ(s.items[1].loc.str(), "t.txt:1:13");  // the m of merhaba
+  EXPECT_EQ(s.items[0].expression.degreeBefore, 0);
+  const Item& remove = s.items.back();
+  EXPECT_EQ(remove.loc.str(), "t.txt:2:34");
+  EXPECT_EQ(remove.expression.level, -1);
+  EXPECT_EQ(remove.expression.degreeBefore, 2);
+}
+
+TEST(Script, TurkishCaseRules) {
+  EXPECT_EQ(compact(parseOk("IĞDIR İZMİR ıi")), "ığdır|izmir|ıi");
+  EXPECT_EQ(compact(parseOk("ÇAĞLAYAN ŞÖYLE ÜZÜM")), "çağlayan|şöyle|üzüm");
+}
+
+TEST(Script, DecomposedLettersCompose) {
+  EXPECT_EQ(compact(parseOk("s\u0327eker g\u0306 o\u0308 I\u0307stanbul")), "şeker|ğ|ö|istanbul");
+}
+
+TEST(Script, CircumflexIsSilent) {
+  core::Diagnostics diags;
+  EXPECT_EQ(compact(parseOk("hikâye kâğıt Îran ûmit", &diags)), "hikaye|kağıt|iran|umit");
+  EXPECT_EQ(diags.warningCount(), 0);
+}
+
+TEST(Script, ForeignLettersWarnWithTheirPosition) {
+  core::Diagnostics diags;
+  const Script s = parseOk("taxi\nwéb", &diags);
+  EXPECT_EQ(compact(s), "taksi|veb");
+  ASSERT_EQ(diags.warningCount(), 3);
+  EXPECT_EQ(diags.all()[0].loc.str(), "t.txt:1:3");
+  EXPECT_EQ(diags.all()[0].message, "'x' is not a Turkish letter; it is read as 'ks'");
+  EXPECT_EQ(diags.all()[1].loc.str(), "t.txt:2:1");
+  EXPECT_EQ(diags.all()[2].message, "'é' is not a Turkish letter; it is read as 'e'");
+  // Both letters of x keep the x's position and spelling.
+  EXPECT_EQ(s.items[2].sourceText, "x");
+  EXPECT_EQ(s.items[3].sourceText, "x");
+  EXPECT_EQ(s.items[3].loc.str(), "t.txt:1:3");
+}
+
+TEST(Script, PunctuationPauses) {
+  EXPECT_EQ(compact(parseOk("a, b; c: d. e? f! g")), "a,b,c,d.e.f.g");
+  EXPECT_EQ(compact(parseOk("peki... ya?! (evet) o")), "peki.ya.evet,o");
+  EXPECT_EQ(compact(parseOk("a — b – c")), "a,b,c");
+}
+
+TEST(Script, QuotesAreSilentAndHyphensJoinWords) {
+  EXPECT_EQ(compact(parseOk("Ankara'da «evet» dedi \"tamam\"")), "ankarada|evet|dedi|tamam");
+  EXPECT_EQ(compact(parseOk("Türk-İslam - yok")), "türk|islam,yok");
+}
+
+TEST(Script, WordBreaksOnlyBetweenLetters) {
+  EXPECT_EQ(compact(parseOk("  bir   iki\n\n üç  ")), "bir|iki|üç");
+  EXPECT_EQ(compact(parseOk("bir \\b{SMILE 1} iki")), "bir|[SMILE=1]iki");
+}
+
+TEST(Script, DigitsAreSpelledInTurkish) {
+  core::Diagnostics diags;
+  const Script s = parseOk("saat 12'de 3 kişi", &diags);
+  EXPECT_EQ(compact(s), "saat|on|ikide|üç|kişi");
+  EXPECT_EQ(diags.warningCount(), 0);
+  const Script n = parseOk("12");
+  EXPECT_EQ(compact(n), "on|iki");
+  EXPECT_EQ(n.items[0].sourceText, "12");
+  EXPECT_EQ(n.items[0].loc.str(), "t.txt:1:1");
+}
+
+TEST(Script, SymbolsWarnAndPause) {
+  core::Diagnostics diags;
+  EXPECT_EQ(compact(parseOk("a & b", &diags)), "a,b");
+  EXPECT_EQ(diags.warningCount(), 1);
+}
+
+TEST(Script, TagsRaiseLowerAndRemove) {
+  const Script s = parseOk(
+      "\\b{SMILE 1}a \\b{SMILE 2}b \\e{SMILE 1}c \\b{smile 1}d \\e{Smile -1}e \\b{SMILE 5}f");
+  EXPECT_EQ(compact(s), "[SMILE=1]a|[SMILE=3]b|[SMILE=2]c|[SMILE=3]d|[SMILE=0]e|[SMILE=5]f");
+}
+
+TEST(Script, RaisePastMaximumClampsWithAWarning) {
+  core::Diagnostics diags;
+  const Script s = parseOk("\\b{SMILE 4}a \\b{SMILE 3}b", &diags);
+  EXPECT_EQ(compact(s), "[SMILE=4]a|[SMILE=5]b");
+  EXPECT_EQ(diags.warningCount(), 1);
+}
+
+TEST(Script, EndOfInactiveExpressionIsIgnoredWithAWarning) {
+  core::Diagnostics diags;
+  const Script s = parseOk("\\e{FEAR 1}a \\b{ANGER 2}b \\e{FEAR -1}c", &diags);
+  EXPECT_EQ(compact(s), "a|[ANGER=2]b|c");
+  EXPECT_EQ(diags.warningCount(), 2);
+}
+
+TEST(Script, SeveralExpressionsBlend) {
+  const Script s = parseOk("\\b{HAPPINESS 2}\\b{SURPRISE 3}vay \\e{HAPPINESS -1}be");
+  EXPECT_EQ(compact(s), "[HAPPINESS=2][SURPRISE=3]vay|[HAPPINESS=0]be");
+  const auto final = s.finalDegrees();
+  EXPECT_EQ(final.size(), 1u);
+  EXPECT_EQ(final.at("SURPRISE"), 3);
+}
+
+TEST(Script, ByteOrderMarkAndCrLf) {
+  EXPECT_EQ(compact(parseOk("\xEF\xBB\xBFsel\r\nam")), "sel|am");
+}
+
+TEST(Script, LabelsNameLettersAndPauses) {
+  const Script s = parseOk("ş.");
+  EXPECT_EQ(s.items[0].label(), "ş");
+  EXPECT_EQ(s.items[1].label(), "pause_long");
+}
+
+TEST(Script, LoadScriptReportsMissingFilesAsIoErrors) {
+  core::Diagnostics diags;
+  EXPECT_THROW(loadScript("/nonexistent/input.txt", testCatalogue(), diags), core::IoError);
+  EXPECT_THROW(loadScript("/tmp", testCatalogue(), diags), core::IoError);
+}
+
+}  // namespace
+}  // namespace faceanim::text

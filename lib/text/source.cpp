@@ -1,0 +1,79 @@
+#include "text/source.h"
+
+#include <fmt/format.h>
+
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <system_error>
+
+#include "core/error.h"
+#include "core/utf8.h"
+
+namespace faceanim::text {
+
+SourceBuffer::SourceBuffer(std::string fileName, std::string bytes)
+    : fileName_(std::move(fileName)), bytes_(std::move(bytes)) {
+  lineStarts_.push_back(0);
+  for (std::size_t i = 0; i < bytes_.size(); ++i) {
+    if (bytes_[i] == '\n') lineStarts_.push_back(i + 1);
+  }
+}
+
+std::string SourceBuffer::lineText(int line) const {
+  if (line < 1 || line > lineCount()) return {};
+  const std::size_t begin = lineStarts_[static_cast<std::size_t>(line - 1)];
+  std::size_t end = line < lineCount() ? lineStarts_[static_cast<std::size_t>(line)] - 1
+                                       : bytes_.size();
+  if (end > begin && bytes_[end - 1] == '\r') --end;
+  std::string out;
+  for (char32_t c : core::decodeLossy(std::string_view(bytes_).substr(begin, end - begin))) {
+    const bool control = (c < 0x20 && c != U'\t') || (c >= 0x7F && c < 0xA0);
+    core::appendUtf8(out, control ? U'\uFFFD' : c);
+  }
+  return out;
+}
+
+std::string readInputFile(const std::filesystem::path& path, core::Diagnostics& diags,
+                          const std::string& displayName) {
+  const std::string name = displayName.empty() ? path.string() : displayName;
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status)) {
+    throw core::IoError(fmt::format("cannot read {}: no such file", name));
+  }
+  if (std::filesystem::is_directory(status)) {
+    throw core::IoError(fmt::format("cannot read {}: it is a directory", name));
+  }
+  if (std::filesystem::is_regular_file(status)) {
+    const auto size = std::filesystem::file_size(path, ec);
+    if (!ec && size > kMaxInputBytes) {
+      diags.error({name, 0, 0},
+                  fmt::format("file is too large: {} bytes; faceanim reads at most {} bytes "
+                              "(1 MiB) of text",
+                              size, kMaxInputBytes));
+      return {};
+    }
+  }
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw core::IoError(fmt::format("cannot read {}: {}", name, std::strerror(errno)));
+  }
+  // Read at most one byte past the limit, so a pipe or device cannot exhaust memory.
+  std::string bytes;
+  char chunk[65536];
+  while (in && bytes.size() <= kMaxInputBytes) {
+    in.read(chunk, sizeof chunk);
+    bytes.append(chunk, static_cast<std::size_t>(in.gcount()));
+  }
+  if (in.bad()) throw core::IoError(fmt::format("cannot read {}: read error", name));
+  if (bytes.size() > kMaxInputBytes) {
+    diags.error({name, 0, 0}, fmt::format("file is too large: more than {} bytes; faceanim "
+                                          "reads at most {} bytes (1 MiB) of text",
+                                          kMaxInputBytes, kMaxInputBytes));
+    return {};
+  }
+  return bytes;
+}
+
+}  // namespace faceanim::text
