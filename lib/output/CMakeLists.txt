@@ -8,3 +8,8 @@ target_sources(faceanim_output PRIVATE sidecar.cpp frame_dir.cpp progress.cpp in
 target_link_libraries(faceanim_output PUBLIC faceanim_core fmt::fmt)
 faceanim_add_test(faceanim_frame_dir_test frame_dir_test.cpp)
 target_link_libraries(faceanim_frame_dir_test PRIVATE faceanim_output)
+
+# OBJ export of a deformed face, for `faceanim pose --export-obj` (helper "deform").
+target_sources(faceanim_output PRIVATE obj.cpp)
+faceanim_add_test(faceanim_obj_test obj_test.cpp)
+target_link_libraries(faceanim_obj_test PRIVATE faceanim_output)
