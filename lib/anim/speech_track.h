@@ -1,0 +1,51 @@
+#pragma once
+
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "anim/expressions.h"
+#include "anim/letters.h"
+#include "core/face_state.h"
+#include "text/script.h"
+
+namespace faceanim::anim {
+
+/// One frame of a spoken text: the face state to deform and what the sidecar says.
+struct SpeechFrame {
+  double timeSec = 0.0;
+  core::FaceState state;
+  std::string letter;   ///< the letter (UTF-8) or pause character it moves to; "" for rest
+  std::string kind;     ///< "letter", "short_pause", "long_pause" or "rest"
+  std::string shape;    ///< the letter database shape it moves to
+  std::string source;   ///< "line:column" of that letter in the input; "" for rest
+  bool keyframe = false;   ///< the frame lands on its keyframe
+  double fraction = 0.0;   ///< cosine shape fraction towards that keyframe (section 5.2)
+  /// The active expressions at this frame, canonical name → (ramped) degree.
+  std::vector<std::pair<std::string, double>> expressions;
+};
+
+/// A whole text as frames at a fixed rate.
+struct SpeechTrack {
+  double fps = 25.0;
+  double durationSec = 0.0;
+  std::vector<SpeechFrame> frames;
+};
+
+/// Sum of the expressions' contractions at their degrees, one per rig muscle
+/// (muscles the rig lacks are ignored here: ExpressionDatabase::validateMuscles reports
+/// them before a run).
+std::vector<float> expressionSum(const ExpressionDatabase& expressions,
+                                 const std::vector<std::pair<std::string, double>>& degrees,
+                                 const RigLimits& rig);
+
+/// Schedules `script` on the timeline (lib/anim/timeline.h: timing model, cosine
+/// in-betweens, expression ramps), samples it at `fps` and applies the frame rule
+/// (speech.h) with the letter database to every frame. A letter whose entry is
+/// "previous" (ğ) shows the shape of the keyframe before it.
+SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& letters,
+                             const ExpressionDatabase& expressions, const RigLimits& rig,
+                             double fps);
+
+}  // namespace faceanim::anim

@@ -1,0 +1,227 @@
+#include "anim/timeline.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+
+#include "anim/interpolation.h"
+#include "core/error.h"
+#include "core/utf8.h"
+
+namespace faceanim::anim {
+namespace {
+
+constexpr double kKeyEpsilonSec = 1e-6;
+constexpr double kActiveEpsilon = 1e-6;
+
+struct PendingChange {
+  std::string name;
+  int degreeAfter = 0;
+  core::SourceLoc loc;
+};
+
+}  // namespace
+
+std::vector<std::string> Timeline::expressionNames() const {
+  std::set<std::string> names;
+  for (const ExpressionRamp& r : ramps_) names.insert(r.name);
+  return {names.begin(), names.end()};
+}
+
+double Timeline::expressionDegreeAt(std::string_view name, double timeSec) const {
+  // The last ramp of this expression that has started decides; each ramp starts from
+  // the degree the previous one had reached, so the curve is continuous.
+  const ExpressionRamp* last = nullptr;
+  for (const ExpressionRamp& r : ramps_) {
+    if (r.name == name && r.startSec <= timeSec) last = &r;
+  }
+  if (!last) return 0.0;
+  if (timeSec >= last->endSec || last->endSec <= last->startSec) return last->toDegree;
+  const double x = (timeSec - last->startSec) / (last->endSec - last->startSec);
+  return last->fromDegree + (last->toDegree - last->fromDegree) * smoothRamp(x);
+}
+
+std::vector<ExpressionDegree> Timeline::expressionsAt(double timeSec) const {
+  std::vector<ExpressionDegree> out;
+  for (const std::string& name : expressionNames()) {
+    const double d = expressionDegreeAt(name, timeSec);
+    if (d > kActiveEpsilon) out.push_back({name, d});
+  }
+  return out;
+}
+
+int Timeline::segmentAt(double timeSec) const {
+  if (keys_.empty()) return 0;
+  const auto it = std::upper_bound(keys_.begin(), keys_.end(), timeSec,
+                                   [](double t, const Keyframe& k) { return t < k.timeSec; });
+  return std::max(0, static_cast<int>(it - keys_.begin()) - 1);
+}
+
+Timeline buildTimeline(const text::Script& script, const TimingModel& timing) {
+  timing.validate();
+  Timeline tl;
+  tl.fileName_ = script.fileName;
+  tl.timing_ = timing;
+  std::vector<Keyframe>& keys = tl.keys_;
+
+  Keyframe rest;
+  rest.kind = KeyKind::kRest;
+  rest.label = "rest";
+  rest.loc = {script.fileName, 0, 0};
+  keys.push_back(rest);
+
+  // Pass 1: keyframes in order, with the expression changes each one takes.
+  std::map<int, std::vector<PendingChange>> changesAt;  // keyframe index → changes
+  std::vector<PendingChange> pending;
+  bool seenLetter = false;
+  for (const text::Item& item : script.items) {
+    switch (item.kind) {
+      case text::ItemKind::kExpression:
+        if (!seenLetter) {
+          changesAt[0].push_back({item.expression.name, item.expression.degreeAfter, item.loc});
+        } else {
+          pending.push_back({item.expression.name, item.expression.degreeAfter, item.loc});
+        }
+        break;
+      case text::ItemKind::kWordBreak:
+        if (keys.back().kind == KeyKind::kLetter) keys.back().wordEnd = true;
+        break;
+      case text::ItemKind::kLetter: {
+        Keyframe k;
+        k.kind = KeyKind::kLetter;
+        k.letter = item.letter;
+        k.label = core::toUtf8(item.letter);
+        k.sourceText = item.sourceText;
+        k.loc = item.loc;
+        keys.push_back(std::move(k));
+        seenLetter = true;
+        if (!pending.empty()) {
+          auto& at = changesAt[static_cast<int>(keys.size()) - 1];
+          at.insert(at.end(), pending.begin(), pending.end());
+          pending.clear();
+        }
+        break;
+      }
+      case text::ItemKind::kPause: {
+        Keyframe k;
+        k.kind = KeyKind::kPause;
+        k.pause = item.pause;
+        k.label = item.label();
+        k.sourceText = item.sourceText;
+        k.loc = item.loc;
+        keys.push_back(k);
+        k.hold = true;
+        keys.push_back(std::move(k));
+        break;
+      }
+    }
+  }
+  keys.push_back(rest);  // the final rest
+  if (!pending.empty()) {
+    auto& at = changesAt[static_cast<int>(keys.size()) - 1];
+    at.insert(at.end(), pending.begin(), pending.end());
+  }
+
+  // Pass 2: times. A pause holds its shape, then releases into the next sound.
+  double t = 0.0;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    Keyframe& k = keys[i];
+    k.timeSec = t;
+    const bool last = i + 1 == keys.size();
+    switch (k.kind) {
+      case KeyKind::kRest:
+        k.durationSec = last ? timing.tailSec : timing.leadInSec;
+        break;
+      case KeyKind::kLetter:
+        k.durationSec = timing.letterSec(k.letter) + (k.wordEnd ? timing.wordGapSec / timing.rate : 0.0);
+        break;
+      case KeyKind::kPause: {
+        const double pauseSec =
+            (k.pause == text::PauseKind::kLong ? timing.longPauseSec : timing.shortPauseSec) /
+            timing.rate;
+        const double releaseSec = std::min(timing.pauseReleaseSec, 0.5 * pauseSec);
+        k.durationSec = k.hold ? releaseSec : pauseSec - releaseSec;
+        break;
+      }
+    }
+    if (!last) t += k.durationSec;
+  }
+  tl.durationSec_ = keys.back().timeSec + keys.back().durationSec;
+
+  // Pass 3: expression targets per keyframe and the ramps between them.
+  std::map<std::string, int> targets;
+  for (std::size_t i = 0; i < keys.size(); ++i) {
+    const auto found = changesAt.find(static_cast<int>(i));
+    if (found != changesAt.end()) {
+      // Net change per expression at this keyframe (several tags may name the same one).
+      std::map<std::string, const PendingChange*> net;
+      for (const PendingChange& c : found->second) net[c.name] = &c;
+      for (const auto& [name, c] : net) {
+        ExpressionRamp r;
+        r.name = name;
+        r.startSec = keys[i].timeSec;
+        r.endSec = r.startSec + timing.expressionRampSec;
+        r.fromDegree = tl.expressionDegreeAt(name, r.startSec);
+        r.toDegree = c->degreeAfter;
+        r.keyframe = static_cast<int>(i);
+        r.loc = c->loc;
+        tl.ramps_.push_back(std::move(r));
+        if (c->degreeAfter > 0) {
+          targets[name] = c->degreeAfter;
+        } else {
+          targets.erase(name);
+        }
+      }
+    }
+    for (const auto& [name, degree] : targets) keys[i].expressions.push_back({name, static_cast<double>(degree)});
+  }
+  for (const ExpressionRamp& r : tl.ramps_) tl.durationSec_ = std::max(tl.durationSec_, r.endSec);
+  return tl;
+}
+
+int frameCount(const Timeline& timeline, double fps) {
+  if (!(fps > 0.0)) throw core::InputError("the frame rate must be positive");
+  return static_cast<int>(std::floor(timeline.durationSec() * fps + 1e-9)) + 1;
+}
+
+FrameSample sampleFrame(const Timeline& timeline, int frameIndex, double fps) {
+  if (!(fps > 0.0)) throw core::InputError("the frame rate must be positive");
+  FrameSample f;
+  f.index = frameIndex;
+  f.timeSec = static_cast<double>(frameIndex) / fps;
+  const auto& keys = timeline.keyframes();
+  if (keys.empty()) return f;
+  int k = timeline.segmentAt(f.timeSec);
+  // A frame a hair before the next keyframe (rounding) is that keyframe.
+  if (k + 1 < static_cast<int>(keys.size()) &&
+      keys[static_cast<std::size_t>(k + 1)].timeSec - f.timeSec < kKeyEpsilonSec) {
+    ++k;
+  }
+  const Keyframe& from = keys[static_cast<std::size_t>(k)];
+  f.fromKey = k;
+  f.isKeyframe = std::abs(f.timeSec - from.timeSec) < kKeyEpsilonSec;
+  if (k + 1 >= static_cast<int>(keys.size())) {
+    f.toKey = k;
+    f.ownerKey = k;
+  } else {
+    const Keyframe& to = keys[static_cast<std::size_t>(k + 1)];
+    f.toKey = k + 1;
+    const double dt = to.timeSec - from.timeSec;
+    f.u = f.isKeyframe || dt <= 0.0 ? 0.0 : std::clamp((f.timeSec - from.timeSec) / dt, 0.0, 1.0);
+    f.s = cosineShapeFraction(f.u);
+    f.ownerKey = f.s < 0.5 ? f.fromKey : f.toKey;
+  }
+  f.expressions = timeline.expressionsAt(f.timeSec);
+  return f;
+}
+
+std::vector<FrameSample> sampleFrames(const Timeline& timeline, double fps) {
+  const int n = frameCount(timeline, fps);
+  std::vector<FrameSample> out;
+  out.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) out.push_back(sampleFrame(timeline, i, fps));
+  return out;
+}
+
+}  // namespace faceanim::anim

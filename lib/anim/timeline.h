@@ -1,0 +1,113 @@
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "anim/timing.h"
+#include "core/source_loc.h"
+#include "text/script.h"
+
+namespace faceanim::anim {
+
+/// What a keyframe shows. The speech stage maps kLetter to the letter database's shape
+/// of `letter`, kPause to its short or long pause shape and kRest to the rest face.
+enum class KeyKind { kRest, kLetter, kPause };
+
+/// One expression at a (possibly fractional) degree.
+struct ExpressionDegree {
+  std::string name;
+  double degree = 0.0;
+  bool operator==(const ExpressionDegree&) const = default;
+};
+
+/// A keyframe: one per letter and per pause of the script, plus the rest face at the
+/// start and the end. Between two keyframes the face moves by the paper's cosine
+/// scheme (anim/interpolation.h).
+struct Keyframe {
+  KeyKind kind = KeyKind::kRest;
+  char32_t letter = 0;                         ///< kLetter: Turkish lower case
+  text::PauseKind pause = text::PauseKind::kShort;  ///< kPause
+  /// The second keyframe of a pause: the same shape, marking the end of the hold and
+  /// the start of the move into the next sound (TimingModel::pauseReleaseSec).
+  bool hold = false;
+  bool wordEnd = false;       ///< the last letter of a word: a word gap follows
+  std::string label;          ///< "m", "ş", "pause_short", "pause_long" or "rest"
+  std::string sourceText;     ///< what the input has there ("x", "12", ",", "")
+  core::SourceLoc loc;        ///< the letter or punctuation; file-level for rest
+  double timeSec = 0.0;       ///< when the face shows exactly this shape
+  double durationSec = 0.0;   ///< time to the next keyframe (the tail for the last)
+  /// The expression degrees the tags ask for from this keyframe on (sorted by name;
+  /// only active ones). The face reaches them over TimingModel::expressionRampSec.
+  std::vector<ExpressionDegree> expressions;
+};
+
+/// One expression change: from `fromDegree` at startSec to `toDegree` at endSec along
+/// anim::smoothRamp. Changes take effect at the keyframe of the next letter after the
+/// tag; tags before the first letter at time 0 (the face has them as speech starts,
+/// as in the paper's Figure 6); tags after the last letter at the final rest.
+struct ExpressionRamp {
+  std::string name;
+  double startSec = 0.0;
+  double endSec = 0.0;
+  double fromDegree = 0.0;
+  double toDegree = 0.0;
+  int keyframe = 0;     ///< the keyframe at which it takes effect
+  core::SourceLoc loc;  ///< the (last) tag that asked for it
+};
+
+/// The schedule of a script: keyframes in time order and expression ramps.
+class Timeline {
+ public:
+  const std::string& fileName() const { return fileName_; }
+  const std::vector<Keyframe>& keyframes() const { return keys_; }
+  const std::vector<ExpressionRamp>& ramps() const { return ramps_; }
+  const TimingModel& timing() const { return timing_; }
+  /// From time 0 to the end of the tail after the final rest keyframe.
+  double durationSec() const { return durationSec_; }
+
+  /// Every expression the script uses, sorted.
+  std::vector<std::string> expressionNames() const;
+  /// The degree of one expression at a time, following its ramps (0 when off).
+  double expressionDegreeAt(std::string_view name, double timeSec) const;
+  /// The expressions active at a time (degree > 1e-6), sorted by name.
+  std::vector<ExpressionDegree> expressionsAt(double timeSec) const;
+  /// The keyframe k with t_k ≤ t < t_{k+1} (0 before the start, the last one after it).
+  int segmentAt(double timeSec) const;
+
+ private:
+  friend Timeline buildTimeline(const text::Script& script, const TimingModel& timing);
+  std::string fileName_;
+  std::vector<Keyframe> keys_;
+  std::vector<ExpressionRamp> ramps_;
+  TimingModel timing_;
+  double durationSec_ = 0.0;
+};
+
+/// Schedules a script (README, "Timeline"). Throws core::InputError when the timing
+/// model is invalid.
+Timeline buildTimeline(const text::Script& script, const TimingModel& timing = {});
+
+/// One frame at a fixed rate: where it lies between two keyframes and what it shows.
+struct FrameSample {
+  int index = 0;         ///< 0-based; frame files are numbered index + 1
+  double timeSec = 0.0;  ///< index / fps
+  int fromKey = 0;       ///< the keyframe before (or at) the frame
+  int toKey = 0;         ///< the keyframe after it (== fromKey after the last keyframe)
+  double u = 0.0;        ///< normalised time between the two, 0..1
+  /// Shape fraction: the face is (1 − s)·shape(fromKey) + s·shape(toKey), with
+  /// s = (2/π)·arccos(1 − u) (the paper's cosine scheme at a fixed frame rate).
+  double s = 0.0;
+  int ownerKey = 0;       ///< the keyframe whose shape dominates: fromKey if s < 0.5
+  bool isKeyframe = false;  ///< the frame falls on fromKey's time (within 1 µs)
+  std::vector<ExpressionDegree> expressions;  ///< active degrees at timeSec
+};
+
+/// Frames of a timeline at `fps`: floor(duration · fps) + 1 (frame 0 at time 0).
+int frameCount(const Timeline& timeline, double fps);
+/// A pure function of the timeline, the frame index and the rate.
+FrameSample sampleFrame(const Timeline& timeline, int frameIndex, double fps);
+/// All frames, in order.
+std::vector<FrameSample> sampleFrames(const Timeline& timeline, double fps);
+
+}  // namespace faceanim::anim

@@ -1,0 +1,32 @@
+#include "anim/timing.h"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "core/error.h"
+#include "text/turkish.h"
+
+namespace faceanim::anim {
+
+double TimingModel::letterSec(char32_t letter) const {
+  const double base = letter == U'ğ' ? softGSec : text::isVowel(letter) ? vowelSec : consonantSec;
+  return base / rate;
+}
+
+void TimingModel::validate() const {
+  if (!std::isfinite(rate) || rate < 0.1 || rate > 10.0) {
+    throw core::InputError(fmt::format("--rate {} is out of range: 0.1 to 10", rate));
+  }
+  for (double v : {vowelSec, consonantSec, softGSec, wordGapSec, shortPauseSec, longPauseSec,
+                   leadInSec, tailSec, pauseReleaseSec, expressionRampSec}) {
+    if (!std::isfinite(v) || v < 0.0 || v > 60.0) {
+      throw core::InputError(fmt::format("timing value {} is out of range: 0 to 60 s", v));
+    }
+  }
+  if (vowelSec <= 0.0 || consonantSec <= 0.0 || softGSec <= 0.0) {
+    throw core::InputError("letter durations must be positive");
+  }
+}
+
+}  // namespace faceanim::anim
