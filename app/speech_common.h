@@ -1,0 +1,95 @@
+#pragma once
+// What `say`, `sheet` and `pose --letter` share: loading the face and the two databases
+// checked against it, the scene, and file fingerprints for --resume.
+
+#include <fmt/format.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "anim/expressions.h"
+#include "anim/letters.h"
+#include "core/error.h"
+#include "core/paths.h"
+#include "face/face.h"
+#include "face/face_io.h"
+#include "render/scene.h"
+
+namespace faceanim::app {
+
+/// The face with its rig limits and the letter and expression databases, all checked
+/// against the face's muscles.
+struct SpeechInputs {
+  face::Face face;
+  anim::RigLimits rig;
+  std::filesystem::path lettersPath;
+  std::filesystem::path expressionsPath;
+  anim::LetterDatabase letters;
+  anim::ExpressionDatabase expressions;
+  std::string faceFingerprint;
+};
+
+/// FNV-1a (64 bit) of bytes, as 16 hex digits.
+inline std::string fnv1a(std::string_view bytes) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (char c : bytes) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ull;
+  }
+  return fmt::format("{:016x}", h);
+}
+
+/// FNV-1a of a file's contents ("unreadable" when it cannot be read: the run then fails
+/// on the real read with a proper message).
+inline std::string fileFingerprint(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return "unreadable";
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return fnv1a(ss.str());
+}
+
+/// The muscles' clamps and the jaw's range of a face, for the databases.
+inline anim::RigLimits rigLimitsOf(const face::Face& face) {
+  anim::RigLimits rig;
+  for (const face::Muscle& m : face.muscles) rig.muscles.push_back({m.name, m.clampMin, m.clampMax});
+  rig.maxJawDeg = face.jaw.maxOpenDeg;
+  return rig;
+}
+
+/// Loads the face (default when `facePath` is empty) and the databases (defaults when
+/// empty), checking every muscle name of the databases against the face.
+inline SpeechInputs loadSpeechInputs(const std::string& facePath, const std::string& lettersPath,
+                                     const std::string& expressionsPath) {
+  SpeechInputs in;
+  in.face = face::loadFace(facePath.empty() ? face::defaultFacePath() : std::filesystem::path(facePath));
+  in.rig = rigLimitsOf(in.face);
+  in.lettersPath = lettersPath.empty() ? anim::defaultLettersPath() : std::filesystem::path(lettersPath);
+  in.expressionsPath =
+      expressionsPath.empty() ? anim::ExpressionDatabase::defaultPath() : std::filesystem::path(expressionsPath);
+  in.letters = anim::LetterDatabase::load(in.lettersPath, in.rig);
+  in.expressions = anim::ExpressionDatabase::load(in.expressionsPath);
+  core::Diagnostics diags;
+  in.expressions.validateMuscles(in.face.muscleNames(), diags);
+  if (diags.hasErrors()) throw core::InputError(std::move(diags));
+  std::string geometry;
+  geometry.append(reinterpret_cast<const char*>(in.face.skin.positions.data()),
+                  in.face.skin.positions.size() * sizeof(glm::vec3));
+  in.faceFingerprint = fnv1a(face::rigText(in.face, "face.obj") + geometry);
+  return in;
+}
+
+/// The scene file `path`, or scenes/<fallback>.toml when `path` is empty, or the
+/// built-in default scene when that file does not exist either.
+inline render::Scene loadSceneOrDefault(const std::string& path, const std::string& fallback) {
+  if (!path.empty()) return render::loadScene(path);
+  const std::filesystem::path p = core::scenesDir() / (fallback + ".toml");
+  std::error_code ec;
+  if (std::filesystem::exists(p, ec)) return render::loadScene(p);
+  return render::defaultScene();
+}
+
+}  // namespace faceanim::app

@@ -1,0 +1,10 @@
+# End-to-end tests of `faceanim say` and `sheet` (they run the binary) and measured checks
+# of the letter shapes on the deformed default face.
+faceanim_add_test(faceanim_shapes_test shapes_test.cpp)
+target_link_libraries(faceanim_shapes_test PRIVATE faceanim_anim faceanim_face faceanim_deform)
+
+faceanim_add_test(faceanim_say_test say_test.cpp LABELS e2e)
+target_link_libraries(faceanim_say_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(faceanim_say_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(faceanim_say_test faceanim)

@@ -1,0 +1,256 @@
+// End-to-end tests of `faceanim say` and `faceanim sheet` on the paper's example, at
+// 64x48 and 1 sample per pixel so that the sanitizer build stays fast.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const std::string kBin = FACEANIM_BIN;
+const fs::path kSource = FACEANIM_SOURCE_ROOT;
+const std::string kSmall = " --size 64x48 --spp 1 --quiet";
+
+struct Run {
+  int code = -1;
+  std::string err;
+};
+
+/// Runs faceanim with `args` (a shell-quoted string), capturing stderr.
+Run faceanim(const std::string& args) {
+  const fs::path errFile = fs::temp_directory_path() / ("faceanim_e2e_err_" + std::to_string(::getpid()));
+  const std::string cmd = kBin + " " + args + " 2>" + errFile.string();
+  const int status = std::system(cmd.c_str());
+  Run r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  std::ifstream in(errFile);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  r.err = ss.str();
+  fs::remove(errFile);
+  return r;
+}
+
+std::string readBytes(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+nlohmann::json readJson(const fs::path& p) { return nlohmann::json::parse(readBytes(p)); }
+
+std::vector<std::string> listDir(const fs::path& dir) {
+  std::vector<std::string> names;
+  if (!fs::exists(dir)) return names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+class Say : public ::testing::Test {
+ protected:
+  static fs::path tmp(const std::string& name) {
+    return fs::temp_directory_path() / ("faceanim_e2e_" + std::to_string(::getpid()) + "_" + name);
+  }
+  /// One full run of the paper's example, shared by the tests that only read it.
+  static const fs::path& full() {
+    static const fs::path dir = [] {
+      const fs::path d = tmp("full");
+      fs::remove_all(d);
+      const Run r = faceanim("say " + (kSource / "examples/paper.txt").string() + " -o " + d.string() + kSmall);
+      EXPECT_EQ(r.code, 0) << r.err;
+      return d;
+    }();
+    return dir;
+  }
+  static void TearDownTestSuite() { fs::remove_all(tmp("full")); }
+  std::string paper() const { return (kSource / "examples/paper.txt").string(); }
+};
+
+TEST_F(Say, FrameCountMatchesDurationTimesFps) {
+  const nlohmann::json t = readJson(full() / "timing.json");
+  const int count = t["frame_count"];
+  const double duration = t["duration_s"];
+  EXPECT_EQ(t["version"], 1);
+  EXPECT_EQ(t["fps"], 25.0);
+  EXPECT_EQ(count, static_cast<int>(std::floor(duration * 25.0 + 1e-9)) + 1);
+  EXPECT_GT(duration, 2.0);
+  EXPECT_LT(duration, 8.0);
+  ASSERT_EQ(t["frames"].size(), static_cast<size_t>(count));
+  int frames = 0;
+  for (const std::string& n : listDir(full())) frames += n.rfind("frame_", 0) == 0 && n.size() == 15;
+  EXPECT_EQ(frames, count);
+  // Nothing but frames and the sidecar: no temporaries, no run record.
+  EXPECT_EQ(listDir(full()).size(), static_cast<size_t>(count) + 1);
+  for (int i = 0; i < count; ++i) {
+    const auto& f = t["frames"][static_cast<size_t>(i)];
+    EXPECT_EQ(f["index"], i + 1);
+    char name[32];
+    std::snprintf(name, sizeof name, "frame_%05d.png", i + 1);
+    EXPECT_EQ(f["file"], name);
+    EXPECT_NEAR(f["time_s"].get<double>(), i / 25.0, 1e-6);
+    for (const char* key : {"letter", "source", "keyframe", "expressions", "jaw_deg"}) EXPECT_TRUE(f.contains(key));
+  }
+}
+
+TEST_F(Say, ExpressionDegreesFollowTheTags) {
+  const nlohmann::json t = readJson(full() / "timing.json");
+  // The paper: SMILE 3 for line 1; SMILE 2 with EYEBROW 4 for line 2 ("yeni araban
+  // nasıl?"); SMILE off at the end with EYEBROW still 4.
+  bool sawLine1 = false;
+  bool sawLine2 = false;
+  for (const auto& f : t["frames"]) {
+    const std::string src = f["source"];
+    if (src.empty() || !f["keyframe"].get<bool>()) continue;
+    const auto& ex = f["expressions"];
+    // Past the 0.3 s ramps: line 1 after its first letters, line 2 from "araban" on.
+    const int column = std::stoi(src.substr(src.find(':') + 1));
+    if (src.rfind("1:", 0) == 0 && f["time_s"].get<double>() >= 0.6) {
+      sawLine1 = true;
+      EXPECT_DOUBLE_EQ(ex.value("SMILE", 0.0), 3.0) << src;
+      EXPECT_FALSE(ex.contains("EYEBROW")) << src;
+    } else if (src.rfind("2:", 0) == 0 && column >= 20) {
+      sawLine2 = true;
+      EXPECT_NEAR(ex.value("SMILE", 0.0), 2.0, 1e-9) << src;
+      EXPECT_NEAR(ex.value("EYEBROW", 0.0), 4.0, 1e-9) << src;
+    }
+  }
+  EXPECT_TRUE(sawLine1);
+  EXPECT_TRUE(sawLine2);
+  const auto& last = t["frames"].back()["expressions"];
+  EXPECT_FALSE(last.contains("SMILE"));
+  EXPECT_DOUBLE_EQ(last.value("EYEBROW", 0.0), 4.0);
+  // The first letter, m, is closed lips.
+  bool sawM = false;
+  for (const auto& f : t["frames"])
+    if (f["letter"] == "m" && f["source"] == "1:13") sawM = true, EXPECT_EQ(f["shape"], "closed");
+  EXPECT_TRUE(sawM);
+}
+
+TEST_F(Say, FrameRangeGivesTheSameBytesAsTheFullRun) {
+  const fs::path d = tmp("range");
+  fs::remove_all(d);
+  const Run r = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 5-8 --threads 1");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(listDir(d), (std::vector<std::string>{"frame_00005.png", "frame_00006.png", "frame_00007.png",
+                                                  "frame_00008.png", "timing.json"}));
+  for (int i = 5; i <= 8; ++i) {
+    const std::string n = "frame_0000" + std::to_string(i) + ".png";
+    EXPECT_EQ(readBytes(d / n), readBytes(full() / n)) << n;
+  }
+  EXPECT_EQ(readJson(d / "timing.json")["frames"], readJson(full() / "timing.json")["frames"]);
+  EXPECT_THAT(faceanim("say " + paper() + " -o " + tmp("badrange").string() + kSmall + " --frames 9-5").err,
+              HasSubstr("--frames 9-5"));
+  fs::remove_all(d);
+}
+
+TEST_F(Say, RefusesAnEarlierRunUnlessOverwrite) {
+  const fs::path d = tmp("refuse");
+  fs::remove_all(d);
+  ASSERT_EQ(faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 1-3").code, 0);
+  std::ofstream(d / "mine.txt") << "not faceanim's";
+  const Run again = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 1-3");
+  EXPECT_EQ(again.code, 1);
+  EXPECT_THAT(again.err, HasSubstr("holds 3 frames of an earlier run"));
+  EXPECT_THAT(again.err, HasSubstr("--overwrite"));
+  const Run over = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 2-2 --overwrite");
+  EXPECT_EQ(over.code, 0) << over.err;
+  EXPECT_EQ(listDir(d), (std::vector<std::string>{"frame_00002.png", "mine.txt", "timing.json"}));
+  fs::remove_all(d);
+}
+
+TEST_F(Say, ResumeCompletesAPartialRun) {
+  const fs::path d = tmp("resume");
+  fs::remove_all(d);
+  fs::copy(full(), d);
+  fs::remove(d / "frame_00003.png");
+  fs::remove(d / "frame_00010.png");
+  std::ofstream(d / "frame_00004.png.tmp") << "half a frame";
+  const auto t4 = fs::last_write_time(d / "frame_00001.png");
+  const Run r = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --resume");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(listDir(d), listDir(full()));
+  for (const std::string& n : listDir(full())) EXPECT_EQ(readBytes(d / n), readBytes(full() / n)) << n;
+  EXPECT_EQ(fs::last_write_time(d / "frame_00001.png"), t4);  // not rendered again
+  // Other settings: refused, naming them.
+  const Run other = faceanim("say " + paper() + " -o " + d.string() + " --size 32x24 --spp 1 --quiet --resume");
+  EXPECT_EQ(other.code, 1);
+  EXPECT_THAT(other.err, HasSubstr("width: was 64, now 32"));
+  fs::remove_all(d);
+}
+
+TEST_F(Say, InterruptLeavesOnlyCompleteFramesAndResumeFinishes) {
+  const fs::path d = tmp("interrupt");
+  fs::remove_all(d);
+  const std::string args = "say " + paper() + " -o " + d.string() + " --size 96x72 --spp 2 --quiet --threads 1";
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    ::execl("/bin/sh", "sh", "-c", ("exec " + kBin + " " + args + " 2>/dev/null").c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  // Wait for the first frame, then stop the run.
+  for (int i = 0; i < 6000 && !fs::exists(d / "frame_00002.png"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ::kill(pid, SIGTERM);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  ASSERT_TRUE(WIFEXITED(status));
+  const int code = WEXITSTATUS(status);
+  if (code == 0) GTEST_SKIP() << "the run finished before the signal";
+  EXPECT_EQ(code, 130);
+  int frames = 0;
+  for (const std::string& n : listDir(d)) {
+    EXPECT_EQ(n.find(".tmp"), std::string::npos) << n;
+    EXPECT_NE(n, "timing.json");
+    frames += n.rfind("frame_", 0) == 0;
+  }
+  EXPECT_GE(frames, 1);
+  const Run again = faceanim(args);
+  EXPECT_EQ(again.code, 1);  // an earlier run is there
+  const Run resumed = faceanim(args + " --resume");
+  ASSERT_EQ(resumed.code, 0) << resumed.err;
+  const nlohmann::json t = readJson(d / "timing.json");
+  EXPECT_EQ(listDir(d).size(), t["frame_count"].get<size_t>() + 1);
+  fs::remove_all(d);
+}
+
+TEST_F(Say, BadInputLeavesNothingBehind) {
+  const fs::path d = tmp("bad");
+  fs::remove_all(d);
+  const fs::path input = tmp("bad.txt");
+  std::ofstream(input) << "\\b{SMLE 3} merhaba\n";
+  const Run r = faceanim("say " + input.string() + " -o " + d.string() + kSmall);
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr(":1:4: error:"));
+  EXPECT_THAT(r.err, HasSubstr("SMILE"));
+  EXPECT_FALSE(fs::exists(d));
+  fs::remove(input);
+}
+
+TEST_F(Say, SheetShowsEveryShape) {
+  const fs::path out = tmp("sheet.png");
+  const Run r = faceanim("sheet -o " + out.string() + " --size 48x36 --spp 1 --quiet");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_GT(fs::file_size(out), 1000u);
+  fs::remove(out);
+}
+
+}  // namespace

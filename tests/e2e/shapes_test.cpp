@@ -1,0 +1,204 @@
+// Measured checks of the letter shapes and the frame rule on the deformed default face
+// (README, section "speech"): lip closure of b m p (also under a smile), jaw and lip
+// opening of low vs high vowels, mouth width of round vs non-round vowels, raised
+// eyebrows leaving the mouth alone, and the largest vertex step between two frames.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <set>
+
+#include "anim/expressions.h"
+#include "anim/letters.h"
+#include "anim/speech.h"
+#include "anim/speech_track.h"
+#include "core/paths.h"
+#include "deform/deform.h"
+#include "face/face_io.h"
+#include "text/script.h"
+
+namespace faceanim {
+namespace {
+
+/// Lip gap below which the lips count as closed (mm).
+constexpr float kClosedGapMm = 1.0f;
+/// The largest distance any skin vertex may travel between two frames at 25 fps (mm).
+/// Fast speech moves the lips at up to ~150 mm/s (a 6 mm step per 40 ms frame).
+constexpr float kMaxStepMm = 6.0f;
+
+struct Fixture {
+  face::Face face;
+  anim::RigLimits rig;
+  anim::LetterDatabase letters;
+  anim::ExpressionDatabase expressions;
+  std::vector<std::uint32_t> upperLip;  ///< lip vertices that the jaw does not carry
+  std::vector<std::uint32_t> lowerLip;  ///< lip vertices that the jaw carries
+  std::vector<std::uint32_t> mouth;     ///< every lips-material vertex
+  std::unique_ptr<deform::Deformer> deformer;
+};
+
+const Fixture& fixture() {
+  static const Fixture* f = [] {
+    auto* fx = new Fixture();
+    fx->face = face::loadFace(face::defaultFacePath());
+    for (const face::Muscle& m : fx->face.muscles) fx->rig.muscles.push_back({m.name, m.clampMin, m.clampMax});
+    fx->rig.maxJawDeg = fx->face.jaw.maxOpenDeg;
+    fx->letters = anim::LetterDatabase::load(anim::defaultLettersPath(), fx->rig);
+    fx->expressions = anim::ExpressionDatabase::load(anim::ExpressionDatabase::defaultPath());
+    std::set<std::uint32_t> lips;
+    const face::TriMesh& skin = fx->face.skin;
+    for (size_t t = 0; t < skin.triangles.size(); ++t) {
+      if (skin.materials[t] != face::Material::kLips) continue;
+      for (int k = 0; k < 3; ++k) lips.insert(skin.triangles[t][k]);
+    }
+    for (std::uint32_t v : lips) {
+      fx->mouth.push_back(v);
+      (fx->face.jawWeights[v] > 0.5f ? fx->lowerLip : fx->upperLip).push_back(v);
+    }
+    fx->deformer = std::make_unique<deform::Deformer>(fx->face);
+    return fx;
+  }();
+  return *f;
+}
+
+struct MouthMeasure {
+  float gapMm = 0.0f;     ///< lowest upper-lip point minus highest lower-lip point, midline
+  float widthMm = 0.0f;   ///< corner to corner
+  float frontZMm = 0.0f;  ///< the most forward lip point (protrusion)
+};
+
+MouthMeasure measure(const deform::Pose& pose) {
+  const Fixture& fx = fixture();
+  MouthMeasure m;
+  float upperMin = std::numeric_limits<float>::max();
+  float lowerMax = -std::numeric_limits<float>::max();
+  constexpr float kMidlineMm = 4.0f;
+  for (std::uint32_t v : fx.upperLip) {
+    const glm::vec3 p = pose.skinPositions[v];
+    if (std::abs(p.x) < kMidlineMm) upperMin = std::min(upperMin, p.y);
+  }
+  for (std::uint32_t v : fx.lowerLip) {
+    const glm::vec3 p = pose.skinPositions[v];
+    if (std::abs(p.x) < kMidlineMm) lowerMax = std::max(lowerMax, p.y);
+  }
+  m.gapMm = upperMin - lowerMax;
+  float xMin = std::numeric_limits<float>::max();
+  float xMax = -xMin;
+  float zMax = -std::numeric_limits<float>::max();
+  for (std::uint32_t v : fx.mouth) {
+    const glm::vec3 p = pose.skinPositions[v];
+    xMin = std::min(xMin, p.x);
+    xMax = std::max(xMax, p.x);
+    zMax = std::max(zMax, p.z);
+  }
+  m.widthMm = xMax - xMin;
+  m.frontZMm = zMax;
+  return m;
+}
+
+std::vector<float> smileAt(double degree) {
+  const Fixture& fx = fixture();
+  return anim::expressionSum(fx.expressions, {{"SMILE", degree}}, fx.rig);
+}
+
+MouthMeasure letterMouth(char32_t letter, const std::vector<float>& expressions = {}) {
+  const Fixture& fx = fixture();
+  const anim::MouthShape& s = fx.letters.shape(fx.letters.letter(letter)->shape);
+  const core::FaceState state = anim::composeFrame(s, s, 1.0f, expressions, fx.rig);
+  return measure(fx.deformer->deform(state));
+}
+
+TEST(Shapes, TheLipsAreFoundOnTheFace) {
+  const Fixture& fx = fixture();
+  EXPECT_GT(fx.upperLip.size(), 10u);
+  EXPECT_GT(fx.lowerLip.size(), 10u);
+}
+
+TEST(Shapes, BmpCloseTheLips) {
+  for (char32_t c : {U'b', U'm', U'p'}) {
+    const MouthMeasure m = letterMouth(c);
+    EXPECT_LT(m.gapMm, kClosedGapMm) << "letter " << static_cast<unsigned>(c);
+  }
+}
+
+TEST(Shapes, BmpCloseTheLipsUnderAFullSmile) {
+  const Fixture& fx = fixture();
+  const anim::Expression* smile = fx.expressions.find("SMILE");
+  ASSERT_NE(smile, nullptr);
+  const std::vector<float> full = smileAt(smile->degrees);
+  EXPECT_LT(letterMouth(U'm', full).gapMm, kClosedGapMm);
+  // ... while the smile alone, on an open vowel, does show in the mouth width.
+  EXPECT_GT(letterMouth(U'a', full).widthMm, letterMouth(U'a').widthMm + 1.0f);
+}
+
+TEST(Shapes, LowVowelsOpenMoreThanHighOnes) {
+  for (char32_t low : {U'a', U'e', U'o', U'ö'}) {
+    for (char32_t high : {U'ı', U'i', U'u', U'ü'}) {
+      EXPECT_GT(letterMouth(low).gapMm, letterMouth(high).gapMm)
+          << static_cast<unsigned>(low) << " vs " << static_cast<unsigned>(high);
+    }
+  }
+  EXPECT_GT(letterMouth(U'a').gapMm, 8.0f);  // face-facts: a opens the lips 12-20 mm
+  EXPECT_GT(letterMouth(U'i').gapMm, 1.5f);
+}
+
+TEST(Shapes, RoundVowelsAreNarrowerAndForward) {
+  for (char32_t round : {U'o', U'ö', U'u', U'ü'}) {
+    for (char32_t flat : {U'a', U'e', U'ı', U'i'}) {
+      const MouthMeasure r = letterMouth(round);
+      const MouthMeasure f = letterMouth(flat);
+      EXPECT_LT(r.widthMm, f.widthMm - 3.0f) << static_cast<unsigned>(round) << " vs " << static_cast<unsigned>(flat);
+    }
+  }
+  EXPECT_GT(letterMouth(U'u').frontZMm, letterMouth(U'a').frontZMm + 1.0f);
+}
+
+TEST(Shapes, RaisedEyebrowsDoNotMoveTheMouth) {
+  const Fixture& fx = fixture();
+  const anim::Expression* brow = fx.expressions.find("EYEBROW");
+  ASSERT_NE(brow, nullptr);
+  const std::vector<float> sum = anim::expressionSum(fx.expressions, {{"EYEBROW", brow->degrees}}, fx.rig);
+  for (char32_t c : {U'a', U'm', U'u'}) {
+    const anim::MouthShape& s = fx.letters.shape(fx.letters.letter(c)->shape);
+    const deform::Pose plain = fx.deformer->deform(anim::composeFrame(s, s, 1.0f, {}, fx.rig));
+    const deform::Pose raised = fx.deformer->deform(anim::composeFrame(s, s, 1.0f, sum, fx.rig));
+    float moved = 0.0f;
+    for (std::uint32_t v : fx.mouth)
+      moved = std::max(moved, glm::length(raised.skinPositions[v] - plain.skinPositions[v]));
+    EXPECT_LT(moved, 1e-4f) << static_cast<unsigned>(c);
+    // ... and they do move the brows.
+    float browMoved = 0.0f;
+    for (size_t v = 0; v < plain.skinPositions.size(); ++v)
+      browMoved = std::max(browMoved, glm::length(raised.skinPositions[v] - plain.skinPositions[v]));
+    EXPECT_GT(browMoved, 2.0f);
+  }
+}
+
+TEST(Shapes, NoVertexJumpsBetweenFramesOfThePapersExample) {
+  const Fixture& fx = fixture();
+  core::Diagnostics diags;
+  const text::Script script =
+      text::loadScript(core::sourceDir() / "examples" / "paper.txt", fx.expressions.catalogue(), diags);
+  ASSERT_FALSE(diags.hasErrors());
+  const anim::SpeechTrack track = anim::buildSpeechTrack(script, fx.letters, fx.expressions, fx.rig, 25.0);
+  ASSERT_GT(track.frames.size(), 20u);
+  deform::Pose prev = fx.deformer->deform(track.frames[0].state);
+  float worst = 0.0f;
+  size_t worstFrame = 0;
+  for (size_t i = 1; i < track.frames.size(); ++i) {
+    deform::Pose cur = fx.deformer->deform(track.frames[i].state);
+    for (size_t v = 0; v < cur.skinPositions.size(); ++v) {
+      const float d = glm::length(cur.skinPositions[v] - prev.skinPositions[v]);
+      if (d > worst) worst = d, worstFrame = i + 1;
+    }
+    prev = std::move(cur);
+  }
+  EXPECT_LT(worst, kMaxStepMm) << "at frame " << worstFrame;
+  RecordProperty("max_vertex_step_mm", std::to_string(worst));
+}
+
+}  // namespace
+}  // namespace faceanim
