@@ -14,3 +14,9 @@ faceanim_add_test(faceanim_anim_test
   interpolation_test.cpp
   timeline_test.cpp)
 target_link_libraries(faceanim_anim_test PRIVATE faceanim_anim)
+
+# Letter database, the speech frame rule and the speech track (helper "speech").
+target_sources(faceanim_anim PRIVATE letters.cpp speech.cpp speech_track.cpp)
+target_link_libraries(faceanim_anim PUBLIC fmt::fmt)
+faceanim_add_test(faceanim_letters_test letters_test.cpp speech_test.cpp)
+target_link_libraries(faceanim_letters_test PRIVATE faceanim_anim)
