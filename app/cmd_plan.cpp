@@ -1,14 +1,223 @@
+// faceanim plan: the keyframe schedule of an input text, as a table or as JSON.
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "anim/expressions.h"
+#include "anim/timeline.h"
 #include "app/commands.h"
 #include "core/error.h"
+#include "text/script.h"
 
 namespace faceanim::app {
+namespace {
+
+struct PlanOptions {
+  std::string input;
+  std::string expressions;
+  bool json = false;
+  bool frames = false;
+  double fps = 25.0;
+  double rate = 1.0;
+};
+
+/// Times rounded to the microsecond, so the JSON reads 0.265, not 0.26500000000000001.
+double us(double sec) { return std::round(sec * 1e6) / 1e6; }
+
+std::string sourceOf(const core::SourceLoc& loc) {
+  return loc.line > 0 ? fmt::format("{}:{}", loc.line, loc.column) : std::string("-");
+}
+
+const char* kindName(anim::KeyKind k) {
+  switch (k) {
+    case anim::KeyKind::kRest: return "rest";
+    case anim::KeyKind::kLetter: return "letter";
+    case anim::KeyKind::kPause: return "pause";
+  }
+  return "rest";
+}
+
+nlohmann::json degreesJson(const std::vector<anim::ExpressionDegree>& list, bool round) {
+  nlohmann::json j = nlohmann::json::object();
+  for (const anim::ExpressionDegree& d : list) {
+    j[d.name] = round ? std::round(d.degree * 1e4) / 1e4 : d.degree;
+  }
+  return j;
+}
+
+std::string degreesText(const std::vector<anim::ExpressionDegree>& list) {
+  std::string s;
+  for (const anim::ExpressionDegree& d : list) {
+    s += fmt::format("{}{} {:g}", s.empty() ? "" : ", ", d.name, std::round(d.degree * 100) / 100);
+  }
+  return s;
+}
+
+void printJson(const anim::Timeline& tl, const PlanOptions& o) {
+  nlohmann::json j;
+  j["version"] = 1;
+  j["input"] = o.input;
+  j["fps"] = o.fps;
+  j["rate"] = o.rate;
+  j["duration_s"] = us(tl.durationSec());
+  j["frame_count"] = anim::frameCount(tl, o.fps);
+  nlohmann::json keys = nlohmann::json::array();
+  const auto& kf = tl.keyframes();
+  for (std::size_t i = 0; i < kf.size(); ++i) {
+    const anim::Keyframe& k = kf[i];
+    nlohmann::json e;
+    e["index"] = i;
+    e["time_s"] = us(k.timeSec);
+    e["duration_s"] = us(k.durationSec);
+    e["kind"] = kindName(k.kind);
+    e["label"] = k.label;
+    if (k.kind == anim::KeyKind::kLetter) e["letter"] = k.label;
+    if (k.kind == anim::KeyKind::kPause) {
+      e["pause"] = k.pause == text::PauseKind::kLong ? "long" : "short";
+      e["hold"] = k.hold;
+    }
+    if (k.wordEnd) e["word_end"] = true;
+    e["text"] = k.sourceText;
+    if (k.loc.line > 0) {
+      e["source"] = sourceOf(k.loc);
+      e["line"] = k.loc.line;
+      e["column"] = k.loc.column;
+    } else {
+      e["source"] = nullptr;
+    }
+    e["expressions"] = degreesJson(k.expressions, false);
+    keys.push_back(std::move(e));
+  }
+  j["keyframes"] = std::move(keys);
+  nlohmann::json ramps = nlohmann::json::array();
+  for (const anim::ExpressionRamp& r : tl.ramps()) {
+    ramps.push_back({{"name", r.name},
+                     {"start_s", us(r.startSec)},
+                     {"end_s", us(r.endSec)},
+                     {"from", std::round(r.fromDegree * 1e4) / 1e4},
+                     {"to", r.toDegree},
+                     {"keyframe", r.keyframe},
+                     {"source", sourceOf(r.loc)}});
+  }
+  j["expression_changes"] = std::move(ramps);
+  if (o.frames) {
+    nlohmann::json frames = nlohmann::json::array();
+    for (const anim::FrameSample& f : anim::sampleFrames(tl, o.fps)) {
+      frames.push_back({{"index", f.index},
+                        {"time_s", us(f.timeSec)},
+                        {"from", f.fromKey},
+                        {"to", f.toKey},
+                        {"s", std::round(f.s * 1e6) / 1e6},
+                        {"owner", f.ownerKey},
+                        {"label", kf[static_cast<std::size_t>(f.ownerKey)].label},
+                        {"keyframe", f.isKeyframe},
+                        {"expressions", degreesJson(f.expressions, true)}});
+    }
+    j["frames"] = std::move(frames);
+  }
+  std::cout << j.dump(2) << '\n';
+}
+
+void printTable(const anim::Timeline& tl, const PlanOptions& o) {
+  const auto& kf = tl.keyframes();
+  std::cout << fmt::format("{}: {} keyframes, {:.3f} s, {} frames at {:g} fps, rate {:g}\n\n",
+                           o.input, kf.size(), tl.durationSec(), anim::frameCount(tl, o.fps), o.fps,
+                           o.rate);
+  std::cout << fmt::format("{:>4}  {:>7}  {:>6}  {:<18} {:<8} {}\n", "#", "time_s", "dur_s", "key",
+                           "source", "expressions");
+  for (std::size_t i = 0; i < kf.size(); ++i) {
+    const anim::Keyframe& k = kf[i];
+    std::string key = k.label;
+    if (k.hold) key += " (hold)";
+    if (k.kind == anim::KeyKind::kLetter && k.sourceText != k.label) key += " (" + k.sourceText + ")";
+    if (k.kind == anim::KeyKind::kPause && !k.hold) key += " " + k.sourceText;
+    if (k.wordEnd) key += " |";
+    // fmt pads by code points, so Turkish letters line up.
+    std::cout << fmt::format("{:>4}  {:>7.3f}  {:>6.3f}  {:<18} {:<8} {}\n", i, k.timeSec,
+                             k.durationSec, key, sourceOf(k.loc), degreesText(k.expressions));
+  }
+  if (!tl.ramps().empty()) {
+    std::cout << "\nexpression changes (smooth ramps):\n";
+    for (const anim::ExpressionRamp& r : tl.ramps()) {
+      std::cout << fmt::format("  {:>7.3f} - {:>7.3f} s  {:<10} {:g} -> {:g}   (tag at {}, effect at #{} {})\n",
+                               r.startSec, r.endSec, r.name, std::round(r.fromDegree * 100) / 100,
+                               r.toDegree, sourceOf(r.loc), r.keyframe,
+                               kf[static_cast<std::size_t>(r.keyframe)].label);
+    }
+  }
+  if (o.frames) {
+    std::cout << fmt::format("\n{:>5}  {:>7}  {:>5} {:>5} {:>6}  {:<12} {}\n", "frame", "time_s",
+                             "from", "to", "s", "shows", "expressions");
+    for (const anim::FrameSample& f : anim::sampleFrames(tl, o.fps)) {
+      std::cout << fmt::format("{:>5}  {:>7.3f}  {:>5} {:>5} {:>6.3f}  {:<12} {}\n", f.index,
+                               f.timeSec, f.fromKey, f.toKey, f.s,
+                               kf[static_cast<std::size_t>(f.ownerKey)].label +
+                                   (f.isKeyframe ? " (key)" : ""),
+                               degreesText(f.expressions));
+    }
+  }
+}
+
+void runPlan(const PlanOptions& o, int& status) {
+  const auto db = anim::ExpressionDatabase::load(
+      o.expressions.empty() ? anim::ExpressionDatabase::defaultPath()
+                           : std::filesystem::path(o.expressions));
+  core::Diagnostics diags;
+  const text::Script script = text::loadScript(o.input, db.catalogue(), diags);
+  diags.print(std::cerr);
+  if (diags.hasErrors()) {
+    std::cerr << fmt::format("{}: {} error{}; no plan\n", o.input, diags.errorCount(),
+                             diags.errorCount() == 1 ? "" : "s");
+    status = static_cast<int>(core::ExitCode::kInvalidInput);
+    return;
+  }
+  anim::TimingModel timing;
+  timing.rate = o.rate;
+  const anim::Timeline tl = anim::buildTimeline(script, timing);
+  if (o.json) {
+    printJson(tl, o);
+  } else {
+    printTable(tl, o);
+  }
+  status = static_cast<int>(core::ExitCode::kOk);
+}
+
+}  // namespace
 
 void addPlanCommand(CLI::App& app, int& status) {
-  CLI::App* cmd = app.add_subcommand("plan", "(not built yet)");
-  cmd->callback([&status] {
-    status = 3;
-    throw core::InternalError("'faceanim plan' is not built yet");
+  auto opts = std::make_shared<PlanOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan", "Print the keyframe schedule of an input text: times, letters, pauses, expressions.");
+  cmd->add_option("INPUT", opts->input, "the text file to plan")->required();
+  cmd->add_flag("--json", opts->json, "print JSON instead of a table");
+  cmd->add_flag("--frames", opts->frames,
+                "also list every frame: its keyframes, shape fraction s and expression degrees");
+  cmd->add_option("--fps", opts->fps, "frames per second (default 25)")
+      ->check(CLI::Range(1.0, 240.0));
+  cmd->add_option("--rate", opts->rate,
+                  "speaking-rate multiplier: 2 speaks twice as fast (default 1, range 0.1 to 10)")
+      ->check(CLI::Range(0.1, 10.0));
+  cmd->add_option("--expressions", opts->expressions,
+                  "expression database (default: data/expressions.toml in the data folder)");
+  // main() sets the exit-code table as the footer string; this text comes before it.
+  cmd->footer([] {
+    return std::string(
+      "Parse an input text like 'faceanim check' and print its keyframe schedule: one\n"
+      "keyframe per letter and per pause (plus the rest face at the start and the end),\n"
+      "with its time, duration, source line:column and the expression degrees the tags\n"
+      "ask for, then the expression changes (smooth ramps). Letters last 95 ms (vowels)\n"
+      "or 65 ms (consonants), pauses 200 ms (, ; :) or 450 ms (. ? !), all divided by\n"
+      "--rate. Frames between keyframes follow the paper's cosine scheme." "\n\n"
+      "Diagnostics go to stderr; the schedule to stdout. Exits 1 (and prints no plan)\n"
+      "when the text has errors, 2 when a file cannot be read.");
   });
+  cmd->callback([opts, &status] { runPlan(*opts, status); });
 }
 
 }  // namespace faceanim::app

@@ -151,8 +151,15 @@ void ScriptBuilder::endExpression(const ExpressionInfo& expr, int level, const S
 Script parseScript(std::string fileName, std::string bytes, const ExpressionCatalogue& catalogue,
                    core::Diagnostics& diags) {
   const SourceBuffer src(fileName, std::move(bytes));
-  ScriptBuilder builder(std::move(fileName), diags);
-  parseText(src, catalogue, builder, diags);
+  core::Diagnostics local;
+  ScriptBuilder builder(std::move(fileName), local);
+  parseText(src, catalogue, builder, local);
+  // Report in file order, as a compiler does (the UTF-8 check runs before the parse).
+  std::vector<core::Diagnostic> list = local.all();
+  std::stable_sort(list.begin(), list.end(), [](const core::Diagnostic& a, const core::Diagnostic& b) {
+    return a.loc.line != b.loc.line ? a.loc.line < b.loc.line : a.loc.column < b.loc.column;
+  });
+  for (core::Diagnostic& d : list) diags.add(std::move(d));
   return builder.take();
 }
 
