@@ -1,0 +1,219 @@
+// End-to-end tests of `faceanim check` and `faceanim plan`: they run the binary on
+// files and compare its exit code, stdout and stderr.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const std::string kBin = FACEANIM_BIN;
+const fs::path kSource = FACEANIM_SOURCE_ROOT;
+
+struct CliRun {
+  int code = -1;
+  std::string out;
+  std::string err;
+};
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path tempDir() {
+  const fs::path dir = fs::temp_directory_path() / ("faceanim_cli_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+/// Runs faceanim with `args` (already shell-quoted) from the source root.
+CliRun faceanim(const std::string& args) {
+  const fs::path dir = tempDir();
+  const fs::path out = dir / "stdout";
+  const fs::path err = dir / "stderr";
+  const std::string cmd = "cd '" + kSource.string() + "' && " + kBin + " " + args + " >" +
+                          out.string() + " 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  CliRun r;
+  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  r.out = slurp(out);
+  r.err = slurp(err);
+  return r;
+}
+
+fs::path writeFile(const std::string& name, const std::string& bytes) {
+  const fs::path p = tempDir() / name;
+  std::ofstream(p, std::ios::binary) << bytes;
+  return p;
+}
+
+TEST(PlanCommand, PaperExampleAsJson) {
+  const CliRun r = faceanim("plan examples/paper.txt --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["fps"], 25.0);
+  const double duration = j["duration_s"];
+  EXPECT_EQ(j["frame_count"], static_cast<int>(std::floor(duration * 25.0 + 1e-9)) + 1);
+  const auto& keys = j["keyframes"];
+  ASSERT_GT(keys.size(), 30u);
+  const nlohmann::json smile3 = {{"SMILE", 3}};
+  const nlohmann::json both = {{"EYEBROW", 4}, {"SMILE", 2}};
+  const nlohmann::json eyebrow = {{"EYEBROW", 4}};
+  int line1 = 0;
+  int line2 = 0;
+  for (const auto& k : keys) {
+    if (k["kind"] == "rest") continue;
+    if (k["line"] == 1) {
+      EXPECT_EQ(k["expressions"], smile3) << k.dump();
+      ++line1;
+    } else {
+      EXPECT_EQ(k["expressions"], both) << k.dump();
+      ++line2;
+    }
+  }
+  EXPECT_EQ(line1, 19);  // merhaba , nasılsın ? — each pause has a hold keyframe too
+  EXPECT_EQ(line2, 17);
+  EXPECT_EQ(keys[1]["letter"], "m");
+  EXPECT_EQ(keys[1]["source"], "1:13");
+  EXPECT_EQ(keys.back()["kind"], "rest");
+  EXPECT_EQ(keys.back()["expressions"], eyebrow);
+  // The changes: SMILE to 3, then SMILE to 2 with EYEBROW to 4 at "yeni", then SMILE off.
+  const auto& changes = j["expression_changes"];
+  ASSERT_EQ(changes.size(), 4u);
+  EXPECT_EQ(changes[0]["name"], "SMILE");
+  EXPECT_EQ(changes[0]["to"], 3);
+  EXPECT_EQ(changes[1]["name"], "EYEBROW");
+  EXPECT_EQ(changes[1]["to"], 4);
+  EXPECT_EQ(changes[2]["name"], "SMILE");
+  EXPECT_EQ(changes[2]["to"], 2);
+  EXPECT_EQ(keys[changes[1]["keyframe"].get<int>()]["letter"], "y");
+  EXPECT_EQ(changes[3]["name"], "SMILE");
+  EXPECT_EQ(changes[3]["to"], 0);
+  EXPECT_FALSE(j.contains("frames"));
+}
+
+TEST(PlanCommand, FramesFpsAndRate) {
+  const CliRun normal = faceanim("plan examples/paper.txt --json");
+  const CliRun r = faceanim("plan examples/paper.txt --json --frames --fps 50 --rate 2");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json a = nlohmann::json::parse(normal.out);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_LT(j["duration_s"].get<double>(), a["duration_s"].get<double>());
+  const auto& frames = j["frames"];
+  ASSERT_EQ(frames.size(), j["frame_count"].get<std::size_t>());
+  EXPECT_EQ(frames[0]["keyframe"], true);
+  EXPECT_DOUBLE_EQ(frames[10]["time_s"].get<double>(), 0.2);
+  const nlohmann::json eyebrow = {{"EYEBROW", 4.0}};
+  EXPECT_EQ(frames.back()["expressions"], eyebrow);
+}
+
+TEST(PlanCommand, TableListsKeyframes) {
+  const CliRun r = faceanim("plan examples/paper.txt");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_THAT(r.out, HasSubstr("examples/paper.txt: 38 keyframes"));
+  EXPECT_THAT(r.out, HasSubstr("   1    0.200   0.065  m                  1:13     SMILE 3\n"));
+  EXPECT_THAT(r.out, HasSubstr("EYEBROW 4, SMILE 2"));
+}
+
+TEST(PlanCommand, RejectsBadOptionsAndBadInput) {
+  EXPECT_EQ(faceanim("plan examples/paper.txt --fps 0").code, 1);
+  EXPECT_EQ(faceanim("plan examples/paper.txt --rate 50").code, 1);
+  const CliRun bad = faceanim("plan " + writeFile("bad_plan.txt", "\\b{SMILE 7} a").string());
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_EQ(bad.out, "");
+  EXPECT_THAT(bad.err, HasSubstr("1:10: error: level 7 is out of range: SMILE has degrees 1 to 5"));
+}
+
+TEST(CheckCommand, ValidFileExitsZero) {
+  const CliRun r = faceanim("check examples/paper.txt");
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "examples/paper.txt: ok: 30 letters, 3 pauses, 4 expression changes, 0 warnings\n");
+  EXPECT_EQ(r.err, "");
+}
+
+TEST(CheckCommand, BadFileExitsOneWithEveryMessage) {
+  const fs::path p = writeFile("bad.txt", "\\b{SMLE 2} merhaba\nnasılsın \\b{EYEBROW 9}\ng\xfcn\n");
+  const CliRun r = faceanim("check " + p.string());
+  EXPECT_EQ(r.code, 1);
+  const std::string f = p.string();
+  EXPECT_EQ(r.err,
+            f + ":1:4: error: unknown expression \"SMLE\" (did you mean \"SMILE\"?)\n"
+                "  \\b{SMLE 2} merhaba\n"
+                "     ^~~~\n" +
+            f + ":2:21: error: level 9 is out of range: EYEBROW has degrees 1 to 5\n"
+                "  nasılsın \\b{EYEBROW 9}\n"
+                "                      ^\n" +
+            f + ":3:2: error: invalid UTF-8 at byte offset 45 (0xFC); save the file as UTF-8\n"
+                "  g\uFFFDn\n"
+                "   ^\n" +
+            f + ": 3 errors, 0 warnings\n");
+}
+
+TEST(CheckCommand, WarningsAloneExitZero) {
+  const CliRun r = faceanim("check " + writeFile("warn.txt", "taxi \\e{FEAR 1}").string());
+  EXPECT_EQ(r.code, 0);
+  EXPECT_THAT(r.err, HasSubstr(":1:3: warning: 'x' is not a Turkish letter; it is read as 'ks'"));
+  EXPECT_THAT(r.err, HasSubstr(":1:6: warning: FEAR is not active here"));
+  EXPECT_THAT(r.out, HasSubstr(": ok: 5 letters, 0 pauses, 0 expression changes, 2 warnings"));
+}
+
+TEST(CheckCommand, MissingFileExitsTwo) {
+  const CliRun r = faceanim("check /nonexistent/input.txt");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "faceanim: error: cannot read /nonexistent/input.txt: no such file\n");
+  EXPECT_EQ(faceanim("check /").code, 2);
+}
+
+TEST(CheckCommand, BinaryAndEmptyFiles) {
+  const CliRun bin = faceanim("check " + writeFile("x.bin", std::string("ab\0cd", 5)).string());
+  EXPECT_EQ(bin.code, 1);
+  EXPECT_THAT(bin.err, HasSubstr("error: this is a binary file, not text (a NUL byte at byte offset 2)"));
+  const CliRun empty = faceanim("check " + writeFile("empty.txt", "").string());
+  EXPECT_EQ(empty.code, 1);
+  EXPECT_THAT(empty.err, HasSubstr("empty.txt: error: file is empty: there is nothing to say"));
+}
+
+TEST(CheckCommand, ExpressionDatabaseOverrideAndItsErrors) {
+  const fs::path db = writeFile("expr.toml",
+                                "version = 1\n[WINK]\ndescription = \"w\"\ndegrees = 2\n"
+                                "[WINK.min]\n[WINK.max]\norbicularis_oculi_l = 0.8\n");
+  const CliRun ok = faceanim("check --expressions " + db.string() + " " +
+                          writeFile("wink.txt", "\\b{wink 2}selam").string());
+  EXPECT_EQ(ok.code, 0) << ok.err;
+  const CliRun unknown = faceanim("check --expressions " + db.string() + " examples/paper.txt");
+  EXPECT_EQ(unknown.code, 1);
+  EXPECT_THAT(unknown.err, HasSubstr("examples/paper.txt:1:4: error: unknown expression \"SMILE\"; the expressions are WINK"));
+  const fs::path bad = writeFile("bad.toml", "version = 1\n[WINK]\ndegres = 2\n");
+  const CliRun r = faceanim("check --expressions " + bad.string() + " examples/paper.txt");
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr(bad.string() + ":3:1: error: unknown key \"degres\" in [WINK] (did you mean \"degrees\"?)"));
+}
+
+TEST(CheckCommand, EveryExampleIsValid) {
+  int checked = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(kSource / "examples")) {
+    if (entry.path().extension() != ".txt") continue;
+    const CliRun r = faceanim("check '" + fs::relative(entry.path(), kSource).string() + "'");
+    EXPECT_EQ(r.code, 0) << entry.path() << "\n" << r.err;
+    ++checked;
+  }
+  EXPECT_GE(checked, 11);
+}
+
+}  // namespace
