@@ -8,3 +8,11 @@ target_link_libraries(faceanim_say_test PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(faceanim_say_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(faceanim_say_test faceanim)
+
+# `faceanim check` and `plan` end to end (helper "text"): exit codes, messages, the
+# paper's example as JSON.
+faceanim_add_test(faceanim_cli_test cli_test.cpp LABELS e2e)
+target_link_libraries(faceanim_cli_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(faceanim_cli_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(faceanim_cli_test faceanim)
