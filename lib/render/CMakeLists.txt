@@ -1,4 +1,16 @@
 add_library(faceanim_render STATIC
-  placeholder.cpp)
+  camera.cpp
+  renderer.cpp
+  scene.cpp
+  test_face.cpp)
 target_include_directories(faceanim_render PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(faceanim_render PUBLIC faceanim_deform faceanim_face embree TBB::tbb)
+target_link_libraries(faceanim_render
+  PUBLIC faceanim_deform faceanim_face faceanim_core embree TBB::tbb glm::glm
+  PRIVATE faceanim_options tomlplusplus::tomlplusplus fmt::fmt)
+
+faceanim_add_test(faceanim_render_test
+  camera_test.cpp
+  renderer_test.cpp
+  scene_test.cpp
+  sampling_test.cpp)
+target_link_libraries(faceanim_render_test PRIVATE faceanim_render)

@@ -1,0 +1,50 @@
+#include "output/frame_writer.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <unistd.h>
+
+#include "core/error.h"
+
+namespace faceanim::output {
+namespace {
+
+namespace fs = std::filesystem;
+
+render::Image small() {
+  render::Image img;
+  img.resize(8, 6);
+  for (float& v : img.pixels) v = 0.5f;
+  return img;
+}
+
+TEST(FrameWriter, WritesEveryFrame) {
+  const fs::path dir = fs::temp_directory_path() / ("faceanim_fw_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    FrameWriter w(WriteOptions{}, 2);
+    for (int i = 1; i <= 5; ++i) w.submit(dir / frameFileName(i, 5, "png"), small());
+    w.finish();
+    EXPECT_EQ(w.written(), 5u);
+  }
+  for (int i = 1; i <= 5; ++i) EXPECT_TRUE(fs::exists(dir / frameFileName(i, 5, "png")));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 5);
+  fs::remove_all(dir);
+}
+
+TEST(FrameWriter, PropagatesTheFirstError) {
+  FrameWriter w(WriteOptions{}, 1);
+  w.submit("/nonexistent/dir/frame_00001.png", small());
+  EXPECT_THROW(
+      {
+        // The error surfaces at the latest by finish(); a submit may see it first.
+        w.submit("/nonexistent/dir/frame_00002.png", small());
+        w.finish();
+      },
+      core::IoError);
+}
+
+}  // namespace
+}  // namespace faceanim::output

@@ -1,0 +1,52 @@
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <string_view>
+
+#include "render/image.h"
+
+namespace faceanim::output {
+
+enum class ImageFormat : std::uint8_t {
+  kPng,  ///< 8-bit sRGB, straight (unassociated) alpha
+  kExr,  ///< linear half float, premultiplied alpha (OpenEXR's convention)
+};
+
+struct WriteOptions {
+  /// Write the alpha channel (RGBA); otherwise RGB, composited as rendered.
+  bool alpha = false;
+  /// zlib level 0..9 for PNG. 1 costs about a third of OIIO's default 6 at
+  /// nearly the same size (see the README's figures).
+  int pngCompression = 1;
+};
+
+/// The format a path's extension names (".png" or ".exr", any case); throws
+/// core::InputError for any other extension.
+ImageFormat formatFromPath(const std::filesystem::path& path);
+
+/// "png" or "exr".
+std::string_view extension(ImageFormat format);
+
+/// Writes `image` (linear, premultiplied RGBA floats) to `path` in the format its
+/// extension names. The file is written to a temporary name in the same folder and
+/// renamed when complete, so `path` is either absent, the old file, or the whole new
+/// one. Every OpenImageIO call is checked; a failure throws core::IoError naming the path
+/// and OIIO's error text, and leaves no temporary file behind.
+void writeImage(const std::filesystem::path& path, const render::Image& image,
+                const WriteOptions& options);
+
+/// "frame_00001.png" for frame 1 of up to 99999; the zero padding grows to the digits
+/// of `frameCount` when it has more than five ("frame_000001.png" for 100000 frames), so
+/// names sort and ffmpeg's "frame_%05d.png" (or %06d, ...) reads them. `ext` without a
+/// dot, e.g. "png". `index1Based` ≥ 1.
+std::string frameFileName(long long index1Based, long long frameCount, std::string_view ext);
+
+/// The ffmpeg input pattern matching frameFileName: "frame_%05d.png".
+std::string framePattern(long long frameCount, std::string_view ext);
+
+/// Linear → sRGB transfer function (IEC 61966-2-1), for one channel in [0, 1].
+float linearToSrgb(float linear);
+
+}  // namespace faceanim::output

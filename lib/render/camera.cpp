@@ -1,0 +1,29 @@
+#include "render/camera.h"
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+namespace faceanim::render {
+
+CameraRays::CameraRays(const Camera& camera, int width, int height)
+    : origin_(camera.position),
+      invWidth_(1.0f / static_cast<float>(width)),
+      invHeight_(1.0f / static_cast<float>(height)) {
+  forward_ = glm::normalize(camera.target - camera.position);
+  const glm::vec3 right = glm::normalize(glm::cross(forward_, camera.up));
+  const glm::vec3 up = glm::cross(right, forward_);
+  const float tanHalf = std::tan(glm::radians(camera.fovDeg) * 0.5f);
+  const float aspect = static_cast<float>(width) / static_cast<float>(height);
+  right_ = right * (tanHalf * aspect);
+  up_ = up * tanHalf;
+}
+
+Ray CameraRays::ray(float px, float py) const {
+  // Normalised device coordinates in [-1, 1], y up.
+  const float x = 2.0f * px * invWidth_ - 1.0f;
+  const float y = 1.0f - 2.0f * py * invHeight_;
+  return {origin_, glm::normalize(forward_ + x * right_ + y * up_)};
+}
+
+}  // namespace faceanim::render

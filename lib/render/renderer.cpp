@@ -1,0 +1,592 @@
+#include "render/renderer.h"
+
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+#include <tbb/blocked_range.h>
+#include <tbb/enumerable_thread_specific.h>
+#include <tbb/parallel_for.h>
+#include <tbb/task_arena.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
+#include <glm/trigonometric.hpp>
+
+#include "core/error.h"
+#include "deform/normals.h"
+#include "render/sampling.h"
+
+namespace faceanim::render {
+
+namespace {
+
+constexpr int kTileSize = 16;
+constexpr std::uint32_t kSceneSeed = 0x5eed1234U;
+constexpr float kShadowOffsetMm = 0.02f;
+constexpr unsigned kInvalidId = RTC_INVALID_GEOMETRY_ID;
+
+/// The process's one Embree device. Embree reports errors through a callback on any
+/// thread; we collect them and throw after the call that caused them (throwing through
+/// Embree's C frames would be undefined).
+class Device {
+ public:
+  static Device& get() {
+    static Device device;
+    return device;
+  }
+
+  RTCDevice handle() const { return device_; }
+
+  /// Throws core::InternalError if Embree reported an error since the last check.
+  void check(const char* what) {
+    std::string message;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      message.swap(errors_);
+    }
+    if (!message.empty()) {
+      throw core::InternalError(fmt::format("Embree failed while {}: {}", what, message));
+    }
+  }
+
+  Device(const Device&) = delete;
+  Device& operator=(const Device&) = delete;
+
+ private:
+  Device() {
+    device_ = rtcNewDevice(nullptr);
+    if (device_ == nullptr) {
+      throw core::InternalError(fmt::format("cannot create the Embree device (error {})",
+                                            static_cast<int>(rtcGetDeviceError(nullptr))));
+    }
+    rtcSetDeviceErrorFunction(device_, &Device::onError, this);
+  }
+  ~Device() { rtcReleaseDevice(device_); }
+
+  static void onError(void* self, RTCError code, const char* text) {
+    auto* d = static_cast<Device*>(self);
+    std::lock_guard<std::mutex> lock(d->mutex_);
+    if (!d->errors_.empty()) d->errors_ += "; ";
+    d->errors_ += fmt::format("error {}: {}", static_cast<int>(code), text ? text : "");
+  }
+
+  RTCDevice device_ = nullptr;
+  std::mutex mutex_;
+  std::string errors_;
+};
+
+/// A triangle geometry holding a copy of `mesh`'s triangles and positions.
+RTCGeometry newTriangles(RTCDevice device, const face::TriMesh& mesh, RTCBuildQuality quality,
+                         float** vertexBuffer) {
+  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+      g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  if (v == nullptr || idx == nullptr) {
+    rtcReleaseGeometry(g);
+    Device::get().check("allocating geometry buffers");
+    throw core::InternalError("Embree returned no geometry buffer");
+  }
+  std::memcpy(v, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const glm::uvec3& t = mesh.triangles[i];
+    if (t.x >= mesh.positions.size() || t.y >= mesh.positions.size() ||
+        t.z >= mesh.positions.size()) {
+      rtcReleaseGeometry(g);
+      throw core::InternalError(fmt::format("triangle {} indexes a vertex out of range", i));
+    }
+    idx[3 * i] = t.x;
+    idx[3 * i + 1] = t.y;
+    idx[3 * i + 2] = t.z;
+  }
+  rtcSetGeometryBuildQuality(g, quality);
+  rtcCommitGeometry(g);
+  if (vertexBuffer != nullptr) *vertexBuffer = v;
+  return g;
+}
+
+glm::mat3 normalMatrixOf(const glm::mat4& m) { return glm::transpose(glm::inverse(glm::mat3(m))); }
+
+/// Tangent frame around unit n.
+void basis(glm::vec3 n, glm::vec3& t, glm::vec3& b) {
+  // Duff et al. 2017, "Building an Orthonormal Basis, Revisited".
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float c = n.x * n.y * a;
+  t = {1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x};
+  b = {c, sign + n.y * n.y * a, -n.y};
+}
+
+}  // namespace
+
+glm::vec3 shadeLight(const MaterialParams& m, glm::vec3 n, glm::vec3 l, glm::vec3 v,
+                     glm::vec3 irradiance) {
+  const float nDotL = glm::dot(n, l);
+  const float lambert = std::max(0.0f, nDotL);
+  // Green's wrap lighting: (N·L + w) / (1 + w) ≥ N·L; the extra light is tinted.
+  const float wrapped = m.wrap > 0.0f ? std::max(0.0f, (nDotL + m.wrap) / (1.0f + m.wrap)) : lambert;
+  glm::vec3 result = m.colour * (glm::vec3(lambert) + (wrapped - lambert) * m.wrapColour);
+  if (lambert > 0.0f && m.specular > 0.0f) {
+    const glm::vec3 h = glm::normalize(l + v);
+    const float nDotH = std::max(0.0f, glm::dot(n, h));
+    const float alpha = m.roughness;
+    const float exponent = 2.0f / (alpha * alpha) - 2.0f;
+    const float vDotH = std::clamp(glm::dot(v, h), 0.0f, 1.0f);
+    const float f5 = std::pow(1.0f - vDotH, 5.0f);
+    const float fresnel = m.specular + (1.0f - m.specular) * f5;  // Schlick
+    const float spec = fresnel * (exponent + 8.0f) * 0.125f * std::pow(nDotH, exponent) * lambert;
+    result += glm::vec3(spec);
+  }
+  return result * irradiance;
+}
+
+struct Renderer::Impl {
+  struct Part {
+    const face::TriMesh* mesh = nullptr;
+    const glm::vec3* positions = nullptr;  ///< object space (Embree's buffer for the skin)
+    std::vector<glm::vec3> normals;        ///< object space vertex normals
+    bool instanced = false;
+    glm::mat4 toWorld{1.0f};
+    glm::mat3 normalToWorld{1.0f};
+  };
+
+  struct Scratch {
+    std::vector<RTCRayHit> rays;
+    std::vector<RTCRay> shadowRays;
+    std::vector<glm::vec3> pending;  ///< contribution of each shadow ray if unoccluded
+    std::vector<std::uint32_t> pendingSample;
+    std::vector<glm::vec3> colour;   ///< per primary sample
+  };
+
+  const face::Face& face;
+  RTCDevice device = nullptr;
+  RTCScene top = nullptr;
+  std::vector<RTCScene> childScenes;
+  std::vector<RTCGeometry> geometries;
+  std::vector<Part> parts;
+  std::vector<int> partOfTopGeom;  ///< top-level geometry id → part index (-1 none)
+  RTCGeometry skinGeom = nullptr;
+  float* skinVertices = nullptr;
+  int skinPart = -1;
+  int lowerTeethPart = -1;
+  std::array<int, 2> eyePart{-1, -1};
+  std::array<RTCGeometry, 2> eyeInst{nullptr, nullptr};
+  RTCGeometry lowerTeethInst = nullptr;
+  std::unique_ptr<tbb::task_arena> arena;
+  int arenaThreads = -1;
+  tbb::enumerable_thread_specific<Scratch> scratch;
+
+  explicit Impl(const face::Face& f) : face(f), device(Device::get().handle()) {}
+
+  ~Impl() {
+    for (RTCGeometry g : geometries) rtcReleaseGeometry(g);
+    for (RTCScene s : childScenes) rtcReleaseScene(s);
+    if (top != nullptr) rtcReleaseScene(top);
+  }
+
+  void attachTop(RTCGeometry g, int part) {
+    const unsigned id = rtcAttachGeometry(top, g);
+    if (partOfTopGeom.size() <= id) partOfTopGeom.resize(id + 1, -1);
+    partOfTopGeom[id] = part;
+  }
+
+  int addPart(const face::TriMesh& mesh, const glm::vec3* positions, bool instanced) {
+    Part p;
+    p.mesh = &mesh;
+    p.positions = positions;
+    p.instanced = instanced;
+    deform::computeVertexNormals(mesh.positions, mesh.triangles, p.normals);
+    parts.push_back(std::move(p));
+    return static_cast<int>(parts.size()) - 1;
+  }
+
+  /// A rigid mesh in its own scene, placed by an instance in the top scene.
+  RTCGeometry addInstance(const face::TriMesh& mesh, RTCScene& child, int& part) {
+    if (child == nullptr) {
+      child = rtcNewScene(device);
+      childScenes.push_back(child);
+      RTCGeometry g = newTriangles(device, mesh, RTC_BUILD_QUALITY_HIGH, nullptr);
+      rtcAttachGeometry(child, g);
+      geometries.push_back(g);
+      rtcCommitScene(child);
+    }
+    part = addPart(mesh, mesh.positions.data(), true);
+    RTCGeometry inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(inst, child);
+    rtcSetGeometryTimeStepCount(inst, 1);
+    const glm::mat4 identity(1.0f);
+    rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &identity[0][0]);
+    rtcCommitGeometry(inst);
+    geometries.push_back(inst);
+    attachTop(inst, part);
+    return inst;
+  }
+
+  void build() {
+    top = rtcNewScene(device);
+    rtcSetSceneFlags(top, RTC_SCENE_FLAG_DYNAMIC);
+    rtcSetSceneBuildQuality(top, RTC_BUILD_QUALITY_LOW);
+
+    if (!face.skin.triangles.empty()) {
+      // Refit beats a rebuild for a deforming mesh of fixed topology (see README).
+      skinGeom = newTriangles(device, face.skin, RTC_BUILD_QUALITY_REFIT, &skinVertices);
+      geometries.push_back(skinGeom);
+      skinPart = addPart(face.skin, reinterpret_cast<const glm::vec3*>(skinVertices), false);
+      attachTop(skinGeom, skinPart);
+    }
+    if (!face.upperTeeth.triangles.empty()) {
+      RTCGeometry g = newTriangles(device, face.upperTeeth, RTC_BUILD_QUALITY_HIGH, nullptr);
+      geometries.push_back(g);
+      attachTop(g, addPart(face.upperTeeth, face.upperTeeth.positions.data(), false));
+    }
+    if (!face.lowerTeeth.triangles.empty()) {
+      RTCScene child = nullptr;
+      lowerTeethInst = addInstance(face.lowerTeeth, child, lowerTeethPart);
+    }
+    if (!face.eyeball.triangles.empty()) {
+      RTCScene child = nullptr;
+      for (int i = 0; i < 2; ++i) eyeInst[i] = addInstance(face.eyeball, child, eyePart[i]);
+    }
+    Device::get().check("building the scene");
+  }
+
+  void setTransform(RTCGeometry inst, int part, const glm::mat4& m) {
+    rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &m[0][0]);
+    rtcCommitGeometry(inst);
+    parts[part].toWorld = m;
+    parts[part].normalToWorld = normalMatrixOf(m);
+  }
+
+  void setPose(const deform::Pose& pose) {
+    if (skinGeom != nullptr) {
+      if (pose.skinPositions.size() != face.skin.positions.size() ||
+          pose.skinNormals.size() != face.skin.positions.size()) {
+        throw core::InternalError(fmt::format(
+            "pose has {} positions and {} normals for a skin of {} vertices",
+            pose.skinPositions.size(), pose.skinNormals.size(), face.skin.positions.size()));
+      }
+      std::memcpy(skinVertices, pose.skinPositions.data(),
+                  pose.skinPositions.size() * sizeof(glm::vec3));
+      parts[skinPart].normals = pose.skinNormals;
+      rtcUpdateGeometryBuffer(skinGeom, RTC_BUFFER_TYPE_VERTEX, 0);
+      rtcCommitGeometry(skinGeom);
+    }
+    if (lowerTeethInst != nullptr) setTransform(lowerTeethInst, lowerTeethPart, pose.lowerTeeth);
+    for (int i = 0; i < 2; ++i) {
+      if (eyeInst[i] != nullptr) setTransform(eyeInst[i], eyePart[i], pose.eyes[i]);
+    }
+  }
+
+  void commit() {
+    rtcCommitScene(top);
+    Device::get().check("committing the scene");
+  }
+
+  tbb::task_arena& arenaFor(int threads) {
+    if (!arena || arenaThreads != threads) {
+      // Copied first: task_arena::automatic has no out-of-line definition to bind to.
+      const int automatic = tbb::task_arena::automatic;
+      arena = std::make_unique<tbb::task_arena>(threads > 0 ? threads : automatic);
+      arenaThreads = threads;
+    }
+    return *arena;
+  }
+
+  /// The surface at a primary hit, in world space.
+  Hit surface(const RTCRayHit& rh) const {
+    const unsigned topId = rh.hit.instID[0] != kInvalidId ? rh.hit.instID[0] : rh.hit.geomID;
+    const Part& part = parts[static_cast<std::size_t>(partOfTopGeom[topId])];
+    const glm::uvec3 tri = part.mesh->triangles[rh.hit.primID];
+    const float u = rh.hit.u;
+    const float v = rh.hit.v;
+    const float w = 1.0f - u - v;
+    const glm::vec3 p0 = part.positions[tri.x];
+    const glm::vec3 p1 = part.positions[tri.y];
+    const glm::vec3 p2 = part.positions[tri.z];
+    glm::vec3 p = w * p0 + u * p1 + v * p2;
+    glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
+    glm::vec3 n = w * part.normals[tri.x] + u * part.normals[tri.y] + v * part.normals[tri.z];
+    if (part.instanced) {
+      p = glm::vec3(part.toWorld * glm::vec4(p, 1.0f));
+      ng = part.normalToWorld * ng;
+      n = part.normalToWorld * n;
+    }
+    const glm::vec3 dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+    const float ngLen = glm::length(ng);
+    ng = ngLen > 0.0f ? ng / ngLen : -dir;
+    if (glm::dot(ng, dir) > 0.0f) ng = -ng;
+    const float nLen = glm::length(n);
+    n = nLen > 0.0f ? n / nLen : ng;
+    if (glm::dot(n, ng) < 0.0f) n = -n;
+    Hit h;
+    h.distance = rh.ray.tfar;
+    h.position = p;
+    h.normal = n;
+    h.geometricNormal = ng;
+    h.material = rh.hit.primID < part.mesh->materials.size() ? part.mesh->materials[rh.hit.primID]
+                                                              : face::Material::kSkin;
+    return h;
+  }
+
+  void renderTile(const Scene& scene, const CameraRays& cam, int tile, int tilesX, Image& out) {
+    Scratch& s = scratch.local();
+    const int x0 = (tile % tilesX) * kTileSize;
+    const int y0 = (tile / tilesX) * kTileSize;
+    const int x1 = std::min(x0 + kTileSize, scene.width);
+    const int y1 = std::min(y0 + kTileSize, scene.height);
+    const auto spp = static_cast<std::uint32_t>(scene.spp);
+    const std::size_t count = static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(y1 - y0) * spp;
+    s.rays.resize(count);
+    s.colour.assign(count, glm::vec3(0.0f));
+    s.shadowRays.clear();
+    s.pending.clear();
+    s.pendingSample.clear();
+
+    std::size_t i = 0;
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        const std::uint32_t seed = pixelSeed(x, y, kSceneSeed);
+        for (std::uint32_t k = 0; k < spp; ++k, ++i) {
+          const glm::vec2 j = cmj(k, spp, seed);
+          const Ray r = cam.ray(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
+          RTCRayHit& rh = s.rays[i];
+          rh.ray.org_x = r.origin.x;
+          rh.ray.org_y = r.origin.y;
+          rh.ray.org_z = r.origin.z;
+          rh.ray.tnear = 0.0f;
+          rh.ray.dir_x = r.direction.x;
+          rh.ray.dir_y = r.direction.y;
+          rh.ray.dir_z = r.direction.z;
+          rh.ray.time = 0.0f;
+          rh.ray.tfar = std::numeric_limits<float>::infinity();
+          rh.ray.mask = 0xffffffffU;
+          rh.ray.id = static_cast<unsigned>(i);
+          rh.ray.flags = 0;
+          rh.hit.geomID = kInvalidId;
+          rh.hit.instID[0] = kInvalidId;
+        }
+      }
+    }
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+    rtcIntersect1M(top, &ctx, s.rays.data(), static_cast<unsigned>(count), sizeof(RTCRayHit));
+
+    // Shade every hit; lights with shadows queue a shadow ray instead of adding directly.
+    i = 0;
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        const std::uint32_t seed = pixelSeed(x, y, kSceneSeed);
+        for (std::uint32_t k = 0; k < spp; ++k, ++i) {
+          const RTCRayHit& rh = s.rays[i];
+          if (rh.hit.geomID == kInvalidId) continue;
+          Hit h = surface(rh);
+          // Offset along the geometric normal so shadow rays leave the surface.
+          h.position += h.geometricNormal * kShadowOffsetMm;
+          const MaterialParams& m = scene.material(h.material);
+          const glm::vec3 toEye(-rh.ray.dir_x, -rh.ray.dir_y, -rh.ray.dir_z);
+          const float up = 0.5f + 0.5f * h.normal.y;
+          glm::vec3 c = m.colour * (scene.ambient.ground + up * (scene.ambient.sky - scene.ambient.ground));
+          for (std::size_t li = 0; li < scene.lights.size(); ++li) {
+            const Light& light = scene.lights[li];
+            glm::vec3 toLight;
+            float dist = std::numeric_limits<float>::infinity();
+            glm::vec3 irradiance = light.colour * light.intensity;
+            const bool soft = light.shadows &&
+                              (light.kind == LightKind::kDirectional ? light.angleDeg > 0.0f
+                                                                     : light.radiusMm > 0.0f);
+            glm::vec2 disc(0.0f);
+            if (soft) {
+              disc = concentricDisc(cmj(k, spp, seed ^ hash32(static_cast<std::uint32_t>(li) + 1U)));
+            }
+            if (light.kind == LightKind::kDirectional) {
+              toLight = light.direction;
+              if (soft) {
+                glm::vec3 t, b;
+                basis(light.direction, t, b);
+                const float r = std::tan(glm::radians(light.angleDeg));
+                toLight = glm::normalize(light.direction + r * (disc.x * t + disc.y * b));
+              }
+            } else {
+              glm::vec3 target = light.position;
+              const glm::vec3 d0 = light.position - h.position;
+              const float centreDist = glm::length(d0);
+              if (centreDist <= 0.0f) continue;
+              if (soft) {
+                glm::vec3 t, b;
+                basis(d0 / centreDist, t, b);
+                target += light.radiusMm * (disc.x * t + disc.y * b);
+              }
+              const glm::vec3 d = target - h.position;
+              dist = glm::length(d);
+              toLight = d / dist;
+              const float scale = 1000.0f / centreDist;
+              irradiance *= scale * scale;
+            }
+            const glm::vec3 contribution = shadeLight(m, h.normal, toLight, toEye, irradiance);
+            if (contribution.x <= 0.0f && contribution.y <= 0.0f && contribution.z <= 0.0f) continue;
+            if (!light.shadows || glm::dot(h.normal, toLight) <= 0.0f) {
+              // Unshadowed lights, and the wrapped light past the terminator (where a
+              // shadow ray would only find the surface itself).
+              c += contribution;
+              continue;
+            }
+            RTCRay sr;
+            sr.org_x = h.position.x;
+            sr.org_y = h.position.y;
+            sr.org_z = h.position.z;
+            sr.tnear = 0.0f;
+            sr.dir_x = toLight.x;
+            sr.dir_y = toLight.y;
+            sr.dir_z = toLight.z;
+            sr.time = 0.0f;
+            sr.tfar = std::isinf(dist) ? dist : dist - kShadowOffsetMm;
+            sr.mask = 0xffffffffU;
+            sr.id = static_cast<unsigned>(i);
+            sr.flags = 0;
+            s.shadowRays.push_back(sr);
+            s.pending.push_back(contribution);
+            s.pendingSample.push_back(static_cast<std::uint32_t>(i));
+          }
+          s.colour[i] = c;
+        }
+      }
+    }
+    if (!s.shadowRays.empty()) {
+      RTCIntersectContext sctx;
+      rtcInitIntersectContext(&sctx);
+      sctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+      rtcOccluded1M(top, &sctx, s.shadowRays.data(), static_cast<unsigned>(s.shadowRays.size()),
+                    sizeof(RTCRay));
+      for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
+        if (s.shadowRays[r].tfar >= 0.0f) s.colour[s.pendingSample[r]] += s.pending[r];
+      }
+    }
+
+    // Box-filter the samples into pixels; alpha is coverage.
+    const float inv = 1.0f / static_cast<float>(spp);
+    i = 0;
+    for (int y = y0; y < y1; ++y) {
+      for (int x = x0; x < x1; ++x) {
+        glm::vec3 sum(0.0f);
+        std::uint32_t hits = 0;
+        for (std::uint32_t k = 0; k < spp; ++k, ++i) {
+          if (s.rays[i].hit.geomID == kInvalidId) continue;
+          sum += s.colour[i];
+          ++hits;
+        }
+        float alpha = static_cast<float>(hits) * inv;
+        glm::vec3 rgb = sum * inv;
+        if (!scene.background.transparent) {
+          rgb += scene.background.colour * (1.0f - alpha);
+          alpha = 1.0f;
+        }
+        float* px = out.at(x, y);
+        px[0] = rgb.x;
+        px[1] = rgb.y;
+        px[2] = rgb.z;
+        px[3] = alpha;
+      }
+    }
+  }
+};
+
+Renderer::Renderer(const face::Face& face, const Scene& scene)
+    : scene_(scene), impl_(std::make_unique<Impl>(face)) {
+  impl_->arenaFor(scene_.threads).execute([&] {
+    impl_->build();
+    impl_->setPose(deform::restPose(face));
+    impl_->commit();
+  });
+}
+
+Renderer::~Renderer() = default;
+
+void Renderer::setScene(const Scene& scene) { scene_ = scene; }
+
+void Renderer::setPose(const deform::Pose& pose) {
+  impl_->setPose(pose);
+  impl_->arenaFor(scene_.threads).execute([&] { impl_->commit(); });
+}
+
+void Renderer::render(Image& out) {
+  if (out.width != scene_.width || out.height != scene_.height) {
+    out.resize(scene_.width, scene_.height);
+  }
+  const CameraRays cam(scene_.camera, scene_.width, scene_.height);
+  const int tilesX = (scene_.width + kTileSize - 1) / kTileSize;
+  const int tilesY = (scene_.height + kTileSize - 1) / kTileSize;
+  impl_->arenaFor(scene_.threads).execute([&] {
+    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1),
+                      [&](const tbb::blocked_range<int>& r) {
+                        for (int t = r.begin(); t != r.end(); ++t) {
+                          impl_->renderTile(scene_, cam, t, tilesX, out);
+                        }
+                      });
+  });
+  Device::get().check("tracing rays");
+}
+
+Image Renderer::render(const deform::Pose& pose) {
+  setPose(pose);
+  Image img;
+  render(img);
+  return img;
+}
+
+std::optional<Hit> Renderer::intersect(glm::vec3 origin, glm::vec3 direction) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRayHit rh;
+  rh.ray.org_x = origin.x;
+  rh.ray.org_y = origin.y;
+  rh.ray.org_z = origin.z;
+  rh.ray.tnear = 0.0f;
+  rh.ray.dir_x = direction.x;
+  rh.ray.dir_y = direction.y;
+  rh.ray.dir_z = direction.z;
+  rh.ray.time = 0.0f;
+  rh.ray.tfar = std::numeric_limits<float>::infinity();
+  rh.ray.mask = 0xffffffffU;
+  rh.ray.id = 0;
+  rh.ray.flags = 0;
+  rh.hit.geomID = kInvalidId;
+  rh.hit.instID[0] = kInvalidId;
+  rtcIntersect1(impl_->top, &ctx, &rh);
+  if (rh.hit.geomID == kInvalidId) return std::nullopt;
+  return impl_->surface(rh);
+}
+
+bool Renderer::occluded(glm::vec3 from, glm::vec3 to) const {
+  const glm::vec3 d = to - from;
+  const float dist = glm::length(d);
+  if (dist <= 0.0f) return false;
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  RTCRay r;
+  r.org_x = from.x;
+  r.org_y = from.y;
+  r.org_z = from.z;
+  r.tnear = 0.0f;
+  r.dir_x = d.x / dist;
+  r.dir_y = d.y / dist;
+  r.dir_z = d.z / dist;
+  r.time = 0.0f;
+  r.tfar = dist;
+  r.mask = 0xffffffffU;
+  r.id = 0;
+  r.flags = 0;
+  rtcOccluded1(impl_->top, &ctx, &r);
+  return r.tfar < 0.0f;
+}
+
+}  // namespace faceanim::render

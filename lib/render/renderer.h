@@ -1,0 +1,76 @@
+#pragma once
+
+#include <memory>
+#include <optional>
+
+#include <glm/vec3.hpp>
+
+#include "deform/pose.h"
+#include "face/face.h"
+#include "render/camera.h"
+#include "render/image.h"
+#include "render/scene.h"
+
+namespace faceanim::render {
+
+/// What a ray hit, in world space.
+struct Hit {
+  float distance = 0.0f;
+  glm::vec3 position{0.0f};
+  glm::vec3 normal{0.0f};  ///< interpolated shading normal, unit, facing the ray
+  glm::vec3 geometricNormal{0.0f};  ///< the triangle's normal, unit, facing the ray
+  face::Material material = face::Material::kSkin;
+};
+
+/// Ray-traces a face with Embree 3. One Embree device serves the whole process (its
+/// errors become core::InternalError). The skin is a triangle geometry whose vertex
+/// buffer is replaced every frame; the upper teeth are static; the lower teeth and the
+/// two eyes are instances of their own scenes, moved by Pose transforms.
+///
+/// Output is deterministic: the same face, pose and scene give the same bits whatever
+/// scene.threads is (per-pixel sample seeds; tiles are independent).
+class Renderer {
+ public:
+  /// Builds the Embree scene for `face` at its rest pose. `face` must outlive the
+  /// renderer; the scene is copied.
+  Renderer(const face::Face& face, const Scene& scene);
+  ~Renderer();
+  Renderer(const Renderer&) = delete;
+  Renderer& operator=(const Renderer&) = delete;
+
+  /// Moves the skin, the lower teeth and the eyes to `pose` (sizes must match the face:
+  /// otherwise core::InternalError).
+  void setPose(const deform::Pose& pose);
+
+  /// Renders the current pose into `out` (resized to scene.width × scene.height).
+  void render(Image& out);
+
+  /// setPose(pose), then render into a new image.
+  Image render(const deform::Pose& pose);
+
+  const Scene& scene() const { return scene_; }
+  /// Changes the image size, samples, lights or materials (not the face).
+  void setScene(const Scene& scene);
+
+  /// The closest surface along a ray from `origin` in unit direction `direction`,
+  /// for tests and tools.
+  std::optional<Hit> intersect(glm::vec3 origin, glm::vec3 direction) const;
+  /// Whether anything lies between `from` and `to` (shadow rays), for tests and tools.
+  bool occluded(glm::vec3 from, glm::vec3 to) const;
+
+  struct Impl;
+
+ private:
+  Scene scene_;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// Linear-light shading of one surface point by one light, without visibility: the
+/// diffuse part with Green's wrap lighting (GPU Gems 1, ch. 16: (N·L + w) / (1 + w),
+/// the extra over Lambert tinted by wrapColour) and a normalised Blinn-Phong specular
+/// ((n + 8) / 8 · (N·H)^n · N·L, with n = 2/r² − 2 for roughness r, Schlick's Fresnel).
+/// `irradiance` is the light's colour · intensity; `toLight` and `toEye` are unit.
+glm::vec3 shadeLight(const MaterialParams& m, glm::vec3 normal, glm::vec3 toLight, glm::vec3 toEye,
+                     glm::vec3 irradiance);
+
+}  // namespace faceanim::render

@@ -1,0 +1,176 @@
+#include "render/renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <glm/geometric.hpp>
+
+#include "core/error.h"
+#include "deform/normals.h"
+#include "render/test_face.h"
+
+namespace faceanim::render {
+namespace {
+
+/// A face whose skin is one sphere of radius 50 at the origin, nothing else.
+face::Face sphereFace(int slices = 128, int stacks = 64) {
+  face::Face f;
+  f.skin = makeSphere(glm::vec3(0.0f), glm::vec3(50.0f), slices, stacks, face::Material::kSkin);
+  return f;
+}
+
+/// A scene with one unshadowed directional light, no ambient, a plain Lambert skin.
+Scene lambertScene(glm::vec3 toLight) {
+  Scene s = defaultScene();
+  s.camera.position = {0.0f, 0.0f, 500.0f};
+  s.camera.target = {0.0f, 0.0f, 0.0f};
+  s.camera.fovDeg = 20.0f;
+  s.width = 33;
+  s.height = 33;
+  s.spp = 16;
+  s.ambient = {};
+  s.background.colour = glm::vec3(0.0f);
+  Light l;
+  l.direction = glm::normalize(toLight);
+  l.intensity = 1.0f;
+  l.shadows = false;
+  s.lights = {l};
+  MaterialParams& m = s.materials[static_cast<std::size_t>(face::Material::kSkin)];
+  m.colour = glm::vec3(0.5f);
+  m.specular = 0.0f;
+  m.wrap = 0.0f;
+  return s;
+}
+
+TEST(ShadeLight, LambertWithoutWrapOrSpecular) {
+  MaterialParams m;
+  m.colour = glm::vec3(0.5f);
+  m.specular = 0.0f;
+  m.wrap = 0.0f;
+  const glm::vec3 n(0.0f, 0.0f, 1.0f);
+  const glm::vec3 l = glm::normalize(glm::vec3(1.0f, 0.0f, 1.0f));
+  const glm::vec3 c = shadeLight(m, n, l, n, glm::vec3(2.0f));
+  EXPECT_NEAR(c.x, 0.5f * 2.0f * std::sqrt(0.5f), 1e-6f);
+  // Behind the terminator nothing arrives, unless the light wraps.
+  EXPECT_EQ(shadeLight(m, n, glm::vec3(0.0f, 0.0f, -1.0f), n, glm::vec3(1.0f)).x, 0.0f);
+  m.wrap = 0.5f;
+  m.wrapColour = glm::vec3(1.0f, 0.0f, 0.0f);
+  const glm::vec3 w = shadeLight(m, n, glm::vec3(1.0f, 0.0f, 0.0f), n, glm::vec3(1.0f));
+  EXPECT_NEAR(w.x, 0.5f * (0.5f / 1.5f), 1e-6f);  // (N·L + w) / (1 + w) at N·L = 0
+  EXPECT_EQ(w.y, 0.0f);
+}
+
+TEST(Renderer, LitLambertSphereBrightness) {
+  // Light from 60° to the side: the sphere's centre pixel sees N = +z, so its radiance
+  // is albedo · E · cos 60° = 0.5 · 1 · 0.5 (the pixel covers ±2.4 mm, ±2.8° of normal;
+  // its 16 samples average that out to second order).
+  const face::Face f = sphereFace();
+  const glm::vec3 toLight(std::sin(1.0471976f), 0.0f, std::cos(1.0471976f));
+  Renderer r(f, lambertScene(toLight));
+  Image img;
+  r.render(img);
+  const float* centre = img.at(16, 16);
+  EXPECT_NEAR(centre[0], 0.25f, 0.004f);
+  EXPECT_NEAR(centre[1], 0.25f, 0.004f);
+  EXPECT_FLOAT_EQ(centre[3], 1.0f);
+  // A corner sees the black background.
+  EXPECT_FLOAT_EQ(img.at(0, 0)[0], 0.0f);
+}
+
+TEST(Renderer, IntersectFindsTheSphere) {
+  const face::Face f = sphereFace();
+  Renderer r(f, lambertScene({0.0f, 0.0f, 1.0f}));
+  const auto hit = r.intersect({0.0f, 0.0f, 200.0f}, {0.0f, 0.0f, -1.0f});
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->distance, 150.0f, 0.01f);
+  EXPECT_NEAR(hit->normal.z, 1.0f, 1e-4f);
+  EXPECT_EQ(hit->material, face::Material::kSkin);
+  EXPECT_FALSE(r.intersect({0.0f, 0.0f, 200.0f}, {0.0f, 0.0f, 1.0f}).has_value());
+}
+
+TEST(Renderer, ShadowRayOccludedBySphere) {
+  const face::Face f = sphereFace();
+  Renderer r(f, lambertScene({0.0f, 0.0f, 1.0f}));
+  EXPECT_TRUE(r.occluded({0.0f, 0.0f, -100.0f}, {0.0f, 0.0f, 100.0f}));
+  EXPECT_FALSE(r.occluded({0.0f, 60.0f, -100.0f}, {0.0f, 60.0f, 100.0f}));
+  EXPECT_FALSE(r.occluded({0.0f, 0.0f, 60.0f}, {0.0f, 0.0f, 100.0f}));
+}
+
+TEST(Renderer, ShadowedPointGetsNoKeyLight) {
+  // Light from behind (−z) with shadows: the sphere's front faces away, and a second
+  // geometry (the upper teeth as a big box) is not needed: the centre is dark.
+  face::Face f = sphereFace();
+  // A slab between the light and a point on the sphere's side.
+  Scene s = lambertScene({0.0f, 1.0f, 0.0f});
+  s.lights[0].shadows = true;
+  // Occluder above the sphere: a box from y = 60 to 70 covering everything.
+  f.upperTeeth.positions = {{-200, 60, -200}, {200, 60, -200}, {200, 60, 200}, {-200, 60, 200}};
+  f.upperTeeth.triangles = {{0, 2, 1}, {0, 3, 2}};
+  f.upperTeeth.materials = {face::Material::kTeeth, face::Material::kTeeth};
+  Renderer shadowed(f, s);
+  Image img;
+  shadowed.render(img);
+  // Pixel a little above the centre: its normal leans up, towards the light, but the
+  // slab blocks the light.
+  EXPECT_FLOAT_EQ(img.at(16, 12)[0], 0.0f);
+  s.lights[0].shadows = false;
+  Renderer unshadowed(f, s);
+  unshadowed.render(img);
+  EXPECT_GT(img.at(16, 12)[0], 0.05f);
+}
+
+TEST(Renderer, SameBitsWhateverTheThreadCount) {
+  const face::Face f = makeTestFace();
+  Scene s = defaultScene();
+  s.width = 48;
+  s.height = 36;
+  s.spp = 4;
+  s.threads = 1;
+  Renderer one(f, s);
+  Image a;
+  one.render(a);
+  s.threads = 2;
+  Renderer two(f, s);
+  Image b;
+  two.render(b);
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)), 0);
+}
+
+TEST(Renderer, TransparentBackgroundHasZeroAlpha) {
+  const face::Face f = sphereFace(32, 16);
+  Scene s = lambertScene({0.0f, 0.0f, 1.0f});
+  s.background.transparent = true;
+  Renderer r(f, s);
+  Image img;
+  r.render(img);
+  EXPECT_FLOAT_EQ(img.at(0, 0)[3], 0.0f);
+  EXPECT_FLOAT_EQ(img.at(16, 16)[3], 1.0f);
+}
+
+TEST(Renderer, PoseMovesTheEyes) {
+  const face::Face f = makeTestFace();
+  Scene s = defaultScene();
+  Renderer r(f, s);
+  deform::Pose pose = deform::restPose(f);
+  const auto before = r.intersect({32.0f, 0.0f, 100.0f}, {0.0f, 0.0f, -1.0f});
+  ASSERT_TRUE(before.has_value());
+  EXPECT_EQ(before->material, face::Material::kPupil);
+  // Move the right-hand eye 3 mm forward: the hit comes 3 mm closer.
+  pose.eyes[1][3].z += 3.0f;
+  r.setPose(pose);
+  const auto after = r.intersect({32.0f, 0.0f, 100.0f}, {0.0f, 0.0f, -1.0f});
+  ASSERT_TRUE(after.has_value());
+  EXPECT_NEAR(before->distance - after->distance, 3.0f, 1e-3f);
+}
+
+TEST(Renderer, WrongPoseSizeIsAnInternalError) {
+  const face::Face f = sphereFace(16, 8);
+  Renderer r(f, defaultScene());
+  deform::Pose p;
+  EXPECT_THROW(r.setPose(p), core::InternalError);
+}
+
+}  // namespace
+}  // namespace faceanim::render

@@ -1,0 +1,101 @@
+#pragma once
+
+#include <cmath>
+#include <cstdint>
+#include <glm/vec2.hpp>
+
+namespace faceanim::render {
+
+/// A 32-bit integer hash (Chris Wellons' "lowbias32"), for per-pixel seeds.
+inline std::uint32_t hash32(std::uint32_t x) {
+  x ^= x >> 16;
+  x *= 0x7feb352dU;
+  x ^= x >> 15;
+  x *= 0x846ca68bU;
+  x ^= x >> 16;
+  return x;
+}
+
+/// The seed of pixel (x, y): the same in every frame and whatever the thread count.
+inline std::uint32_t pixelSeed(int x, int y, std::uint32_t sceneSeed) {
+  return hash32(static_cast<std::uint32_t>(x) * 0x9e3779b1U ^
+                hash32(static_cast<std::uint32_t>(y) ^ hash32(sceneSeed)));
+}
+
+/// Kensler's hashed permutation of 0..l-1 (Kensler 2013, "Correlated Multi-Jittered
+/// Sampling", Listing 3).
+inline std::uint32_t permute(std::uint32_t i, std::uint32_t l, std::uint32_t p) {
+  std::uint32_t w = l - 1;
+  w |= w >> 1;
+  w |= w >> 2;
+  w |= w >> 4;
+  w |= w >> 8;
+  w |= w >> 16;
+  do {
+    i ^= p;
+    i *= 0xe170893dU;
+    i ^= p >> 16;
+    i ^= (i & w) >> 4;
+    i ^= p >> 8;
+    i *= 0x0929eb3fU;
+    i ^= p >> 23;
+    i ^= (i & w) >> 1;
+    i *= 1U | p >> 27;
+    i *= 0x6935fa69U;
+    i ^= (i & w) >> 11;
+    i *= 0x74dcb303U;
+    i ^= (i & w) >> 2;
+    i *= 0x9e501cc3U;
+    i ^= (i & w) >> 2;
+    i *= 0xc860a3dfU;
+    i &= w;
+    i ^= i >> 5;
+  } while (i >= l);
+  return (i + p) % l;
+}
+
+/// A hashed float in [0, 1) (Kensler 2013, Listing 4).
+inline float randFloat(std::uint32_t i, std::uint32_t p) {
+  i ^= p;
+  i ^= i >> 17;
+  i ^= i >> 10;
+  i *= 0xb36534e5U;
+  i ^= i >> 12;
+  i ^= i >> 21;
+  i *= 0x93fc4795U;
+  i ^= 0xdf6e307fU;
+  i ^= i >> 17;
+  i *= 1U | p >> 18;
+  return static_cast<float>(i >> 8) * (1.0f / 16777216.0f);
+}
+
+/// Sample s of n of a correlated multi-jittered pattern p in [0, 1)² (Kensler 2013,
+/// Listing 5): stratified in 2D and in each axis alone.
+inline glm::vec2 cmj(std::uint32_t s, std::uint32_t n, std::uint32_t p) {
+  const auto m = static_cast<std::uint32_t>(std::sqrt(static_cast<float>(n)));
+  const std::uint32_t k = (n + m - 1) / m;
+  s = permute(s, n, p * 0x51633e2dU);
+  const std::uint32_t sx = permute(s % m, m, p * 0x68bc21ebU);
+  const std::uint32_t sy = permute(s / m, k, p * 0x02e5be93U);
+  const float jx = randFloat(s, p * 0x967a889bU);
+  const float jy = randFloat(s, p * 0x368cc8b7U);
+  return {(static_cast<float>(sx) + (static_cast<float>(sy) + jx) / static_cast<float>(k)) /
+              static_cast<float>(m),
+          (static_cast<float>(s) + jy) / static_cast<float>(n)};
+}
+
+/// Maps a point of [0, 1)² to the unit disc, area-preserving (Shirley & Chiu 1997).
+inline glm::vec2 concentricDisc(glm::vec2 u) {
+  const float a = 2.0f * u.x - 1.0f;
+  const float b = 2.0f * u.y - 1.0f;
+  if (a == 0.0f && b == 0.0f) return {0.0f, 0.0f};
+  constexpr float kQuarterPi = 0.785398163f;
+  if (a * a > b * b) {
+    const float phi = kQuarterPi * (b / a);
+    return {a * std::cos(phi), a * std::sin(phi)};
+  }
+  const float phi = 2.0f * kQuarterPi - kQuarterPi * (a / b);
+  return {b * std::cos(phi), b * std::sin(phi)};
+}
+
+}  // namespace faceanim::render

@@ -1,0 +1,122 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "face/face.h"
+
+namespace faceanim::render {
+
+/// A pinhole camera. Millimetres, in the face's frame (see face/face.h).
+struct Camera {
+  glm::vec3 position{0.0f, -10.0f, 700.0f};
+  glm::vec3 target{0.0f, -10.0f, 0.0f};
+  glm::vec3 up{0.0f, 1.0f, 0.0f};
+  float fovDeg = 30.0f;  ///< vertical field of view
+};
+
+enum class LightKind : std::uint8_t {
+  kDirectional,  ///< parallel light from `direction`; `angleDeg` is its angular radius
+  kPoint,        ///< a sphere of `radiusMm` at `position`; inverse-square falloff
+};
+
+/// One light. Its irradiance on a surface facing it is colour · intensity (for a point
+/// light, at 1000 mm; it falls off as (1000 mm / distance)²). Soft shadows come from
+/// sampling the light's extent (angleDeg or radiusMm) once per pixel sample.
+struct Light {
+  LightKind kind = LightKind::kDirectional;
+  glm::vec3 direction{0.0f, 0.0f, 1.0f};  ///< unit, from the subject towards the light
+  glm::vec3 position{0.0f, 0.0f, 1000.0f};
+  glm::vec3 colour{1.0f};
+  float intensity = 1.0f;
+  float angleDeg = 0.0f;  ///< directional: angular radius of the source; 0 = hard shadows
+  float radiusMm = 0.0f;  ///< point: radius of the spherical source; 0 = hard shadows
+  bool shadows = true;    ///< trace a shadow ray per sample (costs one ray per sample)
+};
+
+/// The look of one face::Material. Linear-light values.
+struct MaterialParams {
+  glm::vec3 colour{0.7f};      ///< diffuse albedo
+  float specular = 0.04f;      ///< reflectance at normal incidence (Schlick's F0), 0..1
+  float roughness = 0.5f;      ///< 0.02 (mirror-like) .. 1 (very broad highlight)
+  float wrap = 0.0f;           ///< 0..1, how far light wraps past the terminator
+  glm::vec3 wrapColour{1.0f};  ///< tint of the wrapped light (a cheap subsurface look)
+};
+
+/// Hemispherical ambient light: `sky` from above (+y), `ground` from below, blended by
+/// the normal's y. Unshadowed.
+struct Ambient {
+  glm::vec3 sky{0.0f};
+  glm::vec3 ground{0.0f};
+};
+
+struct Background {
+  bool transparent = false;  ///< alpha 0 where no surface is hit (needs PNG/EXR alpha)
+  glm::vec3 colour{0.0f};    ///< linear RGB, used when not transparent
+};
+
+/// Options that the output module reads (lib/output); kept here so one file says all.
+struct OutputSettings {
+  int pngCompression = 1;  ///< zlib level 0..9 (1: a third of level 6's cost, see README)
+};
+
+/// Everything a scene file describes (see scenes/README.md for the file format).
+struct Scene {
+  std::string source;  ///< the file it was loaded from, for messages
+  Camera camera;
+  int width = 640;
+  int height = 480;
+  int spp = 4;      ///< samples per pixel
+  int threads = 0;  ///< 0 = all cores; set only from the command line (Overrides)
+  std::vector<Light> lights;
+  Ambient ambient;
+  std::array<MaterialParams, static_cast<std::size_t>(face::Material::kCount)> materials{};
+  Background background;
+  OutputSettings output;
+
+  const MaterialParams& material(face::Material m) const {
+    return materials[static_cast<std::size_t>(m)];
+  }
+};
+
+/// The built-in defaults: a frontal portrait with key, fill and rim lights and the
+/// default material of every face::Material. Scene files start from these.
+Scene defaultScene();
+
+/// Reads a scene file (TOML). Every problem (syntax, unknown key, wrong type, value out
+/// of range) is reported as "file:line:column: error: ..." in one core::InputError that
+/// carries all of them; a file that cannot be read is a core::IoError.
+Scene loadScene(const std::filesystem::path& path);
+
+/// The same from text; `sourceName` names it in messages.
+Scene parseScene(std::string_view text, const std::string& sourceName);
+
+/// Command-line settings applied over a scene after loading (--size, --spp, --threads).
+struct Overrides {
+  std::optional<int> width;
+  std::optional<int> height;
+  std::optional<int> spp;
+  std::optional<int> threads;
+};
+
+struct Size {
+  int width = 0;
+  int height = 0;
+};
+
+/// Parses "WxH" (e.g. "640x480"; 'X' also accepted), each 1..16384. Throws
+/// core::InputError naming `what` (e.g. "--size") with the reason.
+Size parseSize(std::string_view text, std::string_view what = "--size");
+
+/// Applies the overrides; throws core::InputError when one is out of range
+/// (spp 1..1024, threads 0..1024, size 1..16384).
+void applyOverrides(Scene& scene, const Overrides& overrides);
+
+}  // namespace faceanim::render

@@ -1,0 +1,159 @@
+#include "render/scene.h"
+
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+
+namespace faceanim::render {
+namespace {
+
+std::string firstError(const std::string& text) {
+  try {
+    parseScene(text, "s.toml");
+  } catch (const core::InputError& e) {
+    if (!e.diagnostics().all().empty()) {
+      const core::Diagnostic& d = e.diagnostics().all().front();
+      return d.loc.str() + ": " + d.message;
+    }
+    return e.what();
+  }
+  return "no error";
+}
+
+TEST(Scene, ParsesAFullFile) {
+  const Scene s = parseScene(R"(
+[camera]
+position = [0, 10, 500]
+target = [0, 0, 0]
+fov_deg = 25.5
+
+[image]
+width = 320
+height = 200
+samples = 9
+
+[background]
+transparent = true
+
+[[light]]
+kind = "directional"
+direction = [0, 0, 2]
+intensity = 1.5
+angle_deg = 3
+
+[[light]]
+kind = "point"
+position = [100, 0, 100]
+radius_mm = 20
+shadows = false
+
+[materials.lips]
+colour = [0.5, 0.1, 0.1]
+roughness = 0.3
+
+[output]
+png_compression = 6
+)", "s.toml");
+  EXPECT_FLOAT_EQ(s.camera.position.y, 10.0f);
+  EXPECT_FLOAT_EQ(s.camera.fovDeg, 25.5f);
+  EXPECT_EQ(s.width, 320);
+  EXPECT_EQ(s.height, 200);
+  EXPECT_EQ(s.spp, 9);
+  EXPECT_TRUE(s.background.transparent);
+  ASSERT_EQ(s.lights.size(), 2u);
+  EXPECT_FLOAT_EQ(s.lights[0].direction.z, 1.0f);
+  EXPECT_EQ(s.lights[1].kind, LightKind::kPoint);
+  EXPECT_FALSE(s.lights[1].shadows);
+  EXPECT_FLOAT_EQ(s.material(face::Material::kLips).roughness, 0.3f);
+  // Unset keys keep the defaults.
+  EXPECT_FLOAT_EQ(s.material(face::Material::kLips).specular,
+                  defaultScene().material(face::Material::kLips).specular);
+  EXPECT_EQ(s.output.pngCompression, 6);
+}
+
+struct ErrorCase {
+  const char* text;
+  const char* message;
+};
+
+class SceneErrors : public testing::TestWithParam<ErrorCase> {};
+
+TEST_P(SceneErrors, ExactMessage) { EXPECT_EQ(firstError(GetParam().text), GetParam().message); }
+
+INSTANTIATE_TEST_SUITE_P(
+    Table, SceneErrors,
+    testing::Values(
+        ErrorCase{"[camera]\nfov = 30\n",
+                  "s.toml:2:1: unknown key \"fov\" in [camera] (did you mean \"fov_deg\"?)"},
+        ErrorCase{"[camera]\nfov_deg = \"wide\"\n",
+                  "s.toml:2:11: [camera] fov_deg must be a number, not a string"},
+        ErrorCase{"[camera]\nfov_deg = 200\n",
+                  "s.toml:2:11: [camera] fov_deg = 200 is out of range (1 to 179)"},
+        ErrorCase{"[image]\nwidth = 0\n",
+                  "s.toml:2:9: [image] width = 0 is out of range (1 to 16384)"},
+        ErrorCase{"[image]\nwidth = 64.5\n",
+                  "s.toml:2:9: [image] width must be an integer, not a floating-point number"},
+        ErrorCase{"[camera]\nposition = [1, 2]\n",
+                  "s.toml:2:12: [camera] position must be an array of three numbers, not 2 elements"},
+        ErrorCase{"[materials.lip]\ncolour = [1, 0, 0]\n",
+                  "s.toml:1:12: unknown material \"lip\" in [materials] (did you mean \"lips\"?)"},
+        ErrorCase{"[materials.skin]\ncolor = [1, 0, 0]\n",
+                  "s.toml:2:1: unknown key \"color\" in [materials.skin] (did you mean \"colour\"?)"},
+        ErrorCase{"[materials.skin]\ncolour = [1, 2, 0]\n",
+                  "s.toml:2:14: [materials.skin] colour[1] = 2 is out of range (0 to 1)"},
+        ErrorCase{"[[light]]\nkind = \"spot\"\ndirection = [0, 0, 1]\n",
+                  "s.toml:2:8: [light #1] kind = \"spot\" is not one of \"directional\", \"point\""},
+        ErrorCase{"[[light]]\nkind = \"point\"\n",
+                  "s.toml:1:1: [light #1] a point light needs a position"},
+        ErrorCase{"[output]\npng_compression = 12\n",
+                  "s.toml:2:19: [output] png_compression = 12 is out of range (0 to 9)"},
+        ErrorCase{"samples = 4\n", "s.toml:1:1: unknown key \"samples\""},
+        ErrorCase{"[camera\n", "s.toml:1:8: Error while parsing table header: expected ']', saw '\\n'"}));
+
+TEST(Scene, ReportsEveryError) {
+  try {
+    parseScene("[camera]\nfov = 1\n[image]\nwidht = 3\n", "s.toml");
+    FAIL();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(e.diagnostics().errorCount(), 2);
+  }
+}
+
+TEST(Scene, MissingFileIsIoError) {
+  EXPECT_THROW(loadScene("/nonexistent/scene.toml"), core::IoError);
+}
+
+TEST(ParseSize, GoodAndBad) {
+  const Size s = parseSize("640x480");
+  EXPECT_EQ(s.width, 640);
+  EXPECT_EQ(s.height, 480);
+  EXPECT_EQ(parseSize("8X6").height, 6);
+  EXPECT_THROW(parseSize("640"), core::InputError);
+  EXPECT_THROW(parseSize("640x"), core::InputError);
+  EXPECT_THROW(parseSize("0x480"), core::InputError);
+  EXPECT_THROW(parseSize("64ax48"), core::InputError);
+  try {
+    parseSize("640*480");
+  } catch (const core::InputError& e) {
+    EXPECT_STREQ(e.what(), "--size \"640*480\": expected WIDTHxHEIGHT, e.g. 640x480");
+  }
+}
+
+TEST(Overrides, Apply) {
+  Scene s = defaultScene();
+  Overrides o;
+  o.width = 100;
+  o.height = 50;
+  o.spp = 16;
+  o.threads = 1;
+  applyOverrides(s, o);
+  EXPECT_EQ(s.width, 100);
+  EXPECT_EQ(s.height, 50);
+  EXPECT_EQ(s.spp, 16);
+  EXPECT_EQ(s.threads, 1);
+  o.spp = 0;
+  EXPECT_THROW(applyOverrides(s, o), core::InputError);
+}
+
+}  // namespace
+}  // namespace faceanim::render

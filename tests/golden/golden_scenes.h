@@ -1,0 +1,27 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "face/face.h"
+#include "render/image.h"
+#include "render/scene.h"
+
+namespace faceanim::golden {
+
+/// One golden frame: a bundled scene rendered small, of the test face or the real one.
+struct GoldenCase {
+  std::string name;       ///< reference file tests/golden/<name>.png
+  std::string sceneFile;  ///< in scenes/
+  bool realFace = false;  ///< face::loadFace(defaultFacePath()) instead of the test face
+  bool transparent = false;
+};
+
+/// The cases the golden test checks and scripts/update-goldens regenerates.
+std::vector<GoldenCase> goldenCases();
+
+/// Renders a case at 96×72, 4 spp, on 2 threads (the bits do not depend on it).
+render::Image renderCase(const GoldenCase& c);
+
+}  // namespace faceanim::golden
