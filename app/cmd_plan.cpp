@@ -43,8 +43,8 @@ const char* kindName(anim::KeyKind k) {
   return "rest";
 }
 
-nlohmann::json degreesJson(const std::vector<anim::ExpressionDegree>& list, bool round) {
-  nlohmann::json j = nlohmann::json::object();
+nlohmann::ordered_json degreesJson(const std::vector<anim::ExpressionDegree>& list, bool round) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
   for (const anim::ExpressionDegree& d : list) {
     j[d.name] = round ? std::round(d.degree * 1e4) / 1e4 : d.degree;
   }
@@ -60,18 +60,18 @@ std::string degreesText(const std::vector<anim::ExpressionDegree>& list) {
 }
 
 void printJson(const anim::Timeline& tl, const PlanOptions& o) {
-  nlohmann::json j;
+  nlohmann::ordered_json j;
   j["version"] = 1;
   j["input"] = o.input;
   j["fps"] = o.fps;
   j["rate"] = o.rate;
   j["duration_s"] = us(tl.durationSec());
   j["frame_count"] = anim::frameCount(tl, o.fps);
-  nlohmann::json keys = nlohmann::json::array();
+  nlohmann::ordered_json keys = nlohmann::ordered_json::array();
   const auto& kf = tl.keyframes();
   for (std::size_t i = 0; i < kf.size(); ++i) {
     const anim::Keyframe& k = kf[i];
-    nlohmann::json e;
+    nlohmann::ordered_json e;
     e["index"] = i;
     e["time_s"] = us(k.timeSec);
     e["duration_s"] = us(k.durationSec);
@@ -95,7 +95,7 @@ void printJson(const anim::Timeline& tl, const PlanOptions& o) {
     keys.push_back(std::move(e));
   }
   j["keyframes"] = std::move(keys);
-  nlohmann::json ramps = nlohmann::json::array();
+  nlohmann::ordered_json ramps = nlohmann::ordered_json::array();
   for (const anim::ExpressionRamp& r : tl.ramps()) {
     ramps.push_back({{"name", r.name},
                      {"start_s", us(r.startSec)},
@@ -107,7 +107,7 @@ void printJson(const anim::Timeline& tl, const PlanOptions& o) {
   }
   j["expression_changes"] = std::move(ramps);
   if (o.frames) {
-    nlohmann::json frames = nlohmann::json::array();
+    nlohmann::ordered_json frames = nlohmann::ordered_json::array();
     for (const anim::FrameSample& f : anim::sampleFrames(tl, o.fps)) {
       frames.push_back({{"index", f.index},
                         {"time_s", us(f.timeSec)},
