@@ -1,5 +1,9 @@
 #include "anim/speech.h"
 
+#include <cmath>
+
+#include "anim/speech_track.h"
+
 #include <gtest/gtest.h>
 
 namespace faceanim::anim {
@@ -79,6 +83,47 @@ TEST(Speech, BundledClosedShapeHoldsAgainstASmile) {
   EXPECT_FLOAT_EQ(c[static_cast<size_t>(rig.find("orbicularis_oris_upper"))],
                   closed.contractions[static_cast<size_t>(rig.find("orbicularis_oris_upper"))]);
   EXPECT_FLOAT_EQ(c[static_cast<size_t>(rig.find("zygomatic_major_l"))], 0.5f);  // the smile stays
+}
+
+}  // namespace
+}  // namespace faceanim::anim
+
+namespace faceanim::anim {
+namespace {
+
+TEST(SpeechTrack, SoftGKeepsThePreviousVowelAndKeyframesShowTheirShapes) {
+  const RigLimits rig = standardRig();
+  const LetterDatabase letters = LetterDatabase::load(defaultLettersPath(), rig);
+  const ExpressionDatabase expressions = ExpressionDatabase::load(ExpressionDatabase::defaultPath());
+  core::Diagnostics diags;
+  const text::Script script = text::parseScript("t.txt", "\\b{SMILE 2} dağ mı", expressions.catalogue(), diags);
+  ASSERT_FALSE(diags.hasErrors());
+  const SpeechTrack track = buildSpeechTrack(script, letters, expressions, rig, 100.0);
+  ASSERT_GT(track.frames.size(), 10u);
+  EXPECT_EQ(track.frames.size(), static_cast<size_t>(std::floor(track.durationSec * 100.0 + 1e-9)) + 1);
+  bool sawSoftG = false;
+  bool sawM = false;
+  for (const SpeechFrame& f : track.frames) {
+    if (f.letter == "ğ") {
+      sawSoftG = true;
+      EXPECT_EQ(f.shape, "a");
+    }
+    if (f.letter == "m" && f.keyframe) {
+      sawM = true;
+      EXPECT_EQ(f.shape, "closed");
+      EXPECT_EQ(f.source, "1:17");
+      EXPECT_FLOAT_EQ(f.state.jawDeg, letters.shape(letters.findShape("closed")).jawDeg);
+      // The smile is on, but the closed shape holds the lip levators at 0.
+      EXPECT_FLOAT_EQ(f.state.contractions[static_cast<size_t>(rig.find("levator_labii_superioris_l"))], 0.0f);
+      ASSERT_EQ(f.expressions.size(), 1u);
+      EXPECT_EQ(f.expressions[0].first, "SMILE");
+      EXPECT_GT(f.state.contractions[static_cast<size_t>(rig.find("zygomatic_major_l"))], 0.1f);
+    }
+  }
+  EXPECT_TRUE(sawSoftG);
+  EXPECT_TRUE(sawM);
+  EXPECT_EQ(track.frames.front().kind, "rest");
+  EXPECT_EQ(track.frames.back().kind, "rest");
 }
 
 }  // namespace

@@ -140,7 +140,10 @@ TEST_F(Say, ExpressionDegreesFollowTheTags) {
   // The first letter, m, is closed lips.
   bool sawM = false;
   for (const auto& f : t["frames"])
-    if (f["letter"] == "m" && f["source"] == "1:13") sawM = true, EXPECT_EQ(f["shape"], "closed");
+    if (f["letter"] == "m" && f["source"] == "1:13") {
+      sawM = true;
+      EXPECT_EQ(f["shape"], "closed");
+    }
   EXPECT_TRUE(sawM);
 }
 
