@@ -1,0 +1,35 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "face/face.h"
+
+namespace faceanim::face {
+
+/// The bundled default face: core::dataDir()/"face" (rig.toml and face.obj, made by
+/// tools/facegen).
+std::filesystem::path defaultFacePath();
+
+/// Loads a face: `path` is a rig file (rig.toml, which names its OBJ geometry), a
+/// folder holding rig.toml, or a folder holding Waters' classic faceline.dat (then
+/// loadWatersFace). Every key, value, index and pairing is checked (README, section
+/// "face"); all problems found are thrown together as core::InputError diagnostics in
+/// "file:line:column: error: ..." form. A file that cannot be read is core::IoError.
+Face loadFace(const std::filesystem::path& path);
+
+/// Checks a rig file's text and its geometry's OBJ text; used by loadFace and by the
+/// tests on in-memory snippets. `rigName` and `objName` are the names used in messages.
+Face parseFace(std::string_view rigText, const std::string& rigName, std::string_view objText,
+               const std::string& objName);
+
+/// The rig file text of `face` (format in data/face/README.md), naming `geometryFile`.
+std::string rigText(const Face& face, const std::string& geometryFile);
+/// The OBJ text of `face`: objects skin, upper_teeth, lower_teeth, eyeball.
+std::string objText(const Face& face);
+
+/// Writes `folder`/rig.toml and `folder`/face.obj (each to a temporary name, then
+/// renamed). Throws core::IoError.
+void writeFace(const Face& face, const std::filesystem::path& folder);
+
+}  // namespace faceanim::face

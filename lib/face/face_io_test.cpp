@@ -1,0 +1,265 @@
+#include "face/face_io.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include "core/error.h"
+
+namespace faceanim::face {
+namespace {
+
+// A tiny but complete face: a midline triangle pair as skin, one triangle per other object.
+constexpr std::string_view kObj = R"(o skin
+v -1 0 0
+v 1 0 0
+v 0 1 0
+v 0 -1 0
+usemtl skin
+f 1 2 3
+f 2 1 4
+o upper_teeth
+v 0 0 0
+v 1 0 0
+v 0 1 0
+usemtl teeth
+f 5 6 7
+o lower_teeth
+v 0 0 0
+v 1 0 0
+v 0 1 0
+usemtl teeth
+f 8 9 10
+o eyeball
+v 0 0 0
+v 1 0 0
+v 0 1 0
+usemtl sclera
+f 11 12 13
+)";
+
+constexpr std::string_view kMuscleL = R"(
+[[muscles]]
+name = "zygomatic_major_l"
+v1 = [50.0, -20.0, -20.0]
+v2 = [28.0, -66.0, 10.0]
+zone_deg = 30.0
+fall_start_mm = 50.0
+fall_finish_mm = 80.0
+spring_k_mm = 10.0
+clamp = [0.0, 1.0]
+tag = "BOTH"
+mirror = "zygomatic_major_r"
+)";
+
+constexpr std::string_view kMuscleR = R"(
+[[muscles]]
+name = "zygomatic_major_r"
+v1 = [-50.0, -20.0, -20.0]
+v2 = [-28.0, -66.0, 10.0]
+zone_deg = 30.0
+fall_start_mm = 50.0
+fall_finish_mm = 80.0
+spring_k_mm = 10.0
+clamp = [0.0, 1.0]
+tag = "BOTH"
+mirror = "zygomatic_major_l"
+)";
+
+std::string rig(std::string_view skinBody = {}) {
+  std::string s = R"(format = "faceanim-face 1"
+name = "tiny"
+geometry = "face.obj"
+
+[jaw]
+joint_right = [-50.0, -35.0, -75.0]
+joint_left = [50.0, -35.0, -75.0]
+max_open_deg = 30.0
+
+[eyes.right]
+centre = [-31.5, 0.0, 0.0]
+radius_mm = 12.0
+
+[eyes.left]
+centre = [31.5, 0.0, 0.0]
+radius_mm = 12.0
+
+[skin]
+)";
+  if (skinBody.empty()) {
+    s += R"(vertex_count = 4
+tags = ["UPPER", "UPPER", "UPPER", "LOWER"]
+regions = ["upper", "upper", "upper", "lower"]
+jaw_weights = [0.0, 0.0, 0.0, 1.0]
+mirror = [1, 0, 2, 3]
+)";
+  } else {
+    s += skinBody;
+  }
+  s += kMuscleL;
+  s += kMuscleR;
+  return s;
+}
+
+std::string replaced(std::string s, std::string_view from, std::string_view to) {
+  const std::size_t at = s.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) s.replace(at, from.size(), to);
+  return s;
+}
+
+/// Every error message of parsing, one a line, or "" when it parses.
+std::string firstError(const std::string& rigText, std::string_view objText = kObj) {
+  try {
+    parseFace(rigText, "rig.toml", objText, "face.obj");
+  } catch (const core::InputError& e) {
+    std::string all;
+    for (const core::Diagnostic& d : e.diagnostics().all())
+      all += d.loc.str() + ": error: " + d.message + "\n";
+    return all.empty() ? e.what() : all;
+  }
+  return "";
+}
+
+TEST(FaceIo, ParsesAValidFace) {
+  const Face f = parseFace(rig(), "rig.toml", kObj, "face.obj");
+  EXPECT_EQ(f.name, "tiny");
+  ASSERT_EQ(f.skin.positions.size(), 4u);
+  EXPECT_EQ(f.skin.triangles.size(), 2u);
+  EXPECT_EQ(f.upperTeeth.triangles[0], glm::uvec3(0, 1, 2));  // indices local to the object
+  EXPECT_EQ(f.vertexTags[3], VertexTag::kLower);
+  EXPECT_EQ(f.regions[3], Region::kLower);
+  EXPECT_EQ(f.jawWeights[3], 1.0f);
+  EXPECT_EQ(f.mirrorOf[0], 1u);
+  ASSERT_EQ(f.muscles.size(), 2u);
+  EXPECT_EQ(f.muscles[0].mirror, 1);
+  EXPECT_EQ(f.muscles[1].mirror, 0);
+  EXPECT_EQ(f.muscles[0].tag, MotionTag::kBoth);
+  EXPECT_FLOAT_EQ(f.muscles[0].fallFinish, 80.0f);
+  EXPECT_EQ(f.jaw.jointLeft, glm::vec3(50.0f, -35.0f, -75.0f));
+  EXPECT_EQ(f.eyes[1].centre.x, 31.5f);
+}
+
+struct Broken {
+  const char* what;
+  std::string rig;
+  std::string obj;
+  const char* expected;  // a substring of the first error, with its position
+};
+
+TEST(FaceIo, ReportsEveryKindOfBrokenRigWithItsPosition) {
+  const std::string good = rig();
+  const std::string obj(kObj);
+  const std::vector<Broken> cases = {
+      {"unknown top-level key", good + "colour = 3\n", obj, "rig.toml:"},
+      {"unknown key in a muscle", replaced(good, "tag = \"BOTH\"\nmirror = \"zygomatic_major_r\"",
+                                           "tag = \"BOTH\"\nmirror = \"zygomatic_major_r\"\nstrength = 2"),
+       obj, "unknown key 'strength' in [[muscles]]"},
+      {"misspelt key", replaced(good, "max_open_deg", "max_open_degs"), obj,
+       "rig.toml:8:1: error: unknown key 'max_open_degs' in [jaw]"},
+      {"wrong type", replaced(good, "radius_mm = 12.0\n\n[eyes.left]", "radius_mm = \"big\"\n\n[eyes.left]"),
+       obj, "rig.toml:12:13: error: 'radius_mm' must be a number"},
+      {"NaN", replaced(good, "zone_deg = 30.0", "zone_deg = nan"), obj, "'zone_deg' must be finite"},
+      {"infinity", replaced(good, "spring_k_mm = 10.0", "spring_k_mm = inf"), obj, "must be finite"},
+      {"V1 = V2", replaced(good, "v2 = [28.0, -66.0, 10.0]", "v2 = [50.0, -20.0, -20.0]"), obj,
+       "V1 and V2 are the same point"},
+      {"Rf <= Rs", replaced(good, "fall_start_mm = 50.0", "fall_start_mm = 90.0"), obj,
+       "must be greater than fall start"},
+      {"clamp min > max", replaced(good, "clamp = [0.0, 1.0]", "clamp = [1.0, 0.5]"), obj,
+       "clamp min 1 is greater than max 0.5"},
+      {"unknown muscle tag", replaced(good, "tag = \"BOTH\"", "tag = \"SIDEWAYS\""), obj,
+       "unknown muscle tag 'SIDEWAYS'"},
+      {"unknown vertex tag", replaced(good, "[\"UPPER\", \"UPPER\", \"UPPER\", \"LOWER\"]",
+                                      "[\"UPPER\", \"UPER\", \"UPPER\", \"LOWER\"]"),
+       obj, "rig.toml:20:18: error: unknown vertex tag 'UPER'"},
+      {"unknown region", replaced(good, "\"upper\", \"upper\", \"upper\", \"lower\"",
+                                  "\"upper\", \"upper\", \"middle\", \"lower\""),
+       obj, "unknown region 'middle'"},
+      {"index out of range", replaced(good, "mirror = [1, 0, 2, 3]", "mirror = [1, 0, 2, 7]"), obj,
+       "rig.toml:23:20: error: mirror[3] = 7 is out of range"},
+      {"per-vertex list too short", replaced(good, "jaw_weights = [0.0, 0.0, 0.0, 1.0]", "jaw_weights = [0.0, 0.0, 0.0]"),
+       obj, "'jaw_weights' has 3 entries but the skin has 4 vertices"},
+      {"vertex count", replaced(good, "vertex_count = 4", "vertex_count = 5"), obj,
+       "'vertex_count' is 5 but the geometry's skin object has 4 vertices"},
+      {"jaw weight out of range", replaced(good, "[0.0, 0.0, 0.0, 1.0]", "[0.0, 0.0, 0.0, 1.5]"), obj,
+       "outside 0..1"},
+      {"jaw weight on an UPPER vertex", replaced(good, "[0.0, 0.0, 0.0, 1.0]", "[0.0, 0.0, 0.5, 1.0]"),
+       obj, "tag UPPER is not moved by the jaw"},
+      {"mirror pair not mirror images", good, replaced(obj, "v 1 0 0\nv 0 1 0\nv 0 -1 0", "v 1.5 0 0\nv 0 1 0\nv 0 -1 0"),
+       "are not mirror images in x = 0"},
+      {"mirror pair not pointing back", replaced(good, "mirror = [1, 0, 2, 3]", "mirror = [1, 1, 2, 3]"), obj,
+       "pairs must point at each other"},
+      {"asymmetric muscle pair", replaced(good, "v1 = [-50.0, -20.0, -20.0]", "v1 = [-51.0, -20.0, -20.0]"),
+       obj, "are not mirror images"},
+      {"unknown mirror muscle", replaced(good, "mirror = \"zygomatic_major_l\"", "mirror = \"zygomatic_minor_l\""),
+       obj, "mirror 'zygomatic_minor_l' is not a muscle"},
+      {"midline muscle off the midline", replaced(good, "mirror = \"zygomatic_major_l\"", "mirror = \"none\""),
+       obj, "has no mirror partner but is not on the midline"},
+      {"missing key", replaced(good, "spring_k_mm = 10.0\n", ""), obj, "missing key 'spring_k_mm'"},
+      {"eyes not symmetric", replaced(good, "centre = [31.5, 0.0, 0.0]", "centre = [30.0, 0.0, 0.0]"), obj,
+       "the eyes are not mirror images"},
+      {"TOML syntax", replaced(good, "name = \"tiny\"", "name = \"tiny"), obj, "rig.toml:2:"},
+      {"wrong format", replaced(good, "faceanim-face 1", "faceanim-face 9"), obj, "unsupported format"},
+      // OBJ problems carry the OBJ's line and column.
+      {"OBJ bad number", good, replaced(obj, "v 0 1 0\nv 0 -1 0", "v 0 1 0\nv 0 -x 0"),
+       "face.obj:5:5: error: '-x' is not a number"},
+      {"OBJ index out of range", good, replaced(obj, "f 2 1 4", "f 2 1 40"),
+       "face.obj:8:7: error: vertex 40 out of range"},
+      {"OBJ unknown material", good, replaced(obj, "usemtl skin", "usemtl chrome"),
+       "face.obj:6:8: error: unknown material 'chrome'"},
+      {"OBJ face before usemtl", good, replaced(obj, "usemtl skin\n", ""), "before any 'usemtl'"},
+      {"OBJ other object's vertex", good, replaced(obj, "f 8 9 10", "f 1 9 10"),
+       "belongs to an earlier object"},
+      {"OBJ unknown statement", good, replaced(obj, "o eyeball", "curv 1\no eyeball"),
+       "unknown OBJ statement 'curv'"},
+      {"OBJ NaN coordinate", good, replaced(obj, "v 0 -1 0", "v 0 nan 0"), "is not finite"},
+      {"OBJ missing object", good, replaced(obj, "o eyeball", "o eyeballs"), "unknown object 'eyeballs'"},
+      {"OBJ repeated vertex", good, replaced(obj, "f 2 1 4", "f 2 1 2"), "appears twice in one face"},
+  };
+  for (const Broken& c : cases) {
+    const std::string err = firstError(c.rig, c.obj);
+    EXPECT_NE(err.find(c.expected), std::string::npos)
+        << c.what << ": expected \"" << c.expected << "\" in \"" << err << "\"";
+  }
+}
+
+TEST(FaceIo, CollectsAllErrorsOfAFile) {
+  std::string r = replaced(rig(), "zone_deg = 30.0", "zone_deg = 300.0");
+  r = replaced(r, "clamp = [0.0, 1.0]", "clamp = [2.0, 1.0]");
+  try {
+    parseFace(r, "rig.toml", kObj, "face.obj");
+    FAIL() << "no error";
+  } catch (const core::InputError& e) {
+    EXPECT_GE(e.diagnostics().errorCount(), 2);
+  }
+}
+
+TEST(FaceIo, WriteThenLoadRoundTripsExactly) {
+  const Face f = parseFace(rig(), "rig.toml", kObj, "face.obj");
+  const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_test";
+  std::filesystem::remove_all(dir);
+  writeFace(f, dir);
+  const Face g = loadFace(dir);
+  EXPECT_EQ(g.skin.positions, f.skin.positions);
+  EXPECT_EQ(g.skin.triangles, f.skin.triangles);
+  EXPECT_EQ(g.skin.materials, f.skin.materials);
+  EXPECT_EQ(g.vertexTags, f.vertexTags);
+  EXPECT_EQ(g.jawWeights, f.jawWeights);
+  EXPECT_EQ(g.mirrorOf, f.mirrorOf);
+  ASSERT_EQ(g.muscles.size(), f.muscles.size());
+  EXPECT_EQ(g.muscles[1].v2, f.muscles[1].v2);
+  std::filesystem::remove_all(dir);
+}
+
+TEST(FaceIo, MissingFilesAreIoErrors) {
+  EXPECT_THROW(loadFace("/nonexistent/rig.toml"), core::IoError);
+  const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_empty";
+  std::filesystem::create_directories(dir);
+  EXPECT_THROW(loadFace(dir), core::IoError);
+  std::filesystem::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace faceanim::face

@@ -1,0 +1,32 @@
+#pragma once
+
+#include <filesystem>
+#include <string>
+
+#include "face/face.h"
+
+// tools/facegen: the generator of the project's default face (data/face/). See the
+// README, section "face", and data/face/README.md.
+
+namespace faceanim::facegen {
+
+/// Builds the whole default face: skin (with lips, brows, hair, mouth cavity, tongue),
+/// teeth, the eyeball, per-vertex tags, regions, jaw weights and mirror pairs, the jaw,
+/// the eyes and the 34 muscles. Deterministic.
+face::Face buildFace();
+
+/// Skin part of the head (the zipper and ring code in mesher.cpp).
+void buildSkin(face::Face& face);
+/// Upper and lower teeth with their gums, and the eyeball (parts.cpp).
+void buildParts(face::Face& face);
+/// The jaw, eyes and muscles (rig.cpp); needs the skin.
+void buildRig(face::Face& face);
+
+/// Renders front, three-quarter and profile views of `face` at rest into `folder` as
+/// PNG files with a small z-buffer rasteriser (preview.cpp): a check of the geometry
+/// that does not need the Embree renderer. `jawDeg` opens the jaw (lower skin by its
+/// weights, lower teeth rigidly) to look at the lips parting.
+void writePreviews(const face::Face& face, const std::filesystem::path& folder, int width,
+                   float jawDeg);
+
+}  // namespace faceanim::facegen

@@ -1,0 +1,754 @@
+// The skin of the default head: a (azimuth, elevation) grid cast from a point inside
+// the head onto the implicit surface of sculpt.cpp, with concentric edge loops around
+// the mouth and each eye stitched into holes cut in the grid. Only the face's right
+// half (x ≤ 0) and the midline are built; the left half is its exact mirror image.
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <glm/geometric.hpp>
+#include <cstdlib>
+#include <map>
+#include <stdexcept>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+#include "facegen.h"
+#include "sculpt.h"
+
+namespace faceanim::facegen {
+namespace {
+
+using face::Material;
+using glm::uvec3;
+using glm::vec2;
+using glm::vec3;
+
+constexpr float kPi = 3.14159265358979f;
+
+enum class Part : std::uint8_t { kSkin, kLipInner, kCavity, kTongue, kEyeCup };
+
+/// The right half of the skin: vertices with x ≤ 0 (midline ones flagged) and the
+/// triangles among them.
+struct HalfMesh {
+  std::vector<vec3> pos;
+  std::vector<std::uint8_t> midline;
+  std::vector<std::int8_t> lipSide;  ///< +1 upper lip set, −1 lower lip set, 0 neither
+  std::vector<Part> part;
+  std::vector<float> cavityWeight;   ///< jaw weight of cavity vertices (−1: computed)
+  std::vector<uvec3> tris;
+  std::vector<Material> mats;
+
+  std::uint32_t add(vec3 p, bool mid, Part pt, int side = 0, float cw = -1.0f) {
+    if (mid) p.x = 0.0f;
+    if (p.x > 0.0f) p.x = 0.0f;  // never cross the midline
+    pos.push_back(p);
+    midline.push_back(mid ? 1 : 0);
+    lipSide.push_back(static_cast<std::int8_t>(side));
+    part.push_back(pt);
+    cavityWeight.push_back(cw);
+    return static_cast<std::uint32_t>(pos.size() - 1);
+  }
+  void tri(std::uint32_t a, std::uint32_t b, std::uint32_t c, Material m) {
+    if (a == b || b == c || a == c) return;
+    tris.emplace_back(a, b, c);
+    mats.push_back(m);
+  }
+};
+
+/// The material of a skin triangle from where it is: hair above the hairline, brow,
+/// nostril (dark, as the mouth cavity), plain skin.
+Material skinMaterial(const vec3& c, const vec3& n) {
+  if (c.y > hairlineY(headAzimuth(c))) return Material::kHair;
+  if (c.z > -5.0f && inBrow(c.x, c.y)) return Material::kBrow;
+  const float nx = (std::abs(c.x) - 6.3f) / 3.6f, ny = (c.y + 42.3f) / 2.6f;
+  if (c.z > 14.0f && nx * nx + ny * ny < 1.0f && n.y < -0.2f) return Material::kCavity;
+  return Material::kSkin;
+}
+
+vec3 triNormal(const HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+  return glm::cross(h.pos[b] - h.pos[a], h.pos[c] - h.pos[a]);
+}
+
+void skinTri(HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+  const vec3 centroid = (h.pos[a] + h.pos[b] + h.pos[c]) / 3.0f;
+  vec3 n = triNormal(h, a, b, c);
+  const float len = glm::length(n);
+  if (len > 0.0f) n /= len;
+  h.tri(a, b, c, skinMaterial(centroid, n));
+}
+
+bool pointInPolygon(const vec2& p, const std::vector<vec2>& poly) {
+  bool in = false;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const vec2 &a = poly[i], &b = poly[j];
+    if ((a.y > p.y) != (b.y > p.y) && p.x < (b.x - a.x) * (p.y - a.y) / (b.y - a.y) + a.x) in = !in;
+  }
+  return in;
+}
+
+float distToPolygon(const vec2& p, const std::vector<vec2>& poly) {
+  float best = 1e9f;
+  for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
+    const vec2 ab = poly[i] - poly[j];
+    const float t = std::clamp(glm::dot(p - poly[j], ab) / glm::dot(ab, ab), 0.0f, 1.0f);
+    best = std::min(best, glm::length(p - poly[j] - t * ab));
+  }
+  return best;
+}
+
+/// Stitches the open chain `inner` to the open chain `outer` (both running the same
+/// way round a hole, counter-clockwise seen from outside, and starting and ending
+/// together) with triangles, advancing along whichever chain is behind in angle
+/// around `centre`.
+void zipper(HalfMesh& h, const std::vector<std::uint32_t>& inner,
+            const std::vector<std::uint32_t>& outer, const vec2& centre) {
+  auto angles = [&](const std::vector<std::uint32_t>& chain) {
+    std::vector<float> a;
+    float prev = 0.0f;
+    for (std::size_t i = 0; i < chain.size(); ++i) {
+      const vec3& p = h.pos[chain[i]];
+      float ang = std::atan2(p.y - centre.y, p.x - centre.x);
+      if (i > 0) {
+        while (ang < prev - kPi) ang += 2.0f * kPi;
+        while (ang > prev + kPi) ang -= 2.0f * kPi;
+      }
+      a.push_back(ang);
+      prev = ang;
+    }
+    return a;
+  };
+  std::vector<float> ai = angles(inner), ao = angles(outer);
+  // Normalise both to [0, 1] so that they start and end together.
+  auto norm = [](std::vector<float>& a) {
+    const float a0 = a.front(), a1 = a.back();
+    for (float& x : a) x = (x - a0) / (a1 - a0);
+  };
+  norm(ai);
+  norm(ao);
+  std::size_t i = 0, j = 0;
+  while (i + 1 < inner.size() || j + 1 < outer.size()) {
+    const bool advanceInner =
+        j + 1 >= outer.size() || (i + 1 < inner.size() && ai[i + 1] < ao[j + 1]);
+    if (advanceInner) {
+      skinTri(h, inner[i], outer[j], inner[i + 1]);
+      ++i;
+    } else {
+      skinTri(h, inner[i], outer[j], outer[j + 1]);
+      ++j;
+    }
+  }
+}
+
+// --- the grid -------------------------------------------------------------------------
+
+constexpr vec3 kGridOrigin{0.0f, -12.0f, -66.0f};
+
+/// Column azimuths of the right half, from the back (−π) to the front midline (0):
+/// sparse over the back of the head, denser over the ears and the cheeks, densest
+/// over the nose.
+std::vector<float> gridTheta() {
+  std::vector<float> t;
+  auto span = [&](float from, float to, int n) {
+    for (int i = 0; i < n; ++i) t.push_back(from + (to - from) * static_cast<float>(i) / static_cast<float>(n));
+  };
+  span(-180.0f, -125.0f, 4);
+  span(-125.0f, -70.0f, 13);
+  span(-70.0f, -25.0f, 10);
+  span(-25.0f, 0.0f, 8);
+  t.push_back(0.0f);
+  for (float& x : t) x *= kPi / 180.0f;
+  t.front() = -kPi;
+  return t;
+}
+
+std::vector<float> gridPhi() {
+  // Elevation rows (degrees): sparse on the neck and the crown, dense over the face.
+  std::vector<float> phi;
+  auto span = [&](float from, float to, int n) {
+    for (int i = 0; i < n; ++i) phi.push_back(from + (to - from) * static_cast<float>(i) / static_cast<float>(n));
+  };
+  span(-84.0f, -62.0f, 3);
+  span(-62.0f, 30.0f, 30);
+  span(30.0f, 84.0f, 6);
+  phi.push_back(84.0f);
+  for (float& p : phi) p *= kPi / 180.0f;
+  return phi;
+}
+
+vec3 gridDir(float theta, float phi) {
+  return {std::cos(phi) * std::sin(theta), std::sin(phi), std::cos(phi) * std::cos(theta)};
+}
+
+// --- the mouth ------------------------------------------------------------------------
+
+constexpr int kMouthLoop = 48;      // vertices per full loop; the right half is 14..42
+constexpr int kMouthTop = kMouthLoop / 4;
+constexpr int kMouthBottom = 3 * kMouthLoop / 4;
+
+struct MouthRing {
+  float extendMm;       // beyond the corner at x = ±kMouthHalfWidth
+  float vermilion;      // fraction of the vermilion height (rings on the lips), or
+  float skinUpper;      // mm above the vermilion border (rings on the skin)
+  float skinLower;      // mm below the lower vermilion border
+};
+
+constexpr MouthRing kMouthRings[] = {
+    {0.0f, 0.0f, 0.0f, 0.0f},  {0.7f, 0.3f, 0.0f, 0.0f},  {1.4f, 0.64f, 0.0f, 0.0f},
+    {2.0f, 1.0f, 0.0f, 0.0f},  {3.3f, 1.0f, 2.2f, 3.0f},  {5.5f, 1.0f, 5.0f, 7.5f},
+    {8.5f, 1.0f, 8.5f, 12.5f}, {12.5f, 1.0f, 12.5f, 19.0f},
+};
+constexpr int kMouthRingCount = static_cast<int>(sizeof(kMouthRings) / sizeof(kMouthRings[0]));
+constexpr int kLipRings = 4;  // rings 0..3 are the vermilion (lips material between them)
+
+float mouthPsi(int m) { return 2.0f * kPi * static_cast<float>(m) / kMouthLoop; }
+
+/// Front-view position of mouth ring `k` at loop index m (right half: x ≤ 0).
+vec2 mouthRingXY(int k, int m) {
+  const MouthRing& r = kMouthRings[k];
+  const bool upper = m < kMouthLoop / 2;
+  // Compute from the upper-half angle so that the two lips of ring 0 coincide exactly.
+  const int mu = upper ? m : kMouthLoop - m;
+  const float psi = mouthPsi(mu);
+  const float a = kMouthHalfWidth + r.extendMm;
+  float x = a * std::cos(psi);
+  if (mu == kMouthTop) x = 0.0f;
+  const float s = std::max(std::sin(psi), 0.0f);
+  const float xs = x * kMouthHalfWidth / a;  // the lip's x this ring point belongs to
+  float y = lipLineY(x);
+  if (upper) {
+    y += r.vermilion * upperVermilionHeight(xs) + r.skinUpper * std::pow(s, 0.8f);
+  } else {
+    y -= r.vermilion * lowerVermilionHeight(xs) + r.skinLower * std::pow(s, 0.8f);
+  }
+  return {x, y};
+}
+
+// --- the eyes (right eye; the left is its mirror) --------------------------------------
+
+constexpr int kEyeLoop = 32;
+constexpr vec3 kEyeCentre{-kEyeX, 0.0f, 0.0f};
+
+/// The lid margin (palpebral fissure) at loop angle ψ (CCW seen from the front, ψ = 0
+/// pointing to +x, i.e. to the inner corner of the right eye).
+vec2 lidMargin(float psi) {
+  const float cx = -(kCanthusInnerX + kCanthusOuterX) * 0.5f;
+  const float hw = (kCanthusOuterX - kCanthusInnerX) * 0.5f;
+  const float c = std::cos(psi), s = std::sin(psi);
+  const float x = cx + hw * c;
+  // The outer corner sits ~2.5 mm higher than the inner one (canthal tilt).
+  const float yc = -0.8f + 1.3f * (1.0f - c);
+  if (s >= 0.0f) return {x, yc + 4.4f * std::pow(s, 0.85f) * (1.0f + 0.1f * c)};
+  return {x, yc - 5.2f * std::pow(-s, 0.9f) * (1.0f - 0.12f * c)};
+}
+
+/// The loop that the eye's rings grow into: an egg round the orbit.
+vec2 eyeOuter(float psi) {
+  const float c = std::cos(psi), s = std::sin(psi);
+  const float rx = c > 0.0f ? 17.5f : 24.0f;  // medial / lateral
+  const float ry = s > 0.0f ? 22.0f : 18.5f;  // above (brow) / below
+  return {-32.0f + rx * c, 3.0f + ry * s};
+}
+
+struct EyeRing {
+  float blendToOuter;  // 0 = the lid margin's shape, 1 = the outer egg
+  float lidRadius;     // distance from the eyeball centre of the lid surface
+  float toSurface;     // 0 = on the lid sphere, 1 = on the sculpted surface
+};
+
+constexpr EyeRing kEyeRings[] = {
+    {0.0f, 12.35f, 0.0f}, {0.035f, 13.3f, 0.0f}, {0.1f, 13.9f, 0.0f}, {0.22f, 14.2f, 0.15f},
+    {0.4f, 14.5f, 0.5f},  {0.62f, 15.0f, 0.85f}, {0.82f, 15.0f, 1.0f}, {1.0f, 15.0f, 1.0f},
+};
+constexpr int kEyeRingCount = static_cast<int>(sizeof(kEyeRings) / sizeof(kEyeRings[0]));
+
+vec3 eyeRingPoint(int k, int m) {
+  const float psi = 2.0f * kPi * static_cast<float>(m) / kEyeLoop;
+  const EyeRing& r = kEyeRings[k];
+  const vec2 xy = lidMargin(psi) * (1.0f - r.blendToOuter) + eyeOuter(psi) * r.blendToOuter;
+  const vec2 d{xy.x - kEyeCentre.x, xy.y - kEyeCentre.y};
+  const float rho2 = glm::dot(d, d);
+  vec3 onLid{xy.x, xy.y, std::sqrt(std::max(r.lidRadius * r.lidRadius - rho2, 0.0f))};
+  vec3 p = onLid;
+  if (r.toSurface > 0.0f) p = onLid * (1.0f - r.toSurface) + projectFront(xy.x, xy.y) * r.toSurface;
+  // Never inside the eyeball (with a margin for the lids' thickness).
+  const float minR = k == 0 ? 12.3f : 12.9f;
+  const vec3 fromEye = p - kEyeCentre;
+  if (glm::length(fromEye) < minR) p = kEyeCentre + glm::normalize(fromEye) * minR;
+  return p;
+}
+
+}  // namespace
+
+void buildSkin(face::Face& face) {
+  HalfMesh h;
+
+  // --- grid -----------------------------------------------------------------------
+  const std::vector<float> theta = gridTheta();
+  const std::vector<float> phi = gridPhi();
+  const int nc = static_cast<int>(theta.size());  // columns 0..kColumns/2
+  const int nr = static_cast<int>(phi.size());
+  std::vector<std::uint32_t> gid(static_cast<std::size_t>(nc * nr));
+  auto G = [&](int i, int j) -> std::uint32_t& { return gid[static_cast<std::size_t>(j * nc + i)]; };
+  for (int j = 0; j < nr; ++j)
+    for (int i = 0; i < nc; ++i) {
+      const vec3 p = castInward(kGridOrigin, gridDir(theta[static_cast<std::size_t>(i)],
+                                                     phi[static_cast<std::size_t>(j)]),
+                                400.0f);
+      G(i, j) = h.add(p, i == 0 || i == nc - 1, Part::kSkin);
+    }
+  const std::uint32_t bottomPole =
+      h.add(castInward(kGridOrigin, {0.0f, -1.0f, 0.0f}, 400.0f), true, Part::kSkin);
+  const std::uint32_t topPole =
+      h.add(castInward(kGridOrigin, {0.0f, 1.0f, 0.0f}, 400.0f), true, Part::kSkin);
+
+  // --- the mouth's rings, its lips' inner surface and the cavity ----------------------
+  // ring index r: 0..kMouthRingCount−1 outwards; inner rings −1, −2 (lips' inner
+  // surface) and −3..−6 (cavity) stored as mouthInner[0..5].
+  std::vector<std::vector<std::uint32_t>> mouth(kMouthRingCount,
+                                                std::vector<std::uint32_t>(kMouthLoop, 0));
+  std::vector<vec3> ring0(kMouthLoop);
+  for (int k = 0; k < kMouthRingCount; ++k)
+    for (int m = kMouthTop; m <= kMouthBottom; ++m) {
+      const vec2 xy = mouthRingXY(k, m);
+      const vec3 p = projectFront(xy.x, xy.y);
+      if (k == 0) ring0[static_cast<std::size_t>(m)] = p;
+      const bool mid = m == kMouthTop || m == kMouthBottom;
+      int side = 0;
+      if (k < kLipRings) side = m < kMouthLoop / 2 ? 1 : (m > kMouthLoop / 2 ? -1 : 0);
+      mouth[static_cast<std::size_t>(k)][static_cast<std::size_t>(m)] = h.add(p, mid, Part::kSkin, side);
+    }
+  // Ring 0's lips coincide: make the lower lip's positions the upper's bit for bit.
+  for (int m = kMouthLoop / 2 + 1; m <= kMouthBottom; ++m)
+    h.pos[mouth[0][static_cast<std::size_t>(m)]] = h.pos[mouth[0][static_cast<std::size_t>(kMouthLoop - m)]];
+
+  struct InnerRing {
+    float widthScale, rise, depth;  // lips' inner surface: from ring 0
+  };
+  constexpr InnerRing kLipInner[] = {{0.93f, 1.3f, 3.0f}, {0.85f, 4.2f, 6.8f}};
+  struct CavityRing {
+    float zc, curve, halfWidth, up, down;
+  };
+  constexpr CavityRing kCavity[] = {{10.0f, 0.018f, 24.0f, 13.0f, 12.0f},
+                                    {-1.0f, 0.012f, 28.0f, 18.0f, 18.0f},
+                                    {-20.0f, 0.0f, 26.0f, 15.0f, 15.0f},
+                                    {-35.0f, 0.0f, 17.0f, 10.0f, 10.0f}};
+  constexpr int kInnerCount = 2 + 4;
+  std::vector<std::vector<std::uint32_t>> inner(kInnerCount, std::vector<std::uint32_t>(kMouthLoop, 0));
+  for (int k = 0; k < kInnerCount; ++k)
+    for (int m = kMouthTop; m <= kMouthBottom; ++m) {
+      const bool upper = m < kMouthLoop / 2;
+      const float psi = mouthPsi(m);
+      const float s = std::sin(psi);
+      const bool mid = m == kMouthTop || m == kMouthBottom;
+      vec3 p;
+      float cw = -1.0f;
+      Part pt = Part::kLipInner;
+      int side = m < kMouthLoop / 2 ? 1 : (m > kMouthLoop / 2 ? -1 : 0);
+      if (k < 2) {
+        const InnerRing& r = kLipInner[k];
+        const int mu = upper ? m : kMouthLoop - m;
+        const vec3& p0 = ring0[static_cast<std::size_t>(mu)];
+        const float sign = upper ? 1.0f : -1.0f;
+        const float rise = r.rise * std::pow(std::abs(s), 0.5f) * (m == kMouthLoop / 2 ? 0.0f : sign);
+        p = {p0.x * r.widthScale, p0.y + rise, p0.z - r.depth};
+      } else {
+        const CavityRing& r = kCavity[k - 2];
+        const float x = r.halfWidth * std::cos(psi);
+        const float y = kStomionY + (s > 0.0f ? r.up : r.down) * s;
+        p = {x, y, r.zc - r.curve * x * x};
+        pt = Part::kCavity;
+        side = 0;
+        // The roof stays, the floor turns with the jaw, the sides stretch between.
+        cw = 0.5f - 0.5f * std::clamp(s * 2.5f, -1.0f, 1.0f);
+      }
+      inner[static_cast<std::size_t>(k)][static_cast<std::size_t>(m)] = h.add(p, mid, pt, side, cw);
+    }
+  const std::uint32_t cavityPole = h.add({0.0f, kStomionY, -41.0f}, true, Part::kCavity, 0, 0.5f);
+
+  // Quads between consecutive mouth rings, inner to outer:
+  // pole → cavity −6..−3 → lips' inner −2, −1 → ring 0 (the lip line) → … → outer ring.
+  std::vector<const std::vector<std::uint32_t>*> chain;
+  for (int k = kInnerCount - 1; k >= 0; --k) chain.push_back(&inner[static_cast<std::size_t>(k)]);
+  for (int k = 0; k < kMouthRingCount; ++k) chain.push_back(&mouth[static_cast<std::size_t>(k)]);
+  for (int m = kMouthTop; m < kMouthBottom; ++m)
+    h.tri(cavityPole, (*chain[0])[static_cast<std::size_t>(m)], (*chain[0])[static_cast<std::size_t>(m + 1)],
+          Material::kCavity);
+  for (std::size_t c = 0; c + 1 < chain.size(); ++c) {
+    const int outerRing = static_cast<int>(c) + 1 - kInnerCount;  // ring index of chain[c+1]
+    for (int m = kMouthTop; m < kMouthBottom; ++m) {
+      const std::uint32_t a = (*chain[c])[static_cast<std::size_t>(m)];
+      const std::uint32_t b = (*chain[c + 1])[static_cast<std::size_t>(m)];
+      const std::uint32_t cc = (*chain[c + 1])[static_cast<std::size_t>(m + 1)];
+      const std::uint32_t d = (*chain[c])[static_cast<std::size_t>(m + 1)];
+      Material mat = Material::kSkin;
+      if (outerRing <= -2) mat = Material::kCavity;
+      else if (outerRing < kLipRings) mat = Material::kLips;
+      if (mat == Material::kSkin) {
+        skinTri(h, a, b, cc);
+        skinTri(h, a, cc, d);
+      } else {
+        h.tri(a, b, cc, mat);
+        h.tri(a, cc, d, mat);
+      }
+    }
+  }
+
+  // --- the right eye's rings and the cup behind its lids -----------------------------
+  std::vector<std::vector<std::uint32_t>> eye(kEyeRingCount, std::vector<std::uint32_t>(kEyeLoop));
+  for (int k = 0; k < kEyeRingCount; ++k)
+    for (int m = 0; m < kEyeLoop; ++m)
+      eye[static_cast<std::size_t>(k)][static_cast<std::size_t>(m)] = h.add(eyeRingPoint(k, m), false, Part::kSkin);
+  // The cup: from the lid margin back round the eyeball (conjunctiva), so that the eye
+  // corners never show the inside of the head.
+  constexpr int kCupRings = 2;
+  constexpr float kCupRadius = 12.45f;
+  std::vector<std::vector<std::uint32_t>> cup(kCupRings, std::vector<std::uint32_t>(kEyeLoop));
+  for (int k = 0; k < kCupRings; ++k)
+    for (int m = 0; m < kEyeLoop; ++m) {
+      const vec3 d0 = glm::normalize(h.pos[eye[0][static_cast<std::size_t>(m)]] - kEyeCentre);
+      const float polar = std::acos(std::clamp(d0.z, -1.0f, 1.0f)) + (k == 0 ? 0.3f : 0.9f);
+      const float az = std::atan2(d0.y, d0.x);
+      const float sp = std::sin(std::min(polar, 2.8f));
+      const vec3 d{sp * std::cos(az), sp * std::sin(az), std::cos(std::min(polar, 2.8f))};
+      cup[static_cast<std::size_t>(k)][static_cast<std::size_t>(m)] =
+          h.add(kEyeCentre + kCupRadius * d, false, Part::kEyeCup);
+    }
+  const std::uint32_t cupPole = h.add(kEyeCentre + vec3(0.0f, 0.0f, -kCupRadius), false, Part::kEyeCup);
+  {
+    std::vector<const std::vector<std::uint32_t>*> ec;
+    ec.push_back(&cup[1]);
+    ec.push_back(&cup[0]);
+    for (int k = 0; k < kEyeRingCount; ++k) ec.push_back(&eye[static_cast<std::size_t>(k)]);
+    for (int m = 0; m < kEyeLoop; ++m) {
+      const int m1 = (m + 1) % kEyeLoop;
+      h.tri(cupPole, cup[1][static_cast<std::size_t>(m)], cup[1][static_cast<std::size_t>(m1)], Material::kCavity);
+    }
+    for (std::size_t c = 0; c + 1 < ec.size(); ++c)
+      for (int m = 0; m < kEyeLoop; ++m) {
+        const int m1 = (m + 1) % kEyeLoop;
+        const std::uint32_t a = (*ec[c])[static_cast<std::size_t>(m)];
+        const std::uint32_t b = (*ec[c + 1])[static_cast<std::size_t>(m)];
+        const std::uint32_t cc = (*ec[c + 1])[static_cast<std::size_t>(m1)];
+        const std::uint32_t d = (*ec[c])[static_cast<std::size_t>(m1)];
+        if (c == 0) {
+          h.tri(a, b, cc, Material::kCavity);
+          h.tri(a, cc, d, Material::kCavity);
+        } else if (c == 1) {
+          h.tri(a, b, cc, Material::kLips);  // conjunctiva / caruncle, pink
+          h.tri(a, cc, d, Material::kLips);
+        } else {
+          skinTri(h, a, b, cc);
+          skinTri(h, a, cc, d);
+        }
+      }
+  }
+
+  // --- holes in the grid for the mouth and the eye -----------------------------------
+  std::vector<vec2> mouthPoly, eyePoly;
+  for (int m = 0; m < kMouthLoop; ++m) {
+    // The full loop for the inside test: the left half is the mirror of the right.
+    const bool right = m >= kMouthTop && m <= kMouthBottom;
+    const int mr = right ? m : ((kMouthLoop / 2 - m) % kMouthLoop + kMouthLoop) % kMouthLoop;
+    vec2 xy = mouthRingXY(kMouthRingCount - 1, mr);
+    if (!right) xy.x = -xy.x;
+    mouthPoly.push_back(xy);
+  }
+  for (int m = 0; m < kEyeLoop; ++m) {
+    const vec3& p = h.pos[eye[kEyeRingCount - 1][static_cast<std::size_t>(m)]];
+    eyePoly.emplace_back(p.x, p.y);
+  }
+  constexpr float kHoleMarginMm = 1.8f;
+  auto inHole = [&](const vec3& p, const std::vector<vec2>& poly) {
+    if (p.z < -25.0f) return false;
+    const vec2 xy{p.x, p.y};
+    return pointInPolygon(xy, poly) || distToPolygon(xy, poly) < kHoleMarginMm;
+  };
+  const int ncell = nc - 1, nrow = nr - 1;
+  std::vector<int> removed(static_cast<std::size_t>(ncell * nrow), 0);  // 0 kept, 1 mouth, 2 eye
+  auto R = [&](int i, int j) -> int& { return removed[static_cast<std::size_t>(j * ncell + i)]; };
+  for (int j = 0; j < nrow; ++j)
+    for (int i = 0; i < ncell; ++i)
+      for (auto [di, dj] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
+        const vec3& p = h.pos[G(i + di, j + dj)];
+        if (inHole(p, mouthPoly)) R(i, j) = 1;
+        else if (inHole(p, eyePoly)) R(i, j) = 2;
+      }
+  // Cell state with the mirror across the midline column and nothing beyond the rows.
+  auto cellAt = [&](int i, int j) -> int {
+    if (j < 0 || j >= nrow) return 0;
+    if (i >= ncell) i = 2 * ncell - 1 - i;
+    if (i < 0) i = -1 - i;
+    return R(i, j);
+  };
+  // Fill notches and pinches so that each hole's boundary is one simple loop.
+  for (bool changed = true; changed;) {
+    changed = false;
+    for (int j = 0; j < nrow; ++j)
+      for (int i = 0; i < ncell; ++i) {
+        if (R(i, j) != 0) continue;
+        for (int hole : {1, 2}) {
+          const bool l = cellAt(i - 1, j) == hole, r = cellAt(i + 1, j) == hole;
+          const bool d = cellAt(i, j - 1) == hole, u = cellAt(i, j + 1) == hole;
+          // Two hole cells touching only at a corner of this cell.
+          const bool pinch = (l && u && cellAt(i - 1, j + 1) != hole) ||
+                             (u && r && cellAt(i + 1, j + 1) != hole) ||
+                             (r && d && cellAt(i + 1, j - 1) != hole) ||
+                             (d && l && cellAt(i - 1, j - 1) != hole);
+          if ((l && r) || (u && d) || (l + r + u + d >= 3) || pinch) {
+            R(i, j) = hole;
+            changed = true;
+            break;
+          }
+        }
+      }
+  }
+  if (std::getenv("FACEGEN_DEBUG")) {
+    for (int j = nrow - 1; j >= 0; --j) {
+      std::string line;
+      for (int i = 0; i < ncell; ++i) line += ".me"[R(i, j)];
+      fmt::print(stderr, "{:2} {}\n", j, line);
+    }
+  }
+  // Grid quads that stay.
+  for (int j = 0; j < nrow; ++j)
+    for (int i = 0; i < ncell; ++i) {
+      if (R(i, j) != 0) continue;
+      const std::uint32_t a = G(i, j), b = G(i + 1, j), c = G(i + 1, j + 1), d = G(i, j + 1);
+      // One material per quad (a cleaner hairline than per triangle), split along the
+      // shorter diagonal.
+      const vec3 centre = 0.25f * (h.pos[a] + h.pos[b] + h.pos[c] + h.pos[d]);
+      vec3 n = glm::cross(h.pos[c] - h.pos[a], h.pos[d] - h.pos[b]);
+      if (glm::length(n) > 0.0f) n = glm::normalize(n);
+      const Material mat = skinMaterial(centre, n);
+      if (glm::length(h.pos[a] - h.pos[c]) <= glm::length(h.pos[b] - h.pos[d])) {
+        h.tri(a, b, c, mat);
+        h.tri(a, c, d, mat);
+      } else {
+        h.tri(a, b, d, mat);
+        h.tri(b, c, d, mat);
+      }
+    }
+  for (int i = 0; i < ncell; ++i) {
+    skinTri(h, G(i, 0), bottomPole, G(i + 1, 0));
+    skinTri(h, G(i, nr - 1), G(i + 1, nr - 1), topPole);
+  }
+  // Each hole's boundary, as directed edges of its cells (counter-clockwise round the hole).
+  auto boundary = [&](int hole) {
+    std::map<std::uint32_t, std::uint32_t> next;
+    std::map<std::uint32_t, int> incoming;
+    for (int j = 0; j < nrow; ++j)
+      for (int i = 0; i < ncell; ++i) {
+        if (R(i, j) != hole) continue;
+        const std::uint32_t a = G(i, j), b = G(i + 1, j), c = G(i + 1, j + 1), d = G(i, j + 1);
+        const std::array<std::tuple<std::uint32_t, std::uint32_t, int, int>, 4> edges{
+            {{a, b, i, j - 1}, {b, c, i + 1, j}, {c, d, i, j + 1}, {d, a, i - 1, j}}};
+        for (const auto& [from, to, ni, nj] : edges) {
+          if (cellAt(ni, nj) == hole) continue;
+          if (ni >= ncell) continue;  // the midline column: continues in the mirror half
+          if (next.count(from))
+            throw core::InternalError(fmt::format("facegen: hole {} boundary is not simple at cell ({}, {})", hole, i, j));
+          next[from] = to;
+          ++incoming[to];
+        }
+      }
+    return std::pair{next, incoming};
+  };
+  {  // mouth: an open chain from the top midline vertex round the right to the bottom one
+    auto [next, incoming] = boundary(1);
+    std::uint32_t start = 0;
+    int starts = 0;
+    for (const auto& [from, to] : next)
+      if (!incoming.count(from)) {
+        start = from;
+        ++starts;
+      }
+    if (starts != 1) throw core::InternalError("facegen: the mouth hole's boundary is not one chain");
+    std::vector<std::uint32_t> outer{start};
+    while (next.count(outer.back())) outer.push_back(next[outer.back()]);
+    if (outer.size() != next.size() + 1 || !h.midline[outer.front()] || !h.midline[outer.back()])
+      throw core::InternalError("facegen: the mouth hole's boundary does not run midline to midline");
+    std::vector<std::uint32_t> ringChain;
+    for (int m = kMouthTop; m <= kMouthBottom; ++m)
+      ringChain.push_back(mouth[kMouthRingCount - 1][static_cast<std::size_t>(m)]);
+    zipper(h, ringChain, outer, {0.0f, kStomionY - 3.0f});
+  }
+  {  // eye: a closed loop
+    auto [next, incoming] = boundary(2);
+    if (next.empty()) throw core::InternalError("facegen: no eye hole");
+    // Start at the grid vertex nearest in angle to the outer ring's vertex 0.
+    const vec2 centre{-32.0f, 3.0f};
+    const vec3& r0 = h.pos[eye[kEyeRingCount - 1][0]];
+    const float a0 = std::atan2(r0.y - centre.y, r0.x - centre.x);
+    std::uint32_t start = next.begin()->first;
+    float best = 1e9f;
+    for (const auto& [from, to] : next) {
+      const vec3& p = h.pos[from];
+      float da = std::abs(std::remainder(std::atan2(p.y - centre.y, p.x - centre.x) - a0, 2.0f * kPi));
+      if (da < best) {
+        best = da;
+        start = from;
+      }
+    }
+    std::vector<std::uint32_t> outer{start};
+    while (true) {
+      const std::uint32_t n = next.at(outer.back());
+      outer.push_back(n);
+      if (n == start) break;
+      if (outer.size() > next.size() + 1) throw core::InternalError("facegen: the eye hole's boundary is not one loop");
+    }
+    if (outer.size() != next.size() + 1) throw core::InternalError("facegen: the eye hole's boundary is not one loop");
+    std::vector<std::uint32_t> ringChain;
+    for (int m = 0; m <= kEyeLoop; ++m)
+      ringChain.push_back(eye[kEyeRingCount - 1][static_cast<std::size_t>(m % kEyeLoop)]);
+    zipper(h, ringChain, outer, centre);
+  }
+
+  // --- the tongue: a flattened ellipsoid on the floor of the mouth --------------------
+  {
+    constexpr int kLon = 10, kLat = 6;  // half: longitudes −π..0
+    const vec3 c{0.0f, kStomionY - 7.5f, -15.0f};
+    const vec3 r{16.5f, 5.0f, 21.0f};
+    std::vector<std::vector<std::uint32_t>> t(kLat, std::vector<std::uint32_t>(kLon + 1));
+    for (int la = 0; la < kLat; ++la) {
+      const float ph = -kPi / 2.0f + kPi * static_cast<float>(la + 1) / (kLat + 1);
+      for (int lo = 0; lo <= kLon; ++lo) {
+        const float th = -kPi + kPi * static_cast<float>(lo) / kLon;
+        vec3 p = c + r * gridDir(th, ph);
+        if (p.y > c.y) p.y = c.y + (p.y - c.y) * 0.8f;  // flatter on top
+        t[static_cast<std::size_t>(la)][static_cast<std::size_t>(lo)] =
+            h.add(p, lo == 0 || lo == kLon, Part::kTongue);
+      }
+    }
+    const std::uint32_t bot = h.add(c - vec3(0.0f, r.y, 0.0f), true, Part::kTongue);
+    const std::uint32_t top = h.add(c + vec3(0.0f, r.y * 0.8f, 0.0f), true, Part::kTongue);
+    for (int la = 0; la + 1 < kLat; ++la)
+      for (int lo = 0; lo < kLon; ++lo) {
+        const auto a = t[static_cast<std::size_t>(la)][static_cast<std::size_t>(lo)];
+        const auto b = t[static_cast<std::size_t>(la)][static_cast<std::size_t>(lo + 1)];
+        const auto cc = t[static_cast<std::size_t>(la + 1)][static_cast<std::size_t>(lo + 1)];
+        const auto d = t[static_cast<std::size_t>(la + 1)][static_cast<std::size_t>(lo)];
+        h.tri(a, b, cc, Material::kTongue);
+        h.tri(a, cc, d, Material::kTongue);
+      }
+    for (int lo = 0; lo < kLon; ++lo) {
+      h.tri(t[0][static_cast<std::size_t>(lo)], bot, t[0][static_cast<std::size_t>(lo + 1)], Material::kTongue);
+      h.tri(t[kLat - 1][static_cast<std::size_t>(lo)], t[kLat - 1][static_cast<std::size_t>(lo + 1)], top,
+            Material::kTongue);
+    }
+  }
+
+  // --- drop unused vertices, mirror, and fill in the rig's per-vertex data ------------
+  std::vector<std::int64_t> remap(h.pos.size(), -1);
+  for (const uvec3& t : h.tris)
+    for (int k = 0; k < 3; ++k) remap[t[k]] = 0;
+  std::vector<std::uint32_t> keep;
+  for (std::size_t v = 0; v < h.pos.size(); ++v)
+    if (remap[v] == 0) {
+      remap[v] = static_cast<std::int64_t>(keep.size());
+      keep.push_back(static_cast<std::uint32_t>(v));
+    }
+  const std::size_t nRight = keep.size();
+  std::vector<std::uint32_t> mirrorIdx(nRight);
+  std::vector<std::uint32_t> src;  // half-mesh vertex of every full vertex
+  for (std::uint32_t v : keep) src.push_back(v);
+  for (std::size_t i = 0; i < nRight; ++i) {
+    if (h.midline[keep[i]]) {
+      mirrorIdx[i] = static_cast<std::uint32_t>(i);
+    } else {
+      mirrorIdx[i] = static_cast<std::uint32_t>(src.size());
+      src.push_back(keep[i]);
+    }
+  }
+  face::TriMesh& skin = face.skin;
+  skin = {};
+  const std::size_t n = src.size();
+  skin.positions.resize(n);
+  std::vector<std::uint32_t> mirrorOf(n);
+  for (std::size_t i = 0; i < nRight; ++i) {
+    const vec3 p = h.pos[keep[i]];
+    skin.positions[i] = p;
+    mirrorOf[i] = mirrorIdx[i];
+    if (mirrorIdx[i] != i) {
+      skin.positions[mirrorIdx[i]] = {-p.x, p.y, p.z};
+      mirrorOf[mirrorIdx[i]] = static_cast<std::uint32_t>(i);
+    }
+  }
+  for (std::size_t t = 0; t < h.tris.size(); ++t) {
+    const uvec3& tr = h.tris[t];
+    const uvec3 r{static_cast<std::uint32_t>(remap[tr.x]), static_cast<std::uint32_t>(remap[tr.y]),
+                  static_cast<std::uint32_t>(remap[tr.z])};
+    skin.triangles.push_back(r);
+    skin.materials.push_back(h.mats[t]);
+  }
+  for (std::size_t t = 0; t < h.tris.size(); ++t) {
+    const uvec3 r = skin.triangles[t];
+    const uvec3 m{mirrorIdx[r.x], mirrorIdx[r.z], mirrorIdx[r.y]};
+    // A triangle with all three corners on the midline is its own mirror image.
+    if (m.x == r.x && m.y == r.z && m.z == r.y) continue;
+    skin.triangles.push_back(m);
+    skin.materials.push_back(skin.materials[t]);
+  }
+  face.mirrorOf = mirrorOf;
+
+  // Jaw weights (paper section 4.3, Figure 1): 1 on the chin and lower lip, 0 on the
+  // upper face, a smooth band through the mouth corners that widens over the cheeks.
+  face.jawWeights.assign(n, 0.0f);
+  face.vertexTags.assign(n, face::VertexTag::kUpper);
+  face.regions.assign(n, face::Region::kUpper);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t hv = src[i];
+    const vec3 p = skin.positions[i];
+    const float ax = std::abs(p.x);
+    float w = 0.0f;
+    face::VertexTag tag = face::VertexTag::kBoth;
+    switch (h.part[hv]) {
+      case Part::kTongue:
+        w = 1.0f;
+        tag = face::VertexTag::kJawRot;
+        break;
+      case Part::kCavity:
+        w = h.cavityWeight[hv];
+        tag = face::VertexTag::kJawRot;
+        break;
+      case Part::kEyeCup:
+        w = 0.0f;
+        break;
+      case Part::kSkin:
+      case Part::kLipInner: {
+        // Height below the line of the closed lips, extended back and up to the joints.
+        const float line = lipLineY(std::min(ax, kMouthHalfWidth)) + 0.36f * std::max(8.0f - p.z, 0.0f);
+        const float below = line - p.y;
+        const float band = 2.5f + 0.75f * std::max(ax - 22.0f, 0.0f) + 0.1f * std::max(8.0f - p.z, 0.0f);
+        const float base = smoothstep(-band, band, below);
+        const float corner = smoothstep(kMouthHalfWidth - 15.0f, kMouthHalfWidth + 0.5f, ax);
+        const int side = h.lipSide[hv];
+        if (side > 0) w = base * corner;
+        else if (side < 0) w = 1.0f - (1.0f - base) * corner;
+        else w = base;
+        // Nothing behind the jaw joints or down the neck follows the jaw.
+        const float mandibleBorder = kMentonY + 0.42f * std::max(8.0f - p.z, 0.0f);
+        const float underJaw = mandibleBorder - p.y;
+        w *= smoothstep(-96.0f, -70.0f, p.z) * (1.0f - smoothstep(-4.0f, 40.0f, underJaw));
+        break;
+      }
+    }
+    if (w < 1e-3f) w = 0.0f;
+    if (w > 0.999f) w = 1.0f;
+    face.jawWeights[i] = w;
+    face::Region region = face::Region::kIntermediate;
+    if (w == 0.0f) region = face::Region::kUpper;
+    if (w == 1.0f) region = face::Region::kLower;
+    face.regions[i] = region;
+    if (tag != face::VertexTag::kJawRot) {
+      tag = region == face::Region::kUpper   ? face::VertexTag::kUpper
+            : region == face::Region::kLower ? face::VertexTag::kLower
+                                             : face::VertexTag::kBoth;
+    }
+    face.vertexTags[i] = tag;
+  }
+}
+
+}  // namespace faceanim::facegen

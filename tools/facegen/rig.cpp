@@ -1,0 +1,162 @@
+// The rig of the default face: jaw joints, eyes and the paper's 34 linear muscles
+// (section 4.2), placed where the anatomy puts them on this head.
+
+#include <glm/geometric.hpp>
+#include <string>
+
+#include "facegen.h"
+#include "sculpt.h"
+
+namespace faceanim::facegen {
+namespace {
+
+using face::MotionTag;
+using face::Muscle;
+using glm::vec3;
+
+/// A point on the skin seen from the front at (x, y), `depthMm` under the surface.
+vec3 skinPoint(float x, float y, float depthMm) {
+  return projectFront(x, y) - vec3(0.0f, 0.0f, depthMm);
+}
+
+struct Spec {
+  const char* name;
+  vec3 v1;        // bony attachment (left side, x > 0)
+  vec3 v2;        // insertion (a skin point: x, y in front view; z ignored)
+  float v2Depth;  // mm under the skin
+  float zoneDeg, rsFrac, rfExtraMm, kMm;
+  MotionTag tag;
+};
+
+Muscle make(const Spec& s, const std::string& name, float xSign) {
+  Muscle m;
+  m.name = name;
+  m.v1 = {xSign * s.v1.x, s.v1.y, s.v1.z};
+  const vec3 v2 = skinPoint(s.v2.x, s.v2.y, s.v2Depth);
+  m.v2 = {xSign * v2.x, v2.y, v2.z};
+  const float len = glm::length(m.v2 - m.v1);
+  m.zoneDeg = s.zoneDeg;
+  // Rs near the insertion so that the insertion moves most; Rf beyond it, so the pull
+  // reaches a little past the insertion into the lips or brow and fades there.
+  m.fallStart = len * s.rsFrac;
+  m.fallFinish = len + s.rfExtraMm;
+  m.springK = s.kMm;
+  m.clampMin = 0.0f;
+  m.clampMax = 1.0f;
+  m.tag = s.tag;
+  return m;
+}
+
+}  // namespace
+
+void buildRig(face::Face& face) {
+  face.name = "faceanim default head";
+  face.eyes[0] = {{-kEyeX, 0.0f, 0.0f}, kEyeRadius};
+  face.eyes[1] = {{kEyeX, 0.0f, 0.0f}, kEyeRadius};
+  // The condyles sit just in front of the ears (tragus ~ z −80), level with the
+  // bottom of the nose, ~100 mm behind the incisors (face-facts.md, "Jaw").
+  face.jaw.jointRight = {-50.0f, -35.0f, -75.0f};
+  face.jaw.jointLeft = {50.0f, -35.0f, -75.0f};
+  face.jaw.maxOpenDeg = 30.0f;
+
+  face.muscles.clear();
+  // Orbicularis oris as four linear muscles (paper, Figure 4): the vertical parts have
+  // a 140° zone, the horizontal ones 40°. Their V1 lie in front of the mouth so that
+  // contraction closes the lips towards the lip line and pushes them forward (pursing,
+  // rounding), and the horizontal ones draw the corners in.
+  {
+    Muscle up;
+    up.name = "orbicularis_oris_upper";
+    up.v1 = {0.0f, kStomionY - 1.0f, 38.0f};
+    up.v2 = skinPoint(0.0f, kStomionY + 5.0f, 1.0f);
+    up.zoneDeg = 140.0f;
+    up.fallStart = 13.0f;
+    up.fallFinish = 28.0f;
+    up.springK = 4.0f;
+    up.tag = MotionTag::kUpper;
+    Muscle lo = up;
+    lo.name = "orbicularis_oris_lower";
+    lo.v1 = {0.0f, kStomionY - 1.0f, 37.0f};
+    lo.v2 = skinPoint(0.0f, kStomionY - 6.0f, 1.0f);
+    lo.tag = MotionTag::kLower;
+    face.muscles.push_back(up);
+    face.muscles.push_back(lo);
+    Muscle l;
+    l.name = "orbicularis_oris_l";
+    l.v1 = {6.0f, kStomionY, 32.0f};
+    l.v2 = skinPoint(kMouthHalfWidth - 1.0f, kStomionY + 0.5f, 1.0f);
+    l.zoneDeg = 40.0f;
+    const float len = glm::length(l.v2 - l.v1);
+    l.fallStart = len * 0.85f;
+    l.fallFinish = len + 14.0f;
+    l.springK = 10.0f;
+    l.tag = MotionTag::kBoth;
+    Muscle r = l;
+    r.name = "orbicularis_oris_r";
+    r.v1.x = -l.v1.x;
+    r.v2.x = -l.v2.x;
+    const int li = static_cast<int>(face.muscles.size());
+    l.mirror = li + 1;
+    r.mirror = li;
+    face.muscles.push_back(l);
+    face.muscles.push_back(r);
+  }
+  // The 15 pairs, left side (x > 0); the right is the mirror image.
+  //  name, V1 (bone), V2 (skin, front view), depth, zone°, Rs/|V1V2|, Rf − |V1V2|, k, tag
+  const Spec kPairs[] = {
+      // Zygomatic major: zygomatic bone → modiolus beside the mouth corner; smiling
+      // pulls the corner up, out and back ~10 mm.
+      {"zygomatic_major", {58.0f, -17.0f, -22.0f}, {29.5f, -66.5f, 0}, 2.0f, 30.0f, 0.9f, 16.0f, 12.0f, MotionTag::kBoth},
+      // Zygomatic minor: zygoma, medial → upper lip lateral to the philtrum.
+      {"zygomatic_minor", {44.0f, -22.0f, -6.0f}, {15.0f, -58.5f, 0}, 2.0f, 25.0f, 0.9f, 12.0f, 5.0f, MotionTag::kUpper},
+      // Risorius: the fascia over the masseter → mouth corner; pulls it sideways.
+      {"risorius", {64.0f, -72.0f, -30.0f}, {28.5f, -68.0f, 0}, 2.0f, 25.0f, 0.9f, 14.0f, 8.0f, MotionTag::kBoth},
+      // Levator labii superioris: infraorbital margin → upper lip.
+      {"levator_labii_superioris", {26.0f, -16.0f, 6.0f}, {11.0f, -57.5f, 0}, 2.0f, 25.0f, 0.9f, 10.0f, 5.5f, MotionTag::kUpper},
+      // Levator labii superioris alaeque nasi: frontal process of the maxilla beside the
+      // nasal bridge → the ala and the upper lip (the sneer).
+      {"levator_labii_superioris_alaeque_nasi", {11.0f, -2.0f, 12.0f}, {13.0f, -50.0f, 0}, 2.0f, 20.0f, 0.9f, 10.0f, 5.0f, MotionTag::kUpper},
+      // Levator anguli oris: canine fossa → the corner, lifting it.
+      {"levator_anguli_oris", {22.0f, -38.0f, 4.0f}, {27.0f, -64.5f, 0}, 2.0f, 30.0f, 0.85f, 10.0f, 5.0f, MotionTag::kBoth},
+      // Depressor anguli oris: lower border of the mandible → the corner, pulling it down.
+      {"depressor_anguli_oris", {34.0f, -109.0f, -8.0f}, {27.5f, -71.0f, 0}, 2.0f, 30.0f, 0.9f, 10.0f, 7.0f, MotionTag::kLower},
+      // Depressor labii inferioris: mandible beside the chin → the lower lip.
+      {"depressor_labii_inferioris", {19.0f, -110.0f, 2.0f}, {10.0f, -75.5f, 0}, 2.0f, 25.0f, 0.9f, 9.0f, 6.0f, MotionTag::kLower},
+      // Mentalis: incisive fossa of the mandible → the chin's skin (raises and pouts
+      // the lower lip, wrinkles the chin).
+      {"mentalis", {5.0f, -86.0f, 5.0f}, {7.0f, -103.0f, 0}, 2.0f, 40.0f, 0.85f, 10.0f, 4.0f, MotionTag::kLower},
+      // Buccinator: pterygomandibular raphe behind the molars → the corner, pulling it
+      // back (compressing the cheek).
+      {"buccinator", {44.0f, -68.0f, -36.0f}, {28.0f, -68.0f, 0}, 3.0f, 20.0f, 0.9f, 10.0f, 6.0f, MotionTag::kBoth},
+      // Platysma: the fascia low on the neck → the lower face beside the chin.
+      {"platysma", {56.0f, -190.0f, -35.0f}, {31.0f, -93.0f, 0}, 2.0f, 25.0f, 0.88f, 14.0f, 6.0f, MotionTag::kLower},
+      // Frontalis, inner and outer parts: the galea on the scalp → the brows.
+      {"frontalis_inner", {15.0f, 95.0f, -18.0f}, {17.0f, 16.0f, 0}, 2.0f, 18.0f, 0.9f, 12.0f, 8.0f, MotionTag::kUpper},
+      {"frontalis_outer", {40.0f, 92.0f, -28.0f}, {41.0f, 18.0f, 0}, 2.0f, 18.0f, 0.9f, 12.0f, 7.0f, MotionTag::kUpper},
+      // Corrugator supercilii: medial supraorbital rim → the middle of the brow, pulling
+      // it down and in (frowning).
+      {"corrugator_supercilii", {6.0f, 12.0f, 16.0f}, {27.0f, 17.0f, 0}, 2.0f, 30.0f, 0.85f, 8.0f, 4.0f, MotionTag::kUpper},
+      // Orbicularis oculi (its lower part as a linear muscle): the medial palpebral
+      // ligament → the lower lid and cheek, raising them (squinting).
+      {"orbicularis_oculi", {17.0f, 0.5f, 6.0f}, {36.0f, -11.0f, 0}, 1.5f, 35.0f, 0.85f, 8.0f, 3.0f, MotionTag::kUpper},
+  };
+  for (const Spec& s : kPairs) {
+    const int li = static_cast<int>(face.muscles.size());
+    Muscle l = make(s, std::string(s.name) + "_l", 1.0f);
+    Muscle r = make(s, std::string(s.name) + "_r", -1.0f);
+    l.mirror = li + 1;
+    r.mirror = li;
+    face.muscles.push_back(l);
+    face.muscles.push_back(r);
+  }
+}
+
+face::Face buildFace() {
+  face::Face face;
+  buildSkin(face);
+  buildParts(face);
+  buildRig(face);
+  return face;
+}
+
+}  // namespace faceanim::facegen

@@ -1,0 +1,275 @@
+#include "sculpt.h"
+
+#include <algorithm>
+#include <cmath>
+#include <glm/geometric.hpp>
+
+namespace faceanim::facegen {
+namespace {
+
+using glm::vec3;
+
+constexpr float kPi = 3.14159265358979f;
+
+// Signed-distance style primitives (approximate distances are enough: the mesher only
+// needs the zero set and a field that grows roughly like a distance near it).
+
+/// Ellipsoid (Quilez' bound: k0·(k0 − 1)/k1), exact on the surface.
+float ellipsoid(const vec3& p, const vec3& c, const vec3& r) {
+  const vec3 q = p - c;
+  const float k0 = glm::length(q / r);
+  const float k1 = glm::length(q / (r * r));
+  if (k1 < 1e-6f) return -std::min(r.x, std::min(r.y, r.z));
+  return k0 * (k0 - 1.0f) / k1;
+}
+
+/// A capsule whose radius goes linearly from ra at a to rb at b.
+float cone(const vec3& p, const vec3& a, const vec3& b, float ra, float rb) {
+  const vec3 ab = b - a;
+  const float h = std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0f, 1.0f);
+  return glm::length(p - a - h * ab) - (ra + (rb - ra) * h);
+}
+
+/// Polynomial smooth minimum (union) with blend width k.
+float smin(float a, float b, float k) {
+  const float h = std::max(k - std::abs(a - b), 0.0f) / k;
+  return std::min(a, b) - h * h * k * 0.25f;
+}
+/// Smooth subtraction of b from a.
+float ssub(float a, float b, float k) { return -smin(-a, b, k); }
+
+float gauss(float x, float sigma) { return std::exp(-(x * x) / (2.0f * sigma * sigma)); }
+
+/// Mirror-symmetric: everything is built for x ≥ 0 and evaluated at |x|.
+vec3 sym(const vec3& p) { return {std::abs(p.x), p.y, p.z}; }
+
+/// A point p rotated about the x axis by `rad` around `c` (for tilting the ears).
+vec3 rotX(const vec3& p, const vec3& c, float rad) {
+  const vec3 q = p - c;
+  const float cs = std::cos(rad), sn = std::sin(rad);
+  return c + vec3(q.x, cs * q.y - sn * q.z, sn * q.y + cs * q.z);
+}
+
+/// Distance from the 2-D point p to the segment ab, signed by the side (positive to the
+/// left of a→b), and the position t ∈ [0, 1] along it.
+float segmentSide(const glm::vec2& p, const glm::vec2& a, const glm::vec2& b, float& t) {
+  const glm::vec2 ab = b - a;
+  t = std::clamp(glm::dot(p - a, ab) / glm::dot(ab, ab), 0.0f, 1.0f);
+  const glm::vec2 d = p - (a + t * ab);
+  const float cross = ab.x * (p - a).y - ab.y * (p - a).x;
+  return cross >= 0.0f ? glm::length(d) : -glm::length(d);
+}
+
+// --- the lips (offsets in mm, added in front of the muzzle) ---------------------------
+
+/// 1 across the mouth, 0 at and beyond the corners.
+float mouthTaper(float x, float power) {
+  const float t = std::abs(x) / (kMouthHalfWidth + 0.5f);
+  return t >= 1.0f ? 0.0f : std::pow(1.0f - t * t, power);
+}
+
+float lipOffset(float x, float y) {
+  const float dy = y - lipLineY(x);
+  if (dy >= 0.0f) {
+    const float hb = upperVermilionHeight(x);
+    const float taper = mouthTaper(x, 0.45f);
+    const float rise = 0.5f + 0.5f * smoothstep(-0.5f, 3.5f, dy);
+    const float drop = 1.0f - smoothstep(hb - 1.2f, hb + 1.6f, dy);
+    const float vermilion = 3.4f * taper * rise * drop;
+    const float roll = 0.45f * taper * gauss(dy - hb, 0.8f);
+    // The upper lip's skin (philtrum) stands a little in front of the muzzle and slopes
+    // back to the nose; the philtral columns run from the bow's peaks to the columella.
+    const float skinFade = (1.0f - smoothstep(hb, hb + 15.0f, dy)) * smoothstep(hb - 2.0f, hb, dy);
+    const float skin = 1.4f * mouthTaper(x * 0.8f, 1.0f) * skinFade;
+    const float up = std::clamp((dy - hb) / 14.0f, 0.0f, 1.0f);
+    const float colX = 5.0f - 1.8f * up;
+    const float columns = 0.75f * skinFade * (gauss(std::abs(x) - colX, 1.3f)) -
+                          0.35f * skinFade * gauss(x, 1.6f);
+    return vermilion + roll + skin + columns;
+  }
+  const float hb = lowerVermilionHeight(x);
+  const float taper = mouthTaper(x, 0.5f);
+  const float d = -dy;
+  const float rise = 0.55f + 0.45f * smoothstep(-0.5f, 4.5f, d);
+  const float drop = 1.0f - smoothstep(hb - 2.5f, hb + 2.0f, d);
+  const float vermilion = 3.2f * taper * rise * drop;
+  // The labiomental fold under the lower lip, then the chin.
+  const float fold = -1.8f * mouthTaper(x * 0.75f, 1.0f) * gauss(d - hb - 4.5f, 3.0f);
+  return vermilion + fold;
+}
+
+// --- the nose ------------------------------------------------------------------------
+
+float noseField(const vec3& p) {
+  const vec3 q = sym(p);
+  // Dorsum from the nasion down to the tip lobule; the tip sits ~36 mm in front of the
+  // eye centres (nose protrusion subnasale–pronasale ~19 mm).
+  float d = cone(q, {0.0f, 7.0f, 11.0f}, {0.0f, -33.0f, 27.5f}, 5.0f, 8.0f);
+  // Tip lobule, a little wider than the dorsum.
+  d = smin(d, ellipsoid(q, {0.0f, -35.5f, 27.5f}, {8.5f, 7.0f, 8.5f}), 4.0f);
+  // Alae (wings): alar width 2 × 17.5 = 35.
+  d = smin(d, ellipsoid(q, {11.8f, -39.5f, 18.5f}, {5.8f, 5.6f, 7.5f}), 4.0f);
+  // Columella down to the subnasale.
+  d = smin(d, cone(q, {0.0f, -38.5f, 28.0f}, {0.0f, -44.0f, 18.0f}, 3.4f, 3.0f), 3.0f);
+  // The alar crease, where the wing meets the cheek.
+  return d;
+}
+
+}  // namespace
+
+float smoothstep(float e0, float e1, float x) {
+  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
+
+float lipLineY(float x) {
+  const float t = std::min(std::abs(x) / kMouthHalfWidth, 1.4f);
+  return kStomionY + 0.9f * t * t;
+}
+
+float upperVermilionHeight(float x) {
+  const float ax = std::abs(x);
+  // Cupid's bow: peaks at x = ±5 mm, a dip on the midline.
+  const float bow = kUpperVermilion + 1.1f * gauss(ax - 5.0f, 2.2f) - 0.9f * gauss(ax, 1.8f);
+  const float t = std::min(ax / (kMouthHalfWidth + 0.5f), 1.0f);
+  return bow * std::pow(1.0f - t * t, 0.55f);
+}
+
+float lowerVermilionHeight(float x) {
+  const float t = std::min(std::abs(x) / (kMouthHalfWidth + 0.5f), 1.0f);
+  return kLowerVermilion * std::pow(1.0f - t * t, 0.6f);
+}
+
+float headAzimuth(const vec3& p) { return std::atan2(p.x, p.z - kHeadAxisZ); }
+
+float hairlineY(float azimuthRad) {
+  // Piecewise linear in |azimuth|: forehead, temples, sideburns in front of the ears,
+  // above the ears, the nape.
+  static constexpr float kAz[] = {0.0f, 0.55f, 0.9f, 1.2f, 1.33f, 1.5f, 2.05f, 2.4f, 3.15f};
+  static constexpr float kY[] = {76.0f, 70.0f, 60.0f, 34.0f, 4.0f, 24.0f, 24.0f, -18.0f, -52.0f};
+  const float a = std::abs(azimuthRad);
+  for (int i = 0; i + 1 < 9; ++i) {
+    if (a <= kAz[i + 1]) {
+      const float t = (a - kAz[i]) / (kAz[i + 1] - kAz[i]);
+      return kY[i] + t * (kY[i + 1] - kY[i]);
+    }
+  }
+  return kY[8];
+}
+
+bool inBrow(float x, float y) {
+  const float ax = std::abs(x);
+  // Brow from the inner end (x 16) through the peak at ~0.95 eye widths from the inner
+  // canthus (x ≈ 44) to the tail (x 52) (face-facts.md, "Profile").
+  if (ax < 15.0f || ax > 53.0f) return false;
+  const float t = (ax - 15.0f) / 38.0f;
+  const float lower = 11.5f + 4.0f * t + 1.0f * std::sin(t * kPi) ;
+  const float peak = 1.0f - std::abs(ax - 44.0f) / 30.0f;
+  float upper = 19.5f + 3.5f * peak;
+  if (ax > 46.0f) upper -= (ax - 46.0f) * 0.9f;
+  if (ax < 20.0f) upper -= (20.0f - ax) * 0.2f;
+  return y > lower && y < upper;
+}
+
+float headField(const vec3& p) {
+  const vec3 q = sym(p);
+  // Cranium: head length glabella–opisthocranion ~195, breadth ~155, vertex ~120 above the eyes.
+  float d = ellipsoid(q, {0.0f, 22.0f, -73.0f}, {76.0f, 98.0f, 97.0f});
+  // A fuller, more upright forehead.
+  d = smin(d, ellipsoid(q, {0.0f, 46.0f, -34.0f}, {56.0f, 46.0f, 50.0f}), 14.0f);
+  // Midface (maxilla) and cheekbones: bizygomatic width ~136.
+  d = smin(d, ellipsoid(q, {0.0f, -27.0f, -34.0f}, {60.0f, 46.0f, 50.0f}), 14.0f);
+  d = smin(d, ellipsoid(q, {46.0f, -13.0f, -14.0f}, {20.0f, 11.0f, 16.0f}), 12.0f);
+  // The lower face's soft tissue over the mandible and the molars (masseter, buccal fat).
+  d = smin(d, ellipsoid(q, {0.0f, -70.0f, -40.0f}, {51.0f, 36.0f, 47.0f}), 20.0f);
+  // Cheek fat pads beside the mouth.
+  d = smin(d, ellipsoid(q, {33.0f, -47.0f, -8.0f}, {19.0f, 18.0f, 15.0f}), 16.0f);
+  // The muzzle over the dental arches.
+  d = smin(d, ellipsoid(q, {0.0f, -65.0f, -12.0f}, {33.0f, 25.0f, 33.0f}), 16.0f);
+  // Mandible: chin (menton at y −115), body to the angle (gonion–gonion ~107), ramus.
+  float jaw = ellipsoid(q, {0.0f, -97.0f, -3.0f}, {21.0f, 18.0f, 18.0f});
+  jaw = smin(jaw, cone(q, {10.0f, -103.0f, -2.0f}, {45.0f, -88.0f, -58.0f}, 9.0f, 8.5f), 10.0f);
+  jaw = smin(jaw, cone(q, {45.0f, -88.0f, -58.0f}, {46.0f, -45.0f, -70.0f}, 8.5f, 10.0f), 8.0f);
+  d = smin(d, jaw, 16.0f);
+  // Brow ridge over the eyes.
+  d = smin(d, cone(q, {0.0f, 17.0f, 17.5f}, {21.0f, 17.5f, 14.0f}, 6.5f, 6.0f), 8.0f);
+  d = smin(d, cone(q, {21.0f, 17.5f, 14.0f}, {44.0f, 15.0f, 1.5f}, 6.0f, 5.5f), 8.0f);
+  // Neck: a capped elliptic cylinder, blended into the jaw and the skull.
+  {
+    const glm::vec2 r{50.0f, 55.0f};
+    const glm::vec2 nq{q.x / r.x, (q.z + 74.0f) / r.y};
+    const float dn = (glm::length(nq) - 1.0f) * std::min(r.x, r.y);
+    const float neck = std::max(dn, std::max(-(q.y + 235.0f), q.y + 30.0f));
+    d = smin(d, neck, 20.0f);
+  }
+  // Ears: a tilted slab with a rim, its concha hollowed out; length ~62, width ~33.
+  {
+    const vec3 c{70.0f, -14.0f, -90.0f};
+    const vec3 e = rotX(q, c, -0.26f);
+    float ear = ellipsoid(e, c + vec3(2.0f, 0.0f, 0.0f), {8.0f, 31.0f, 17.0f});
+    ear = ssub(ear, ellipsoid(e, c + vec3(9.0f, -3.0f, 4.0f), {5.0f, 11.0f, 7.0f}), 3.0f);
+    ear = ssub(ear, ellipsoid(e, c + vec3(9.0f, 12.0f, -1.0f), {3.5f, 8.0f, 9.0f}), 2.0f);
+    d = smin(d, ear, 6.0f);
+  }
+  // Eye sockets: the orbits recede around the eyeballs; the lids are shaped separately.
+  d = ssub(d, ellipsoid(q, {kEyeX, 0.5f, 3.5f}, {16.5f, 12.5f, 11.0f}), 5.0f);
+  // The nose, blended into the face.
+  d = smin(d, noseField(p), 5.0f);
+  // Nostrils: hollows under the tip, either side of the columella.
+  d = ssub(d, ellipsoid(q, {6.3f, -42.5f, 24.0f}, {3.2f, 2.2f, 5.0f}), 1.5f);
+
+  // Offsets (positive = the surface moves out), only on the front of the face.
+  const float front = smoothstep(-15.0f, 5.0f, p.z);
+  float out = 0.0f;
+  if (front > 0.0f) {
+    out += lipOffset(p.x, p.y);
+    // Nasolabial folds: the cheek above the fold stands out, with a crease along it.
+    float t = 0.0f;
+    const float s = segmentSide({q.x, q.y}, {16.5f, -43.0f}, {33.0f, -80.0f}, t);
+    // s > 0: towards the cheek (left of a→b going down and out is the lateral side).
+    const float along = smoothstep(0.0f, 0.15f, t) * (1.0f - smoothstep(0.75f, 1.0f, t));
+    out += along * (1.6f * smoothstep(-1.0f, 5.0f, s) * std::exp(-std::max(s - 5.0f, 0.0f) / 14.0f) -
+                    0.6f * gauss(s, 1.4f));
+    // Chin boss.
+    out += 1.5f * gauss(q.x, 9.0f) * gauss(q.y + 101.0f, 6.0f);
+    // Infraorbital hollow: the lower lid meets the cheek.
+    out -= 1.2f * gauss(q.x - 32.0f, 9.0f) * gauss(q.y + 15.0f, 3.5f);
+    out *= front;
+  }
+  // Hair: a 4 mm thicker cap above the hairline.
+  const float hairY = hairlineY(headAzimuth(p));
+  out += 4.0f * smoothstep(hairY - 4.0f, hairY + 6.0f, p.y);
+  return d - out;
+}
+
+vec3 fieldGradient(const vec3& p) {
+  const float h = 0.05f;
+  return {headField(p + vec3(h, 0, 0)) - headField(p - vec3(h, 0, 0)),
+          headField(p + vec3(0, h, 0)) - headField(p - vec3(0, h, 0)),
+          headField(p + vec3(0, 0, h)) - headField(p - vec3(0, 0, h))};
+}
+
+vec3 castInward(const vec3& origin, const vec3& dir, float maxT) {
+  const float step = 1.0f;
+  float t = maxT;
+  float prev = headField(origin + t * dir);
+  while (t > 0.0f) {
+    const float tn = t - step;
+    const float f = headField(origin + tn * dir);
+    if (f < 0.0f && prev >= 0.0f) {
+      float lo = tn, hi = t;  // f(lo) < 0 ≤ f(hi)
+      for (int i = 0; i < 30; ++i) {
+        const float mid = 0.5f * (lo + hi);
+        (headField(origin + mid * dir) < 0.0f ? lo : hi) = mid;
+      }
+      return origin + 0.5f * (lo + hi) * dir;
+    }
+    prev = f;
+    t = tn;
+  }
+  return origin;
+}
+
+vec3 projectFront(float x, float y) { return castInward({x, y, -40.0f}, {0.0f, 0.0f, 1.0f}, 120.0f); }
+
+}  // namespace faceanim::facegen
