@@ -1,13 +1,231 @@
+// faceanim pose: one face state → an OBJ file and/or a rendered image.
+//
+// The state is built in this order, each step overriding the previous for the muscles
+// it names:
+//   1. --expression NAME=DEGREE...: the expressions' contractions at their degrees
+//      (anim::ExpressionDatabase), summed muscle by muscle like the frames of `say`;
+//      a sum beyond a muscle's clamp is clamped with a warning;
+//   2. --muscle NAME=VALUE...: explicit contractions, which replace the value from
+//      step 1 for that muscle; a value outside the muscle's clamp is an error;
+//   3. --jaw DEGREES (0..jaw.maxOpenDeg, else an error) and --gaze X,Y (degrees, within
+//      deform::kMaxGazeYawDeg / kMaxGazePitchDeg, else an error).
+// A new source of muscle values (for example --letter L) slots in as another step in
+// buildState() below.
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <iostream>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "anim/expressions.h"
 #include "app/commands.h"
+#include "core/diagnostics.h"
 #include "core/error.h"
+#include "core/face_state.h"
+#include "deform/deform.h"
+#include "face/face_io.h"
+#include "output/image_writer.h"
+#include "output/obj.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+#include "text/parser.h"
 
 namespace faceanim::app {
 
+namespace {
+
+struct PoseOptions {
+  std::string facePath;
+  std::vector<std::string> muscles;      ///< NAME=VALUE
+  std::vector<std::string> expressions;  ///< NAME=DEGREE
+  std::optional<float> jawDeg;
+  std::string gaze;                      ///< X,Y
+  std::string exportObj;
+  std::string image;
+  std::string scene;
+  std::string size;
+  std::optional<int> spp;
+  std::optional<int> threads;
+};
+
+std::optional<float> parseFloat(std::string_view s) {
+  float v = 0.0f;
+  const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || p != s.data() + s.size() || s.empty() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+/// Splits "NAME=VALUE" for option `option`.
+std::pair<std::string, float> nameValue(const std::string& arg, std::string_view option,
+                                        std::string_view valueWhat) {
+  const size_t eq = arg.find('=');
+  if (eq == std::string::npos || eq == 0) {
+    throw core::InputError(fmt::format("{}: error: expected NAME={}, got '{}'", option, valueWhat, arg));
+  }
+  const auto v = parseFloat(std::string_view(arg).substr(eq + 1));
+  if (!v) {
+    throw core::InputError(fmt::format("{}: error: '{}' in '{}' is not a number", option,
+                                       arg.substr(eq + 1), arg));
+  }
+  return {arg.substr(0, eq), *v};
+}
+
+std::string suggestion(std::string_view name, const std::vector<std::string>& names) {
+  std::string best;
+  int bestDistance = 1 << 30;
+  for (const std::string& n : names) {
+    const int d = text::editDistance(name, n);
+    if (d < bestDistance) {
+      bestDistance = d;
+      best = n;
+    }
+  }
+  if (best.empty() || bestDistance > std::max<int>(2, static_cast<int>(name.size()) / 3)) return {};
+  return fmt::format(" (did you mean \"{}\"?)", best);
+}
+
+core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
+  core::FaceState state;
+  state.contractions.assign(face.muscles.size(), 0.0f);
+  const std::vector<std::string> muscleNames = face.muscleNames();
+
+  // 1. Expressions, summed.
+  if (!o.expressions.empty()) {
+    const anim::ExpressionDatabase db =
+        anim::ExpressionDatabase::load(anim::ExpressionDatabase::defaultPath());
+    std::vector<std::string> exprNames;
+    for (const auto& e : db.expressions()) exprNames.push_back(e.name);
+    for (const std::string& arg : o.expressions) {
+      const auto [name, degree] = nameValue(arg, "--expression", "DEGREE");
+      const anim::Expression* e = db.find(name);
+      if (e == nullptr) {
+        throw core::InputError(fmt::format("--expression: error: unknown expression \"{}\"{}", name,
+                                           suggestion(name, exprNames)));
+      }
+      if (degree < 0.0f || degree > static_cast<float>(e->degrees)) {
+        throw core::InputError(fmt::format("--expression: error: degree {} of {} is outside [0, {}]",
+                                           degree, e->name, e->degrees));
+      }
+      for (const auto& [muscle, c] : e->musclesAt(degree)) {
+        const int m = face.findMuscle(muscle);
+        if (m < 0) {
+          std::cerr << fmt::format("faceanim: warning: face '{}' has no muscle '{}' (used by {}); ignored\n",
+                                   face.name, muscle, e->name);
+          continue;
+        }
+        state.contractions[static_cast<size_t>(m)] += c;
+      }
+    }
+    for (size_t m = 0; m < face.muscles.size(); ++m) {
+      const face::Muscle& mu = face.muscles[m];
+      const float c = state.contractions[m];
+      if (c < mu.clampMin || c > mu.clampMax) {
+        const float clamped = std::clamp(c, mu.clampMin, mu.clampMax);
+        std::cerr << fmt::format("faceanim: warning: the expressions contract {} to {}, clamped to {}\n",
+                                 mu.name, c, clamped);
+        state.contractions[m] = clamped;
+      }
+    }
+  }
+
+  // 2. Explicit muscles.
+  for (const std::string& arg : o.muscles) {
+    const auto [name, value] = nameValue(arg, "--muscle", "VALUE");
+    const int m = face.findMuscle(name);
+    if (m < 0) {
+      throw core::InputError(fmt::format("--muscle: error: face '{}' has no muscle \"{}\"{}", face.name,
+                                         name, suggestion(name, muscleNames)));
+    }
+    const face::Muscle& mu = face.muscles[static_cast<size_t>(m)];
+    if (value < mu.clampMin || value > mu.clampMax) {
+      throw core::InputError(fmt::format("--muscle: error: {}={} is outside the muscle's range [{}, {}]",
+                                         name, value, mu.clampMin, mu.clampMax));
+    }
+    state.contractions[static_cast<size_t>(m)] = value;
+  }
+
+  // 3. Jaw and gaze.
+  if (o.jawDeg) {
+    if (!std::isfinite(*o.jawDeg) || *o.jawDeg < 0.0f || *o.jawDeg > face.jaw.maxOpenDeg) {
+      throw core::InputError(fmt::format("--jaw: error: {} degrees is outside [0, {}]", *o.jawDeg,
+                                         face.jaw.maxOpenDeg));
+    }
+    state.jawDeg = *o.jawDeg;
+  }
+  if (!o.gaze.empty()) {
+    const size_t comma = o.gaze.find(',');
+    const auto x = comma == std::string::npos ? std::nullopt : parseFloat(std::string_view(o.gaze).substr(0, comma));
+    const auto y = comma == std::string::npos ? std::nullopt : parseFloat(std::string_view(o.gaze).substr(comma + 1));
+    if (!x || !y) throw core::InputError(fmt::format("--gaze: error: expected X,Y in degrees, got '{}'", o.gaze));
+    if (std::abs(*x) > deform::kMaxGazeYawDeg || std::abs(*y) > deform::kMaxGazePitchDeg) {
+      throw core::InputError(fmt::format("--gaze: error: {},{} is outside ±{},±{} degrees", *x, *y,
+                                         deform::kMaxGazeYawDeg, deform::kMaxGazePitchDeg));
+    }
+    state.gazeDeg = {*x, *y};
+  }
+  return state;
+}
+
+void runPose(const PoseOptions& o) {
+  if (o.exportObj.empty() && o.image.empty()) {
+    throw core::InputError("pose: error: nothing to write: give --export-obj FILE and/or -o IMAGE");
+  }
+  if (!o.image.empty()) output::formatFromPath(o.image);  // a bad extension fails before work
+  const face::Face face = face::loadFace(o.facePath.empty() ? face::defaultFacePath() : std::filesystem::path(o.facePath));
+  const core::FaceState state = buildState(face, o);
+  const deform::Pose pose = deform::deform(face, state);
+  if (!o.exportObj.empty()) output::writeObj(o.exportObj, face, pose);
+  if (!o.image.empty()) {
+    render::Scene scene = o.scene.empty() ? render::defaultScene() : render::loadScene(o.scene);
+    render::Overrides ov;
+    if (!o.size.empty()) {
+      const render::Size s = render::parseSize(o.size);
+      ov.width = s.width;
+      ov.height = s.height;
+    }
+    ov.spp = o.spp;
+    ov.threads = o.threads;
+    render::applyOverrides(scene, ov);
+    render::Renderer renderer(face, scene);
+    const render::Image image = renderer.render(pose);
+    output::WriteOptions wo;
+    wo.alpha = scene.background.transparent;
+    wo.pngCompression = scene.output.pngCompression;
+    output::writeImage(o.image, image, wo);
+  }
+}
+
+}  // namespace
+
 void addPoseCommand(CLI::App& app, int& status) {
-  CLI::App* cmd = app.add_subcommand("pose", "(not built yet)");
-  cmd->callback([&status] {
-    status = 3;
-    throw core::InternalError("'faceanim pose' is not built yet");
+  CLI::App* cmd = app.add_subcommand(
+      "pose", "Deform the face into one state; export it as OBJ and/or render it.");
+  auto o = std::make_shared<PoseOptions>();
+  cmd->add_option("--face", o->facePath,
+                  "Face: a rig.toml, a folder holding one, or a folder with Waters' faceline.dat "
+                  "(default: the bundled face)");
+  cmd->add_option("--muscle", o->muscles, "NAME=VALUE: a muscle's contraction (within its clamp)")
+      ->type_name("NAME=VALUE");
+  cmd->add_option("--jaw", o->jawDeg, "Jaw opening in degrees (0 .. the face's maximum)");
+  cmd->add_option("--expression", o->expressions,
+                  "NAME=DEGREE: an expression of data/expressions.toml; several add up")
+      ->type_name("NAME=DEGREE");
+  cmd->add_option("--gaze", o->gaze, "X,Y: where both eyes look, degrees right and up")
+      ->type_name("X,Y");
+  cmd->add_option("--export-obj", o->exportObj, "Write the deformed face as OBJ (and a .mtl beside it)");
+  cmd->add_option("-o,--output", o->image, "Render the pose to this image (.png or .exr)");
+  cmd->add_option("--scene", o->scene, "Scene file for -o (default: the built-in portrait)");
+  cmd->add_option("--size", o->size, "Image size WxH, overriding the scene")->type_name("WxH");
+  cmd->add_option("--spp", o->spp, "Samples per pixel, overriding the scene");
+  cmd->add_option("--threads", o->threads, "Render threads (0: all cores)");
+  cmd->callback([o, &status] {
+    runPose(*o);
+    status = 0;
   });
 }
 
