@@ -19,11 +19,4 @@ CameraRays::CameraRays(const Camera& camera, int width, int height)
   up_ = up * tanHalf;
 }
 
-Ray CameraRays::ray(float px, float py) const {
-  // Normalised device coordinates in [-1, 1], y up.
-  const float x = 2.0f * px * invWidth_ - 1.0f;
-  const float y = 1.0f - 2.0f * py * invHeight_;
-  return {origin_, glm::normalize(forward_ + x * right_ + y * up_)};
-}
-
 }  // namespace faceanim::render

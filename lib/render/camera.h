@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cmath>
 #include <glm/vec3.hpp>
 
 #include "render/scene.h"
@@ -19,7 +20,13 @@ class CameraRays {
 
   /// The ray through image position (px, py) in pixels: (0, 0) is the top-left corner of
   /// the image, (width, height) the bottom-right one; a pixel's centre is at +0.5.
-  Ray ray(float px, float py) const;
+  Ray ray(float px, float py) const {
+    // Normalised device coordinates in [-1, 1], y up.
+    const float x = 2.0f * px * invWidth_ - 1.0f;
+    const float y = 1.0f - 2.0f * py * invHeight_;
+    const glm::vec3 d = forward_ + x * right_ + y * up_;
+    return {origin_, d * (1.0f / std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z))};
+  }
 
  private:
   glm::vec3 origin_{};

@@ -126,27 +126,79 @@ void basis(glm::vec3 n, glm::vec3& t, glm::vec3& b) {
   b = {c, sign + n.y * n.y * a, -n.y};
 }
 
+/// x^n for x in (0, 1], n > 0, as 2^(n·log2 x) with cheap polynomial log2 and exp2
+/// (relative error about 1e-5 · n; deterministic, unlike a library's vectorised pow).
+float fastPow(float x, float n) {
+  if (x <= 0.0f) return 0.0f;
+  // log2: exponent bits plus a polynomial in the mantissa m ∈ [1, 2).
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, 4);
+  const auto e = static_cast<float>(static_cast<int>((bits >> 23) & 0xffU) - 127);
+  bits = (bits & 0x007fffffU) | 0x3f800000U;
+  float m;
+  std::memcpy(&m, &bits, 4);
+  // ln m = 2·atanh(s) = 2(s + s³/3 + s⁵/5 + s⁷/7 + ...), s = (m − 1)/(m + 1) < 1/3.
+  const float t = (m - 1.0f) / (m + 1.0f);
+  const float t2 = t * t;
+  const float lnm = 2.0f * t * (1.0f + t2 * (1.0f / 3.0f + t2 * (0.2f + t2 * (1.0f / 7.0f + t2 / 9.0f))));
+  const float log2x = e + lnm * 1.4426950f;
+  float y = n * log2x;
+  if (y < -126.0f) return 0.0f;
+  if (y > 0.0f) y = 0.0f;
+  // exp2: integer part into the exponent, fraction by a polynomial.
+  int yi = static_cast<int>(y);  // truncates towards zero: ceil for y ≤ 0
+  if (static_cast<float>(yi) > y) --yi;
+  const auto fl = static_cast<float>(yi);
+  const float f = y - fl;
+  const float p = 1.0f + f * (0.6931472f + f * (0.2402265f + f * (0.0555041f + f * (0.0096181f + f * (0.0013333f + f * 0.0001540f)))));
+  std::uint32_t ebits = static_cast<std::uint32_t>(yi + 127) << 23;
+  float scale;
+  std::memcpy(&scale, &ebits, 4);
+  return p * scale;
+}
+
+/// A material's per-call constants, computed once per frame.
+struct ShadeConstants {
+  float exponent = 1.0f;   ///< Blinn-Phong n = 2/r² − 2
+  float specNorm = 1.0f;   ///< (n + 8) / 8
+  float invWrap = 1.0f;    ///< 1 / (1 + w)
+};
+
+ShadeConstants shadeConstants(const MaterialParams& m) {
+  ShadeConstants k;
+  k.exponent = std::max(2.0f / (m.roughness * m.roughness) - 2.0f, 0.0f);
+  k.specNorm = (k.exponent + 8.0f) * 0.125f;
+  k.invWrap = 1.0f / (1.0f + m.wrap);
+  return k;
+}
+
+glm::vec3 shade(const MaterialParams& m, const ShadeConstants& k, glm::vec3 n, glm::vec3 l,
+                glm::vec3 v, glm::vec3 irradiance) {
+  const float nDotL = glm::dot(n, l);
+  if (nDotL <= -m.wrap) return glm::vec3(0.0f);
+  const float lambert = std::max(0.0f, nDotL);
+  // Green's wrap lighting: (N·L + w) / (1 + w) ≥ N·L; the extra light is tinted.
+  const float wrapped = (nDotL + m.wrap) * k.invWrap;
+  glm::vec3 result = m.colour * (glm::vec3(lambert) + (wrapped - lambert) * m.wrapColour);
+  if (lambert > 0.0f && m.specular > 0.0f) {
+    const glm::vec3 hv = l + v;
+    const glm::vec3 h = hv * (1.0f / std::sqrt(glm::dot(hv, hv)));
+    const float nDotH = std::max(0.0f, glm::dot(n, h));
+    const float vDotH = std::clamp(glm::dot(v, h), 0.0f, 1.0f);
+    const float c = 1.0f - vDotH;
+    const float f5 = (c * c) * (c * c) * c;
+    const float fresnel = m.specular + (1.0f - m.specular) * f5;  // Schlick
+    const float spec = fresnel * k.specNorm * fastPow(nDotH, k.exponent) * lambert;
+    result += glm::vec3(spec);
+  }
+  return result * irradiance;
+}
+
 }  // namespace
 
 glm::vec3 shadeLight(const MaterialParams& m, glm::vec3 n, glm::vec3 l, glm::vec3 v,
                      glm::vec3 irradiance) {
-  const float nDotL = glm::dot(n, l);
-  const float lambert = std::max(0.0f, nDotL);
-  // Green's wrap lighting: (N·L + w) / (1 + w) ≥ N·L; the extra light is tinted.
-  const float wrapped = m.wrap > 0.0f ? std::max(0.0f, (nDotL + m.wrap) / (1.0f + m.wrap)) : lambert;
-  glm::vec3 result = m.colour * (glm::vec3(lambert) + (wrapped - lambert) * m.wrapColour);
-  if (lambert > 0.0f && m.specular > 0.0f) {
-    const glm::vec3 h = glm::normalize(l + v);
-    const float nDotH = std::max(0.0f, glm::dot(n, h));
-    const float alpha = m.roughness;
-    const float exponent = 2.0f / (alpha * alpha) - 2.0f;
-    const float vDotH = std::clamp(glm::dot(v, h), 0.0f, 1.0f);
-    const float f5 = std::pow(1.0f - vDotH, 5.0f);
-    const float fresnel = m.specular + (1.0f - m.specular) * f5;  // Schlick
-    const float spec = fresnel * (exponent + 8.0f) * 0.125f * std::pow(nDotH, exponent) * lambert;
-    result += glm::vec3(spec);
-  }
-  return result * irradiance;
+  return shade(m, shadeConstants(m), n, l, v, irradiance);
 }
 
 struct Renderer::Impl {
@@ -281,7 +333,7 @@ struct Renderer::Impl {
       rtcCommitGeometry(skinGeom);
     }
     if (lowerTeethInst != nullptr) setTransform(lowerTeethInst, lowerTeethPart, pose.lowerTeeth);
-    for (int i = 0; i < 2; ++i) {
+    for (std::size_t i = 0; i < 2; ++i) {
       if (eyeInst[i] != nullptr) setTransform(eyeInst[i], eyePart[i], pose.eyes[i]);
     }
   }
@@ -302,7 +354,12 @@ struct Renderer::Impl {
   }
 
   /// The surface at a primary hit, in world space.
-  Hit surface(const RTCRayHit& rh) const {
+  /// `shadowOrigin`, when given, receives where shadow rays should start: the hit moved
+  /// onto the smooth surface that the vertex normals describe (Hanika 2021, "Hacking
+  /// the Shadow Terminator", Ray Tracing Gems II ch. 4: p' = Σ wᵢ (vᵢ + tᵢ − min(0, tᵢ·nᵢ) nᵢ),
+  /// tᵢ = p − vᵢ), so that coarse facets do not shadow their neighbours' smooth shading,
+  /// and lifted off it along the geometric normal.
+  Hit surface(const RTCRayHit& rh, glm::vec3* shadowOrigin = nullptr) const {
     const unsigned topId = rh.hit.instID[0] != kInvalidId ? rh.hit.instID[0] : rh.hit.geomID;
     const Part& part = parts[static_cast<std::size_t>(partOfTopGeom[topId])];
     const glm::uvec3 tri = part.mesh->triangles[rh.hit.primID];
@@ -326,7 +383,24 @@ struct Renderer::Impl {
     if (glm::dot(ng, dir) > 0.0f) ng = -ng;
     const float nLen = glm::length(n);
     n = nLen > 0.0f ? n / nLen : ng;
-    if (glm::dot(n, ng) < 0.0f) n = -n;
+    const bool flipped = glm::dot(n, ng) < 0.0f;
+    if (flipped) n = -n;
+    if (shadowOrigin != nullptr) {
+      const glm::vec3 pObj = w * p0 + u * p1 + v * p2;
+      const float sign = flipped ? -1.0f : 1.0f;
+      glm::vec3 q(0.0f);
+      const std::array<glm::vec3, 3> vs{p0, p1, p2};
+      const std::array<float, 3> ws{w, u, v};
+      const std::array<unsigned, 3> ids{tri.x, tri.y, tri.z};
+      for (std::size_t c = 0; c < 3; ++c) {
+        const glm::vec3 ni = sign * part.normals[ids[c]];
+        glm::vec3 t = pObj - vs[c];
+        t -= std::min(0.0f, glm::dot(t, ni)) * ni;
+        q += ws[c] * (vs[c] + t);
+      }
+      if (part.instanced) q = glm::vec3(part.toWorld * glm::vec4(q, 1.0f));
+      *shadowOrigin = q + ng * kShadowOffsetMm;
+    }
     Hit h;
     h.distance = rh.ray.tfar;
     h.position = p;
@@ -335,6 +409,61 @@ struct Renderer::Impl {
     h.material = rh.hit.primID < part.mesh->materials.size() ? part.mesh->materials[rh.hit.primID]
                                                               : face::Material::kSkin;
     return h;
+  }
+
+  /// A light with what every sample needs precomputed.
+  struct PreparedLight {
+    const Light* light = nullptr;
+    glm::vec3 irradiance{0.0f};
+    glm::vec3 tangent{0.0f};    ///< directional: the source's disc axes,
+    glm::vec3 bitangent{0.0f};  ///< scaled by tan(angle)
+    bool soft = false;
+  };
+
+  /// Sample patterns: kPatterns correlated multi-jittered sets of spp points for pixel
+  /// positions and as many, mapped to the unit disc, for light positions. A pixel picks
+  /// one of each by its seed; a cheap table instead of hashing every sample.
+  static constexpr std::uint32_t kPatterns = 256;
+  static constexpr std::uint32_t kRotations = 64;
+  int patternSpp = 0;
+  std::vector<glm::vec2> pixelPatterns;
+  std::vector<glm::vec2> lightPatterns;
+  std::array<glm::vec2, kRotations> rotations{};
+  std::vector<PreparedLight> lights;
+  std::array<ShadeConstants, static_cast<std::size_t>(face::Material::kCount)> constants{};
+
+  void prepare(const Scene& scene) {
+    if (patternSpp != scene.spp) {
+      const auto spp = static_cast<std::uint32_t>(scene.spp);
+      pixelPatterns.resize(kPatterns * spp);
+      lightPatterns.resize(kPatterns * spp);
+      for (std::uint32_t p = 0; p < kPatterns; ++p) {
+        for (std::uint32_t k = 0; k < spp; ++k) {
+          pixelPatterns[p * spp + k] = cmj(k, spp, hash32(2 * p + 1 + kSceneSeed));
+          lightPatterns[p * spp + k] = concentricDisc(cmj(k, spp, hash32(2 * p + 2 + kSceneSeed)));
+        }
+      }
+      for (std::uint32_t r = 0; r < kRotations; ++r) {
+        const float a = 6.28318531f * static_cast<float>(r) / static_cast<float>(kRotations);
+        rotations[r] = {std::cos(a), std::sin(a)};
+      }
+      patternSpp = scene.spp;
+    }
+    for (std::size_t mi = 0; mi < constants.size(); ++mi) constants[mi] = shadeConstants(scene.materials[mi]);
+    lights.clear();
+    for (const Light& l : scene.lights) {
+      PreparedLight pl;
+      pl.light = &l;
+      pl.irradiance = l.colour * l.intensity;
+      pl.soft = l.shadows && (l.kind == LightKind::kDirectional ? l.angleDeg > 0.0f : l.radiusMm > 0.0f);
+      if (l.kind == LightKind::kDirectional) {
+        basis(l.direction, pl.tangent, pl.bitangent);
+        const float r = std::tan(glm::radians(l.angleDeg));
+        pl.tangent *= r;
+        pl.bitangent *= r;
+      }
+      lights.push_back(pl);
+    }
   }
 
   void renderTile(const Scene& scene, const CameraRays& cam, int tile, int tilesX, Image& out) {
@@ -355,9 +484,9 @@ struct Renderer::Impl {
     for (int y = y0; y < y1; ++y) {
       for (int x = x0; x < x1; ++x) {
         const std::uint32_t seed = pixelSeed(x, y, kSceneSeed);
+        const glm::vec2* pattern = &pixelPatterns[(seed % kPatterns) * spp];
         for (std::uint32_t k = 0; k < spp; ++k, ++i) {
-          const glm::vec2 j = cmj(k, spp, seed);
-          const Ray r = cam.ray(static_cast<float>(x) + j.x, static_cast<float>(y) + j.y);
+          const Ray r = cam.ray(static_cast<float>(x) + pattern[k].x, static_cast<float>(y) + pattern[k].y);
           RTCRayHit& rh = s.rays[i];
           rh.ray.org_x = r.origin.x;
           rh.ray.org_y = r.origin.y;
@@ -386,42 +515,44 @@ struct Renderer::Impl {
     for (int y = y0; y < y1; ++y) {
       for (int x = x0; x < x1; ++x) {
         const std::uint32_t seed = pixelSeed(x, y, kSceneSeed);
+        // The light samples of neighbouring pixels are turned by a plastic-constant
+        // dither (Roberts' R2 sequence over pixels), so penumbrae look evenly grained.
+        const double r2 = static_cast<double>(x) * 0.7548776662466927 +
+                          static_cast<double>(y) * 0.5698402909980532;
+        const auto rot0 = static_cast<std::uint32_t>((r2 - std::floor(r2)) * kRotations);
         for (std::uint32_t k = 0; k < spp; ++k, ++i) {
           const RTCRayHit& rh = s.rays[i];
           if (rh.hit.geomID == kInvalidId) continue;
-          Hit h = surface(rh);
-          // Offset along the geometric normal so shadow rays leave the surface.
-          h.position += h.geometricNormal * kShadowOffsetMm;
+          glm::vec3 shadowOrigin;
+          Hit h = surface(rh, &shadowOrigin);
+          h.position = shadowOrigin;  // only lights and shadow rays use it from here
           const MaterialParams& m = scene.material(h.material);
+          const ShadeConstants& mk = constants[static_cast<std::size_t>(h.material)];
           const glm::vec3 toEye(-rh.ray.dir_x, -rh.ray.dir_y, -rh.ray.dir_z);
           const float up = 0.5f + 0.5f * h.normal.y;
           glm::vec3 c = m.colour * (scene.ambient.ground + up * (scene.ambient.sky - scene.ambient.ground));
-          for (std::size_t li = 0; li < scene.lights.size(); ++li) {
-            const Light& light = scene.lights[li];
+          for (std::size_t li = 0; li < lights.size(); ++li) {
+            const PreparedLight& pl = lights[li];
+            const Light& light = *pl.light;
             glm::vec3 toLight;
             float dist = std::numeric_limits<float>::infinity();
-            glm::vec3 irradiance = light.colour * light.intensity;
-            const bool soft = light.shadows &&
-                              (light.kind == LightKind::kDirectional ? light.angleDeg > 0.0f
-                                                                     : light.radiusMm > 0.0f);
+            glm::vec3 irradiance = pl.irradiance;
             glm::vec2 disc(0.0f);
-            if (soft) {
-              disc = concentricDisc(cmj(k, spp, seed ^ hash32(static_cast<std::uint32_t>(li) + 1U)));
+            if (pl.soft) {
+              const auto li32 = static_cast<std::uint32_t>(li);
+              const glm::vec2 d = lightPatterns[((seed >> 8) + 97U * li32) % kPatterns * spp + k];
+              const glm::vec2 rot = rotations[(rot0 + 23U * li32) % kRotations];
+              disc = {rot.x * d.x - rot.y * d.y, rot.y * d.x + rot.x * d.y};
             }
             if (light.kind == LightKind::kDirectional) {
-              toLight = light.direction;
-              if (soft) {
-                glm::vec3 t, b;
-                basis(light.direction, t, b);
-                const float r = std::tan(glm::radians(light.angleDeg));
-                toLight = glm::normalize(light.direction + r * (disc.x * t + disc.y * b));
-              }
+              toLight = pl.soft ? glm::normalize(light.direction + disc.x * pl.tangent + disc.y * pl.bitangent)
+                                : light.direction;
             } else {
               glm::vec3 target = light.position;
               const glm::vec3 d0 = light.position - h.position;
               const float centreDist = glm::length(d0);
               if (centreDist <= 0.0f) continue;
-              if (soft) {
+              if (pl.soft) {
                 glm::vec3 t, b;
                 basis(d0 / centreDist, t, b);
                 target += light.radiusMm * (disc.x * t + disc.y * b);
@@ -432,7 +563,7 @@ struct Renderer::Impl {
               const float scale = 1000.0f / centreDist;
               irradiance *= scale * scale;
             }
-            const glm::vec3 contribution = shadeLight(m, h.normal, toLight, toEye, irradiance);
+            const glm::vec3 contribution = shade(m, mk, h.normal, toLight, toEye, irradiance);
             if (contribution.x <= 0.0f && contribution.y <= 0.0f && contribution.z <= 0.0f) continue;
             if (!light.shadows || glm::dot(h.normal, toLight) <= 0.0f) {
               // Unshadowed lights, and the wrapped light past the terminator (where a
@@ -525,6 +656,7 @@ void Renderer::render(Image& out) {
   const CameraRays cam(scene_.camera, scene_.width, scene_.height);
   const int tilesX = (scene_.width + kTileSize - 1) / kTileSize;
   const int tilesY = (scene_.height + kTileSize - 1) / kTileSize;
+  impl_->prepare(scene_);
   impl_->arenaFor(scene_.threads).execute([&] {
     tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1),
                       [&](const tbb::blocked_range<int>& r) {

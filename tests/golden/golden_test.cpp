@@ -10,12 +10,16 @@
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <filesystem>
+#include <ostream>
 
 #include "core/paths.h"
 #include "output/image_writer.h"
 #include "tests/golden/golden_scenes.h"
 
 namespace faceanim::golden {
+
+void PrintTo(const GoldenCase& c, std::ostream* os) { *os << c.name; }
+
 namespace {
 
 namespace fs = std::filesystem;

@@ -1,0 +1,268 @@
+// Benchmarks of the renderer's stages and of whole frames (figures in the README).
+//   build/release/bench/faceanim_render_bench [--benchmark_filter=...]
+// Stages: the per-frame scene update (refit against rebuilds, measured on Embree
+// directly with the test face's skin), ray tracing (single rays against ray streams),
+// shading, image writing (PNG levels, EXR); then whole frames through Renderer at
+// 640×480 and 1920×1080, 4 spp, on 1 and 2 threads, alone and with the PNG writer
+// thread (the whole-run rate of `faceanim say`).
+
+#include <benchmark/benchmark.h>
+#include <embree3/rtcore.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <vector>
+
+#include <glm/geometric.hpp>
+
+#include "deform/normals.h"
+#include "output/frame_writer.h"
+#include "output/image_writer.h"
+#include "render/camera.h"
+#include "render/renderer.h"
+#include "render/test_face.h"
+
+namespace {
+
+using namespace faceanim;
+namespace fs = std::filesystem;
+
+const face::Face& testFace() {
+  static const face::Face f = render::makeTestFace();
+  return f;
+}
+
+/// A deformed pose: the lower face drops up to 6 mm (a mouth opening), by frame.
+void deformPose(const face::Face& f, int frame, deform::Pose& pose) {
+  pose = deform::restPose(f);
+  const float open = 0.5f + 0.5f * std::sin(0.3f * static_cast<float>(frame));
+  for (glm::vec3& p : pose.skinPositions) {
+    if (p.y < -75.0f) p.y -= 6.0f * open * std::exp(-(p.y + 75.0f) * (p.y + 75.0f) / 2000.0f);
+  }
+  deform::computeVertexNormals(pose.skinPositions, f.skin.triangles, pose.skinNormals);
+}
+
+render::Scene benchScene(int width, int height, int threads) {
+  render::Scene s = render::defaultScene();
+  s.width = width;
+  s.height = height;
+  s.spp = 4;
+  s.threads = threads;
+  return s;
+}
+
+fs::path benchDir() {
+  const fs::path d = fs::temp_directory_path() / ("faceanim_bench_" + std::to_string(getpid()));
+  fs::create_directories(d);
+  return d;
+}
+
+// --- Scene update: refit (arg 0) against rebuilds at low (1) and medium (2) quality.
+
+struct EmbreeSkin {
+  RTCDevice device = rtcNewDevice(nullptr);
+  RTCScene scene = nullptr;
+  RTCGeometry geom = nullptr;
+  float* vertices = nullptr;
+
+  explicit EmbreeSkin(RTCBuildQuality quality) {
+    const face::TriMesh& m = testFace().skin;
+    scene = rtcNewScene(device);
+    rtcSetSceneFlags(scene, RTC_SCENE_FLAG_DYNAMIC);
+    rtcSetSceneBuildQuality(scene, quality == RTC_BUILD_QUALITY_MEDIUM ? quality : RTC_BUILD_QUALITY_LOW);
+    geom = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    vertices = static_cast<float*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0,
+                                                           RTC_FORMAT_FLOAT3, 12, m.positions.size()));
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(geom, RTC_BUFFER_TYPE_INDEX, 0,
+                                                               RTC_FORMAT_UINT3, 12, m.triangles.size()));
+    std::memcpy(vertices, m.positions.data(), m.positions.size() * 12);
+    std::memcpy(idx, m.triangles.data(), m.triangles.size() * 12);
+    rtcSetGeometryBuildQuality(geom, quality);
+    rtcCommitGeometry(geom);
+    rtcAttachGeometry(scene, geom);
+    rtcCommitScene(scene);
+  }
+  ~EmbreeSkin() {
+    rtcReleaseGeometry(geom);
+    rtcReleaseScene(scene);
+    rtcReleaseDevice(device);
+  }
+  void update(const deform::Pose& pose) {
+    std::memcpy(vertices, pose.skinPositions.data(), pose.skinPositions.size() * 12);
+    rtcUpdateGeometryBuffer(geom, RTC_BUFFER_TYPE_VERTEX, 0);
+    rtcCommitGeometry(geom);
+    rtcCommitScene(scene);
+  }
+};
+
+RTCBuildQuality qualityArg(int64_t a) {
+  return a == 0 ? RTC_BUILD_QUALITY_REFIT : a == 1 ? RTC_BUILD_QUALITY_LOW : RTC_BUILD_QUALITY_MEDIUM;
+}
+
+void BM_SceneUpdate(benchmark::State& state) {
+  EmbreeSkin skin(qualityArg(state.range(0)));
+  deform::Pose a, b;
+  deformPose(testFace(), 3, a);
+  deformPose(testFace(), 9, b);
+  int i = 0;
+  for (auto _ : state) skin.update(++i % 2 ? a : b);
+  state.SetLabel(state.range(0) == 0 ? "refit" : state.range(0) == 1 ? "rebuild low" : "rebuild medium");
+}
+BENCHMARK(BM_SceneUpdate)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond);
+
+/// Primary rays of a 640×480 portrait, one per pixel.
+std::vector<RTCRayHit> primaryRays() {
+  const render::Scene s = benchScene(640, 480, 1);
+  const render::CameraRays cam(s.camera, s.width, s.height);
+  std::vector<RTCRayHit> rays(static_cast<std::size_t>(s.width * s.height));
+  std::size_t i = 0;
+  // Tile order (16×16), as the renderer traces them.
+  for (int ty = 0; ty < s.height; ty += 16) {
+    for (int tx = 0; tx < s.width; tx += 16) {
+      for (int y = ty; y < ty + 16; ++y) {
+        for (int x = tx; x < tx + 16; ++x, ++i) {
+          const render::Ray r = cam.ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+          RTCRayHit& h = rays[i];
+          h.ray = {r.origin.x, r.origin.y, r.origin.z, 0.0f, r.direction.x, r.direction.y,
+                   r.direction.z, 0.0f, std::numeric_limits<float>::infinity(), 0xffffffffU, 0, 0};
+          h.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        }
+      }
+    }
+  }
+  return rays;
+}
+
+// Tracing: single rtcIntersect1 calls (arg 0) against 256-ray streams (arg 1), and the
+// BVH left by a refit (arg 2: stream after refit) against one rebuilt (arg 1).
+void BM_TracePrimary(benchmark::State& state) {
+  EmbreeSkin skin(state.range(0) == 2 ? RTC_BUILD_QUALITY_REFIT : RTC_BUILD_QUALITY_LOW);
+  deform::Pose pose;
+  deformPose(testFace(), 5, pose);
+  skin.update(pose);
+  const std::vector<RTCRayHit> rays0 = primaryRays();
+  std::vector<RTCRayHit> rays = rays0;
+  RTCIntersectContext ctx;
+  for (auto _ : state) {
+    state.PauseTiming();
+    rays = rays0;
+    state.ResumeTiming();
+    rtcInitIntersectContext(&ctx);
+    if (state.range(0) == 0) {
+      for (RTCRayHit& r : rays) rtcIntersect1(skin.scene, &ctx, &r);
+    } else {
+      ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+      for (std::size_t i = 0; i < rays.size(); i += 256) {
+        rtcIntersect1M(skin.scene, &ctx, &rays[i], 256, sizeof(RTCRayHit));
+      }
+    }
+    benchmark::DoNotOptimize(rays.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(rays.size()));
+  state.SetLabel(state.range(0) == 0 ? "rtcIntersect1" : state.range(0) == 1 ? "rtcIntersect1M" : "rtcIntersect1M, refit BVH");
+}
+BENCHMARK(BM_TracePrimary)->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond);
+
+// Shading: one light's shadeLight per call, over varied normals.
+void BM_ShadeLight(benchmark::State& state) {
+  const render::Scene s = render::defaultScene();
+  const render::MaterialParams& m = s.material(face::Material::kSkin);
+  std::vector<glm::vec3> normals(4096);
+  for (std::size_t i = 0; i < normals.size(); ++i) {
+    const float a = 0.0015f * static_cast<float>(i);
+    normals[i] = glm::normalize(glm::vec3(std::sin(a), std::cos(3.0f * a), 1.0f));
+  }
+  const glm::vec3 eye(0.0f, 0.0f, 1.0f);
+  glm::vec3 sum(0.0f);
+  for (auto _ : state) {
+    for (const glm::vec3& n : normals) {
+      for (const render::Light& l : s.lights) sum += render::shadeLight(m, n, l.direction, eye, l.colour);
+    }
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(state.iterations() * static_cast<int64_t>(normals.size() * s.lights.size()));
+}
+BENCHMARK(BM_ShadeLight);
+
+render::Image renderedImage(int w, int h) {
+  render::Renderer r(testFace(), benchScene(w, h, 0));
+  render::Image img;
+  r.render(img);
+  return img;
+}
+
+// Image writing: PNG at compression level = arg (0, 1, 6), and EXR (arg -1).
+void BM_WriteImage(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0));
+  const int h = static_cast<int>(state.range(1));
+  const int level = static_cast<int>(state.range(2));
+  const render::Image img = renderedImage(w, h);
+  const fs::path dir = benchDir();
+  output::WriteOptions o;
+  o.pngCompression = level < 0 ? 1 : level;
+  const fs::path file = dir / (level < 0 ? "frame.exr" : "frame.png");
+  for (auto _ : state) output::writeImage(file, img, o);
+  state.counters["bytes"] = static_cast<double>(fs::file_size(file));
+  state.SetLabel(level < 0 ? "EXR half" : "PNG level " + std::to_string(level));
+  fs::remove_all(dir);
+}
+BENCHMARK(BM_WriteImage)
+    ->Args({640, 480, 0})->Args({640, 480, 1})->Args({640, 480, 6})->Args({640, 480, -1})
+    ->Args({1920, 1080, 1})->Args({1920, 1080, 6})->Args({1920, 1080, -1})
+    ->Unit(benchmark::kMillisecond);
+
+// Whole frames: pose update + render, at width × height, 4 spp, on `threads` threads.
+void BM_Frame(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0));
+  const int h = static_cast<int>(state.range(1));
+  render::Renderer r(testFace(), benchScene(w, h, static_cast<int>(state.range(2))));
+  std::vector<deform::Pose> poses(8);
+  for (int i = 0; i < 8; ++i) deformPose(testFace(), i, poses[static_cast<std::size_t>(i)]);
+  render::Image img;
+  int frame = 0;
+  for (auto _ : state) {
+    r.setPose(poses[static_cast<std::size_t>(frame++ % 8)]);
+    r.render(img);
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Frame)
+    ->Args({640, 480, 1})->Args({640, 480, 2})->Args({1920, 1080, 1})->Args({1920, 1080, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The whole run: render every frame and hand it to the FrameWriter (PNG level 1), which
+// compresses on its own thread while the next frame traces.
+void BM_FramesWritten(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0));
+  const int h = static_cast<int>(state.range(1));
+  render::Renderer r(testFace(), benchScene(w, h, static_cast<int>(state.range(2))));
+  std::vector<deform::Pose> poses(8);
+  for (int i = 0; i < 8; ++i) deformPose(testFace(), i, poses[static_cast<std::size_t>(i)]);
+  const fs::path dir = benchDir();
+  output::WriteOptions o;
+  o.pngCompression = 1;
+  {
+    output::FrameWriter writer(o, 2);
+    int frame = 0;
+    for (auto _ : state) {
+      r.setPose(poses[static_cast<std::size_t>(frame % 8)]);
+      render::Image img;
+      r.render(img);
+      writer.submit(dir / output::frameFileName(frame % 16 + 1, 16, "png"), std::move(img));
+      ++frame;
+    }
+    writer.finish();
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  fs::remove_all(dir);
+}
+BENCHMARK(BM_FramesWritten)
+    ->Args({640, 480, 2})->Args({1920, 1080, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
