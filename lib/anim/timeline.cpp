@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <set>
 
 #include "anim/interpolation.h"
 #include "core/error.h"
@@ -24,27 +23,30 @@ struct PendingChange {
 }  // namespace
 
 std::vector<std::string> Timeline::expressionNames() const {
-  std::set<std::string> names;
-  for (const ExpressionRamp& r : ramps_) names.insert(r.name);
-  return {names.begin(), names.end()};
+  std::vector<std::string> names;
+  for (const auto& [name, indices] : rampsByName_) names.push_back(name);
+  return names;
 }
 
 double Timeline::expressionDegreeAt(std::string_view name, double timeSec) const {
+  const auto byName = std::find_if(rampsByName_.begin(), rampsByName_.end(),
+                                   [&](const auto& entry) { return entry.first == name; });
+  if (byName == rampsByName_.end()) return 0.0;
   // The last ramp of this expression that has started decides; each ramp starts from
   // the degree the previous one had reached, so the curve is continuous.
-  const ExpressionRamp* last = nullptr;
-  for (const ExpressionRamp& r : ramps_) {
-    if (r.name == name && r.startSec <= timeSec) last = &r;
-  }
-  if (!last) return 0.0;
-  if (timeSec >= last->endSec || last->endSec <= last->startSec) return last->toDegree;
-  const double x = (timeSec - last->startSec) / (last->endSec - last->startSec);
-  return last->fromDegree + (last->toDegree - last->fromDegree) * smoothRamp(x);
+  const std::vector<std::size_t>& indices = byName->second;
+  const auto it = std::upper_bound(indices.begin(), indices.end(), timeSec,
+                                   [&](double t, std::size_t i) { return t < ramps_[i].startSec; });
+  if (it == indices.begin()) return 0.0;
+  const ExpressionRamp& last = ramps_[*(it - 1)];
+  if (timeSec >= last.endSec || last.endSec <= last.startSec) return last.toDegree;
+  const double x = (timeSec - last.startSec) / (last.endSec - last.startSec);
+  return last.fromDegree + (last.toDegree - last.fromDegree) * smoothRamp(x);
 }
 
 std::vector<ExpressionDegree> Timeline::expressionsAt(double timeSec) const {
   std::vector<ExpressionDegree> out;
-  for (const std::string& name : expressionNames()) {
+  for (const auto& [name, indices] : rampsByName_) {
     const double d = expressionDegreeAt(name, timeSec);
     if (d > kActiveEpsilon) out.push_back({name, d});
   }
@@ -167,6 +169,13 @@ Timeline buildTimeline(const text::Script& script, const TimingModel& timing) {
         r.keyframe = static_cast<int>(i);
         r.loc = c->loc;
         tl.ramps_.push_back(std::move(r));
+        auto byName = std::find_if(tl.rampsByName_.begin(), tl.rampsByName_.end(),
+                                   [&](const auto& entry) { return entry.first == name; });
+        if (byName == tl.rampsByName_.end()) {
+          tl.rampsByName_.push_back({name, {}});
+          byName = tl.rampsByName_.end() - 1;
+        }
+        byName->second.push_back(tl.ramps_.size() - 1);
         if (c->degreeAfter > 0) {
           targets[name] = c->degreeAfter;
         } else {
@@ -177,6 +186,8 @@ Timeline buildTimeline(const text::Script& script, const TimingModel& timing) {
     for (const auto& [name, degree] : targets) keys[i].expressions.push_back({name, static_cast<double>(degree)});
   }
   for (const ExpressionRamp& r : tl.ramps_) tl.durationSec_ = std::max(tl.durationSec_, r.endSec);
+  std::sort(tl.rampsByName_.begin(), tl.rampsByName_.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
   return tl;
 }
 

@@ -1,7 +1,9 @@
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "anim/timing.h"
@@ -80,6 +82,8 @@ class Timeline {
   std::string fileName_;
   std::vector<Keyframe> keys_;
   std::vector<ExpressionRamp> ramps_;
+  /// Per expression name, the indices into ramps_ in start order (for fast lookup).
+  std::vector<std::pair<std::string, std::vector<std::size_t>>> rampsByName_;
   TimingModel timing_;
   double durationSec_ = 0.0;
 };

@@ -4,8 +4,12 @@
 
 #include <cmath>
 
+#include <filesystem>
+
+#include "anim/expressions.h"
 #include "anim/interpolation.h"
 #include "core/error.h"
+#include "core/paths.h"
 
 namespace faceanim::anim {
 namespace {
@@ -213,6 +217,28 @@ TEST(Sampling, OtherFrameRates) {
   EXPECT_THROW(frameCount(tl, 0.0), core::InputError);
   const FrameSample f = sampleFrame(tl, 7, 30.0);
   EXPECT_NEAR(f.timeSec, 7.0 / 30.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace faceanim::anim
+
+namespace faceanim::anim {
+namespace {
+
+TEST(Examples, EveryExampleParsesAndSchedules) {
+  const ExpressionDatabase db = ExpressionDatabase::load(ExpressionDatabase::defaultPath());
+  int checked = 0;
+  for (const auto& entry : std::filesystem::recursive_directory_iterator(core::sourceDir() / "examples")) {
+    if (entry.path().extension() != ".txt") continue;
+    core::Diagnostics diags;
+    const text::Script script = text::loadScript(entry.path(), db.catalogue(), diags);
+    EXPECT_FALSE(diags.hasErrors()) << entry.path() << "\n"
+                                    << (diags.all().empty() ? "" : core::format(diags.all()[0]));
+    const Timeline tl = buildTimeline(script);
+    EXPECT_GT(tl.durationSec(), 1.0) << entry.path();
+    ++checked;
+  }
+  EXPECT_GE(checked, 11);
 }
 
 }  // namespace
