@@ -7,3 +7,8 @@ target_link_libraries(faceanim_deform PUBLIC faceanim_face)
 
 faceanim_add_test(faceanim_deform_test normals_test.cpp muscle_test.cpp deform_test.cpp)
 target_link_libraries(faceanim_deform_test PRIVATE faceanim_deform)
+
+# The deformation on the bundled face and on Waters' face, with the letter and
+# expression databases (skips what is absent).
+faceanim_add_test(faceanim_deform_face_test face_deform_test.cpp)
+target_link_libraries(faceanim_deform_face_test PRIVATE faceanim_deform faceanim_anim)
