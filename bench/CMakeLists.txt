@@ -2,3 +2,7 @@
 add_executable(faceanim_render_bench render_bench.cpp)
 target_link_libraries(faceanim_render_bench PRIVATE
   faceanim_render faceanim_output faceanim_options embree benchmark::benchmark)
+
+# The deformation per frame (helper "deform").
+add_executable(faceanim_deform_bench deform_bench.cpp)
+target_link_libraries(faceanim_deform_bench PRIVATE faceanim_deform faceanim_options benchmark::benchmark)
