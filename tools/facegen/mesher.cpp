@@ -38,6 +38,7 @@ struct HalfMesh {
   std::vector<std::int8_t> lipSide;  ///< +1 upper lip set, −1 lower lip set, 0 neither
   std::vector<Part> part;
   std::vector<float> cavityWeight;   ///< jaw weight of cavity vertices (−1: computed)
+  std::vector<float> lipScale;       ///< the lips' inner rings are narrower: x / lipScale is on the lip line
   std::vector<uvec3> tris;
   std::vector<Material> mats;
 
@@ -49,6 +50,7 @@ struct HalfMesh {
     lipSide.push_back(static_cast<std::int8_t>(side));
     part.push_back(pt);
     cavityWeight.push_back(cw);
+    lipScale.push_back(1.0f);
     return static_cast<std::uint32_t>(pos.size() - 1);
   }
   void tri(std::uint32_t a, std::uint32_t b, std::uint32_t c, Material m) {
@@ -170,9 +172,9 @@ std::vector<float> gridPhi() {
   auto span = [&](float from, float to, int n) {
     for (int i = 0; i < n; ++i) phi.push_back(from + (to - from) * static_cast<float>(i) / static_cast<float>(n));
   };
-  span(-84.0f, -62.0f, 3);
-  span(-62.0f, 30.0f, 30);
-  span(30.0f, 84.0f, 6);
+  span(-84.0f, -60.0f, 5);
+  span(-60.0f, 30.0f, 29);
+  span(30.0f, 84.0f, 5);
   phi.push_back(84.0f);
   for (float& p : phi) p *= kPi / 180.0f;
   return phi;
@@ -365,6 +367,7 @@ void buildSkin(face::Face& face) {
         cw = 0.5f - 0.5f * std::clamp(s * 2.5f, -1.0f, 1.0f);
       }
       inner[static_cast<std::size_t>(k)][static_cast<std::size_t>(m)] = h.add(p, mid, pt, side, cw);
+      if (k < 2) h.lipScale.back() = kLipInner[k].widthScale;
     }
   const std::uint32_t cavityPole = h.add({0.0f, kStomionY, -41.0f}, true, Part::kCavity, 0, 0.5f);
 
@@ -721,9 +724,10 @@ void buildSkin(face::Face& face) {
         // Height below the line of the closed lips, extended back and up to the joints.
         const float line = lipLineY(std::min(ax, kMouthHalfWidth)) + 0.36f * std::max(8.0f - p.z, 0.0f);
         const float below = line - p.y;
-        const float band = 2.5f + 0.75f * std::max(ax - 22.0f, 0.0f) + 0.1f * std::max(8.0f - p.z, 0.0f);
+        const float band = 5.0f + 0.75f * std::max(ax - 22.0f, 0.0f) + 0.1f * std::max(8.0f - p.z, 0.0f);
         const float base = smoothstep(-band, band, below);
-        const float corner = smoothstep(kMouthHalfWidth - 15.0f, kMouthHalfWidth + 0.5f, ax);
+        const float lipX = ax / h.lipScale[hv];
+        const float corner = smoothstep(kMouthHalfWidth - 15.0f, kMouthHalfWidth - 0.5f, lipX);
         const int side = h.lipSide[hv];
         if (side > 0) w = base * corner;
         else if (side < 0) w = 1.0f - (1.0f - base) * corner;
@@ -731,7 +735,7 @@ void buildSkin(face::Face& face) {
         // Nothing behind the jaw joints or down the neck follows the jaw.
         const float mandibleBorder = kMentonY + 0.42f * std::max(8.0f - p.z, 0.0f);
         const float underJaw = mandibleBorder - p.y;
-        w *= smoothstep(-96.0f, -70.0f, p.z) * (1.0f - smoothstep(-4.0f, 40.0f, underJaw));
+        w *= smoothstep(-96.0f, -70.0f, p.z) * (1.0f - smoothstep(0.0f, 60.0f, underJaw));
         break;
       }
     }

@@ -24,7 +24,7 @@ float spow(float v, float e) { return (v < 0.0f ? -1.0f : 1.0f) * std::pow(std::
 /// sizes `h`; `taper` thins it along `normal` towards the −up end (1 = no taper).
 void superellipsoid(TriMesh& mesh, const vec3& c, const vec3& tangent, const vec3& up,
                     const vec3& normal, const vec3& h, float exponent, float taper, Material mat) {
-  constexpr int kLat = 8, kLon = 14;
+  constexpr int kLat = 6, kLon = 12;
   const auto base = static_cast<std::uint32_t>(mesh.positions.size());
   auto point = [&](float u, float v) {
     const float cu = std::cos(u), su = std::sin(u);

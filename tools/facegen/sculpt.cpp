@@ -108,9 +108,9 @@ float noseField(const vec3& p) {
   // Tip lobule, a little wider than the dorsum.
   d = smin(d, ellipsoid(q, {0.0f, -35.5f, 27.5f}, {8.5f, 7.0f, 8.5f}), 4.0f);
   // Alae (wings): alar width 2 × 17.5 = 35.
-  d = smin(d, ellipsoid(q, {11.8f, -39.5f, 18.5f}, {5.8f, 5.6f, 7.5f}), 4.0f);
+  d = smin(d, ellipsoid(q, {11.8f, -38.5f, 18.5f}, {5.8f, 5.6f, 7.5f}), 4.0f);
   // Columella down to the subnasale.
-  d = smin(d, cone(q, {0.0f, -38.5f, 28.0f}, {0.0f, -44.0f, 18.0f}, 3.4f, 3.0f), 3.0f);
+  d = smin(d, cone(q, {0.0f, -38.0f, 28.0f}, {0.0f, -42.0f, 18.0f}, 3.4f, 3.0f), 3.0f);
   // The alar crease, where the wing meets the cheek.
   return d;
 }
@@ -174,7 +174,7 @@ bool inBrow(float x, float y) {
 float headField(const vec3& p) {
   const vec3 q = sym(p);
   // Cranium: head length glabella–opisthocranion ~195, breadth ~155, vertex ~120 above the eyes.
-  float d = ellipsoid(q, {0.0f, 22.0f, -73.0f}, {76.0f, 98.0f, 97.0f});
+  float d = ellipsoid(q, {0.0f, 30.0f, -73.0f}, {76.0f, 90.0f, 97.0f});
   // A fuller, more upright forehead.
   d = smin(d, ellipsoid(q, {0.0f, 46.0f, -34.0f}, {56.0f, 46.0f, 50.0f}), 14.0f);
   // Midface (maxilla) and cheekbones: bizygomatic width ~136.
