@@ -2,7 +2,8 @@
 # regenerated only by scripts/update-goldens.
 add_library(faceanim_golden_scenes STATIC golden_scenes.cpp)
 target_include_directories(faceanim_golden_scenes PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(faceanim_golden_scenes PUBLIC faceanim_render faceanim_output PRIVATE faceanim_options)
+target_link_libraries(faceanim_golden_scenes PUBLIC faceanim_render faceanim_output
+  PRIVATE faceanim_options faceanim_deform faceanim_anim)
 
 faceanim_add_test(faceanim_golden_test golden_test.cpp LABELS golden)
 target_link_libraries(faceanim_golden_test PRIVATE faceanim_golden_scenes)

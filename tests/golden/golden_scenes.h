@@ -16,6 +16,11 @@ struct GoldenCase {
   std::string sceneFile;  ///< in scenes/
   bool realFace = false;  ///< face::loadFace(defaultFacePath()) instead of the test face
   bool transparent = false;
+  /// For the real face: the pose to show (deform::deform of this jaw angle and this
+  /// expression of data/expressions.toml at this degree; none when empty).
+  float jawDeg = 0.0f;
+  std::string expression{};
+  int expressionDegree = 0;
 };
 
 /// The cases the golden test checks and scripts/update-goldens regenerates.
