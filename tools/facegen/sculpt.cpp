@@ -75,7 +75,7 @@ float lipOffset(float x, float y) {
     const float taper = mouthTaper(x, 0.45f);
     const float rise = 0.5f + 0.5f * smoothstep(-0.5f, 3.5f, dy);
     const float drop = 1.0f - smoothstep(hb - 1.2f, hb + 1.6f, dy);
-    const float vermilion = 3.4f * taper * rise * drop;
+    const float vermilion = 2.8f * taper * rise * drop;
     const float roll = 0.45f * taper * gauss(dy - hb, 0.8f);
     // The upper lip's skin (philtrum) stands a little in front of the muzzle and slopes
     // back to the nose; the philtral columns run from the bow's peaks to the columella.
@@ -92,7 +92,7 @@ float lipOffset(float x, float y) {
   const float d = -dy;
   const float rise = 0.55f + 0.45f * smoothstep(-0.5f, 4.5f, d);
   const float drop = 1.0f - smoothstep(hb - 2.5f, hb + 2.0f, d);
-  const float vermilion = 3.2f * taper * rise * drop;
+  const float vermilion = 2.7f * taper * rise * drop;
   // The labiomental fold under the lower lip, then the chin.
   const float fold = -1.8f * mouthTaper(x * 0.75f, 1.0f) * gauss(d - hb - 4.5f, 3.0f);
   return vermilion + fold;
@@ -182,10 +182,12 @@ float headField(const vec3& p) {
   d = smin(d, ellipsoid(q, {46.0f, -13.0f, -14.0f}, {20.0f, 11.0f, 16.0f}), 12.0f);
   // The lower face's soft tissue over the mandible and the molars (masseter, buccal fat).
   d = smin(d, ellipsoid(q, {0.0f, -70.0f, -40.0f}, {51.0f, 36.0f, 47.0f}), 20.0f);
+  // The cheek's fullness between the cheekbone and the jaw (buccal fat, masseter).
+  d = smin(d, ellipsoid(q, {41.0f, -33.0f, -18.0f}, {21.0f, 21.0f, 22.0f}), 16.0f);
   // Cheek fat pads beside the mouth.
   d = smin(d, ellipsoid(q, {33.0f, -47.0f, -8.0f}, {19.0f, 18.0f, 15.0f}), 16.0f);
   // The muzzle over the dental arches.
-  d = smin(d, ellipsoid(q, {0.0f, -65.0f, -12.0f}, {33.0f, 25.0f, 33.0f}), 16.0f);
+  d = smin(d, ellipsoid(q, {0.0f, -65.0f, -13.0f}, {31.0f, 25.0f, 33.0f}), 16.0f);
   // Mandible: chin (menton at y −115), body to the angle (gonion–gonion ~107), ramus.
   float jaw = ellipsoid(q, {0.0f, -97.0f, -3.0f}, {21.0f, 18.0f, 18.0f});
   jaw = smin(jaw, cone(q, {10.0f, -103.0f, -2.0f}, {45.0f, -88.0f, -58.0f}, 9.0f, 8.5f), 10.0f);
@@ -196,7 +198,9 @@ float headField(const vec3& p) {
   d = smin(d, cone(q, {21.0f, 17.5f, 14.0f}, {44.0f, 15.0f, 1.5f}, 6.0f, 5.5f), 8.0f);
   // Neck: a capped elliptic cylinder, blended into the jaw and the skull.
   {
-    const glm::vec2 r{50.0f, 55.0f};
+    // A little wider towards the shoulders (trapezius, sternocleidomastoid).
+    const float flare = 1.0f + 0.0016f * std::max(-130.0f - q.y, 0.0f);
+    const glm::vec2 r{50.0f * flare, 55.0f * (1.0f + 0.5f * (flare - 1.0f))};
     const glm::vec2 nq{q.x / r.x, (q.z + 74.0f) / r.y};
     const float dn = (glm::length(nq) - 1.0f) * std::min(r.x, r.y);
     const float neck = std::max(dn, std::max(-(q.y + 235.0f), q.y + 30.0f));
