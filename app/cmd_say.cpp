@@ -1,13 +1,249 @@
+// faceanim say: text → timeline → face states → deformed meshes → ray-traced frames in
+// a folder, then the timing sidecar (README, section "speech").
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <optional>
+#include <sstream>
+#include <string>
+
+#include "anim/expressions.h"
+#include "anim/letters.h"
+#include "anim/speech_track.h"
 #include "app/commands.h"
+#include "app/speech_common.h"
 #include "core/error.h"
+#include "core/paths.h"
+#include "deform/deform.h"
+#include "face/face_io.h"
+#include "output/frame_dir.h"
+#include "output/frame_writer.h"
+#include "output/image_writer.h"
+#include "output/interrupt.h"
+#include "output/progress.h"
+#include "output/sidecar.h"
+#include "render/renderer.h"
+#include "render/scene.h"
+#include "text/script.h"
 
 namespace faceanim::app {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct SayOptions {
+  std::string input;
+  std::string outDir;
+  std::string scene;
+  std::string face;
+  std::string letters;
+  std::string expressions;
+  double fps = 25.0;
+  std::string size;
+  std::optional<int> spp;
+  std::string format = "png";
+  std::string frames;
+  std::optional<int> threads;
+  bool quiet = false;
+  bool overwrite = false;
+  bool resume = false;
+  bool alpha = false;
+};
+
+/// "A-B" (1-based, inclusive) or "N", within 1..count.
+std::pair<int, int> parseFrameRange(const std::string& text, int count) {
+  auto number = [&](std::string_view s) {
+    int v = 0;
+    const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (ec != std::errc() || p != s.data() + s.size() || s.empty())
+      throw core::InputError(fmt::format(
+          "faceanim say: error: --frames \"{}\": expected A-B (1-based frame numbers, e.g. 1-100)", text));
+    return v;
+  };
+  const size_t dash = text.find('-');
+  const int a = number(std::string_view(text).substr(0, dash));
+  const int b = dash == std::string::npos ? a : number(std::string_view(text).substr(dash + 1));
+  if (a < 1 || b < a || b > count)
+    throw core::InputError(fmt::format(
+        "faceanim say: error: --frames {}: the range must lie within 1-{} (this text has {} frames) "
+        "and A ≤ B",
+        text, count, count));
+  return {a, b};
+}
+
+void runSay(const SayOptions& o) {
+  output::Progress progress(output::Progress::detect(stderr, o.quiet));
+  if (o.resume && o.overwrite)
+    throw core::InputError("faceanim say: error: --resume and --overwrite exclude each other");
+  if (!(o.fps >= 1.0 && o.fps <= 240.0))
+    throw core::InputError(fmt::format("faceanim say: error: --fps {} is out of range [1, 240]", o.fps));
+  const output::ImageFormat format = o.format == "exr" ? output::ImageFormat::kExr : output::ImageFormat::kPng;
+
+  // Everything that can be wrong with the input is found before anything is written.
+  progress.stage(fmt::format("reading {}", o.input));
+  // The text first (its errors are the likeliest), then the face and the databases.
+  core::Diagnostics diags;
+  const text::Script script = text::loadScript(
+      o.input,
+      anim::ExpressionDatabase::load(o.expressions.empty() ? anim::ExpressionDatabase::defaultPath()
+                                                           : fs::path(o.expressions))
+          .catalogue(),
+      diags);
+  if (diags.hasErrors()) throw core::InputError(std::move(diags));
+  if (!o.quiet) diags.print(std::cerr);  // warnings
+  const SpeechInputs in = loadSpeechInputs(o.face, o.letters, o.expressions);
+
+  render::Scene scene = loadSceneOrDefault(o.scene, "portrait");
+  render::Overrides ov;
+  if (!o.size.empty()) {
+    const render::Size s = render::parseSize(o.size, "--size");
+    ov.width = s.width;
+    ov.height = s.height;
+  }
+  ov.spp = o.spp;
+  ov.threads = o.threads;
+  render::applyOverrides(scene, ov);
+
+  progress.stage("planning the timeline");
+  const anim::SpeechTrack track = anim::buildSpeechTrack(script, in.letters, in.expressions, in.rig, o.fps);
+  const int frameCount = static_cast<int>(track.frames.size());
+  if (frameCount == 0) throw core::InputError(fmt::format("{}: error: nothing to say", o.input));
+  const auto [first, last] = o.frames.empty() ? std::pair{1, frameCount} : parseFrameRange(o.frames, frameCount);
+
+  const std::string ext(output::extension(format));
+  nlohmann::json settings;
+  settings["input"] = fs::path(o.input).filename().string();
+  settings["input_fnv1a"] = fileFingerprint(o.input);
+  settings["face"] = in.face.source;
+  settings["face_fingerprint"] = in.faceFingerprint;
+  settings["letters_fnv1a"] = fileFingerprint(in.lettersPath);
+  settings["expressions_fnv1a"] = fileFingerprint(in.expressionsPath);
+  settings["scene"] = scene.source;
+  settings["scene_fnv1a"] = scene.source.empty() ? std::string("default") : fileFingerprint(scene.source);
+  settings["width"] = scene.width;
+  settings["height"] = scene.height;
+  settings["spp"] = scene.spp;
+  settings["format"] = ext;
+  settings["alpha"] = o.alpha;
+  settings["fps"] = o.fps;
+  settings["frame_count"] = frameCount;
+
+  const fs::path dir = o.outDir;
+  const output::ExistingOutput policy = o.resume      ? output::ExistingOutput::kResume
+                                        : o.overwrite ? output::ExistingOutput::kOverwrite
+                                                      : output::ExistingOutput::kRefuse;
+  const std::set<int> existing = output::prepareOutputDir(dir, policy, settings, frameCount);
+
+  std::vector<int> todo;
+  for (int i = first; i <= last; ++i) {
+    const fs::path p = dir / output::frameFileName(i, frameCount, ext);
+    std::error_code ec;
+    if (existing.count(i) && fs::exists(p, ec)) continue;
+    todo.push_back(i);
+  }
+  progress.stage(fmt::format("rendering {} of {} frames ({}x{}, {} spp, {:.2f} s at {} fps) into {}",
+                             todo.size(), frameCount, scene.width, scene.height, scene.spp,
+                             track.durationSec, o.fps, dir.string()));
+
+  {
+    output::InterruptGuard guard;
+    const deform::Deformer deformer(in.face);
+    render::Renderer renderer(in.face, scene);
+    output::WriteOptions wo;
+    wo.alpha = o.alpha;
+    wo.pngCompression = scene.output.pngCompression;
+    output::FrameWriter writer(wo);
+    deform::Pose pose;
+    progress.begin(static_cast<int>(todo.size()));
+    bool interrupted = false;
+    try {
+      for (int i : todo) {
+        if (output::InterruptGuard::requested()) {
+          interrupted = true;
+          break;
+        }
+        deformer.deform(track.frames[static_cast<size_t>(i - 1)].state, pose);
+        render::Image image = renderer.render(pose);
+        writer.submit(dir / output::frameFileName(i, frameCount, ext), std::move(image));
+        progress.frameDone();
+      }
+      writer.finish();
+    } catch (...) {
+      output::removeOurTempFiles(dir);
+      throw;
+    }
+    if (interrupted || output::InterruptGuard::requested()) {
+      output::removeOurTempFiles(dir);
+      progress.stage("interrupted");
+      throw core::Error(core::ExitCode::kInterrupted,
+                        fmt::format("interrupted: {} holds only complete frames; run the same command "
+                                    "with --resume to finish",
+                                    dir.string()));
+    }
+    progress.end();
+  }
+
+  output::Sidecar sidecar;
+  sidecar.fps = o.fps;
+  sidecar.durationSec = track.durationSec;
+  sidecar.settings = settings;
+  sidecar.frames.reserve(track.frames.size());
+  for (int i = 1; i <= frameCount; ++i) {
+    const anim::SpeechFrame& f = track.frames[static_cast<size_t>(i - 1)];
+    output::SidecarFrame s;
+    s.index = i;
+    s.file = output::frameFileName(i, frameCount, ext);
+    s.timeSec = f.timeSec;
+    s.letter = f.letter;
+    s.kind = f.kind;
+    s.shape = f.shape;
+    s.source = f.source;
+    s.keyframe = f.keyframe;
+    s.fraction = f.fraction;
+    s.expressions = f.expressions;
+    s.jawDeg = f.state.jawDeg;
+    sidecar.frames.push_back(std::move(s));
+  }
+  output::writeSidecar(dir / output::kSidecarName, sidecar);
+  output::removeRunRecord(dir);
+  progress.stage(fmt::format("wrote {} and {} frames ({})", (dir / output::kSidecarName).string(),
+                             frameCount, output::framePattern(frameCount, ext)));
+}
+
+}  // namespace
 
 void addSayCommand(CLI::App& app, int& status) {
-  CLI::App* cmd = app.add_subcommand("say", "(not built yet)");
-  cmd->callback([&status] {
-    status = 3;
-    throw core::InternalError("'faceanim say' is not built yet");
+  auto opts = std::make_shared<SayOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "say", "Make the face say a text: numbered frames and DIR/timing.json (README, \"speech\")");
+  cmd->add_option("INPUT", opts->input, "the text to say (UTF-8, with \\b{NAME n} / \\e{NAME n} tags)")
+      ->required();
+  cmd->add_option("-o,--output", opts->outDir, "output folder for frame_00001.png … and timing.json")
+      ->required();
+  cmd->add_option("--scene", opts->scene, "scene file (default: scenes/portrait.toml)");
+  cmd->add_option("--face", opts->face, "face rig file or folder (default: the bundled face)");
+  cmd->add_option("--letters", opts->letters, "letter database (default: data/letters.toml)");
+  cmd->add_option("--expressions", opts->expressions, "expression database (default: data/expressions.toml)");
+  cmd->add_option("--fps", opts->fps, "frames per second (default 25)");
+  cmd->add_option("--size", opts->size, "image size WxH, overrides the scene");
+  cmd->add_option("--spp", opts->spp, "samples per pixel, overrides the scene");
+  cmd->add_option("--format", opts->format, "png (8-bit sRGB) or exr (linear half float)")
+      ->check(CLI::IsMember({"png", "exr"}));
+  cmd->add_flag("--alpha", opts->alpha, "write an alpha channel (transparent background)");
+  cmd->add_option("--frames", opts->frames,
+                  "render only frames A-B (1-based, inclusive), same names and pixels as a full run");
+  cmd->add_option("--threads", opts->threads, "render threads (default: all cores)");
+  cmd->add_flag("--quiet", opts->quiet, "no progress output");
+  cmd->add_flag("--overwrite", opts->overwrite, "replace the frames of an earlier run in the folder");
+  cmd->add_flag("--resume", opts->resume,
+                "complete an interrupted run: render only the missing frames (same settings)");
+  cmd->callback([opts, &status] {
+    runSay(*opts);
+    status = 0;
   });
 }
 

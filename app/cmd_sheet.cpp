@@ -1,13 +1,214 @@
+// faceanim sheet: a labelled contact sheet of every letter shape and of every expression
+// at low, middle and full degree, so whoever edits data/letters.toml or
+// data/expressions.toml sees the result at a glance.
+
+#include <fmt/format.h>
+
+#include <OpenImageIO/imagebuf.h>
+#include <OpenImageIO/imagebufalgo.h>
+
+#include <cmath>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "anim/speech.h"
+#include "anim/speech_track.h"
 #include "app/commands.h"
+#include "app/speech_common.h"
 #include "core/error.h"
+#include "core/utf8.h"
+#include "deform/deform.h"
+#include "output/image_writer.h"
+#include "output/label.h"
+#include "output/progress.h"
+#include "render/renderer.h"
 
 namespace faceanim::app {
+namespace {
+
+struct SheetOptions {
+  std::string output;
+  std::string face;
+  std::string scene;
+  std::string letters;
+  std::string expressions;
+  std::string size = "240x180";
+  std::optional<int> spp;
+  std::optional<int> threads;
+  int columns = 8;
+  bool quiet = false;
+};
+
+struct Tile {
+  core::FaceState state;
+  std::string title;     ///< big label, e.g. "b m p" or "SMILE 2"
+  std::string subtitle;  ///< small label, e.g. "closed  jaw 1.6°"
+  bool letters = true;   ///< letter tiles use the mouth scene, expressions the portrait
+};
+
+/// Letters grouped by shape, in the file's shape order: "b m p" → closed.
+std::vector<Tile> letterTiles(const SpeechInputs& in) {
+  std::vector<Tile> tiles;
+  const std::vector<float> none(in.rig.muscles.size(), 0.0f);
+  for (size_t s = 0; s < in.letters.shapes().size(); ++s) {
+    const anim::MouthShape& shape = in.letters.shapes()[s];
+    std::string title;
+    for (const auto& [c, entry] : in.letters.letters()) {
+      if (entry.shape == static_cast<int>(s)) title += (title.empty() ? "" : " ") + core::toUtf8(c);
+    }
+    if (static_cast<int>(s) == in.letters.restShape()) title += title.empty() ? "rest" : " / rest";
+    if (static_cast<int>(s) == in.letters.shortPauseShape()) title += title.empty() ? ", ; :" : " / , ; :";
+    if (static_cast<int>(s) == in.letters.longPauseShape()) title += title.empty() ? ". ? !" : " / . ? !";
+    if (title.empty()) title = "(unused)";
+    Tile t;
+    t.state = anim::composeFrame(shape, shape, 1.0f, none, in.rig);
+    t.title = title;
+    t.subtitle = fmt::format("{}  jaw {:.1f}°", shape.name, shape.jawDeg);
+    tiles.push_back(std::move(t));
+  }
+  return tiles;
+}
+
+/// Every expression at degree 1, the middle and the maximum, over the rest mouth.
+std::vector<Tile> expressionTiles(const SpeechInputs& in) {
+  std::vector<Tile> tiles;
+  const anim::MouthShape& rest = in.letters.shape(in.letters.restShape());
+  for (const anim::Expression& e : in.expressions.expressions()) {
+    std::vector<int> degrees = {1, (e.degrees + 1) / 2, e.degrees};
+    degrees.erase(std::unique(degrees.begin(), degrees.end()), degrees.end());
+    for (int d : degrees) {
+      const std::vector<float> sum = anim::expressionSum(in.expressions, {{e.name, static_cast<double>(d)}}, in.rig);
+      Tile t;
+      t.state = anim::composeFrame(rest, rest, 1.0f, sum, in.rig);
+      t.title = fmt::format("{} {}", e.name, d);
+      t.subtitle = fmt::format("degree {} of {}", d, e.degrees);
+      t.letters = false;
+      tiles.push_back(std::move(t));
+    }
+  }
+  return tiles;
+}
+
+void runSheet(const SheetOptions& o) {
+  output::Progress progress(output::Progress::detect(stderr, o.quiet));
+  if (o.columns < 1 || o.columns > 64)
+    throw core::InputError(fmt::format("faceanim sheet: error: --columns {} is out of range [1, 64]", o.columns));
+  const output::ImageFormat format = output::formatFromPath(o.output);
+  (void)format;
+  const SpeechInputs in = loadSpeechInputs(o.face, o.letters, o.expressions);
+  const render::Size tileSize = render::parseSize(o.size, "--size");
+  render::Overrides ov;
+  ov.width = tileSize.width;
+  ov.height = tileSize.height;
+  ov.spp = o.spp;
+  ov.threads = o.threads;
+  render::Scene letterScene = loadSceneOrDefault(o.scene, "mouth");
+  render::Scene exprScene = loadSceneOrDefault(o.scene, "portrait");
+  render::applyOverrides(letterScene, ov);
+  render::applyOverrides(exprScene, ov);
+
+  std::vector<Tile> tiles = letterTiles(in);
+  const size_t letterCount = tiles.size();
+  for (Tile& t : expressionTiles(in)) tiles.push_back(std::move(t));
+
+  // Layout: the letter shapes, then the expressions on new rows; a caption strip under
+  // each tile.
+  const int w = tileSize.width;
+  const int h = tileSize.height;
+  const int captionH = std::max(24, h / 6);
+  const int gap = 4;
+  const int cols = o.columns;
+  const int letterRows = static_cast<int>((letterCount + static_cast<size_t>(cols) - 1) / static_cast<size_t>(cols));
+  const int exprCount = static_cast<int>(tiles.size() - letterCount);
+  // Expressions: one row per expression (3 degrees) when the columns allow, else wrapped.
+  const int exprCols = std::min(cols, 3) >= 3 ? (cols / 3) * 3 : cols;
+  const int exprRows = (exprCount + exprCols - 1) / exprCols;
+  const int headerH = captionH;
+  const int sheetW = cols * (w + gap) + gap;
+  const int sheetH = headerH * 2 + (letterRows + exprRows) * (h + captionH + gap) + gap * 2;
+
+  OIIO::ImageBuf sheet(OIIO::ImageSpec(sheetW, sheetH, 4, OIIO::TypeDesc::FLOAT));
+  const float bg[4] = {0.012f, 0.013f, 0.016f, 1.0f};
+  OIIO::ImageBufAlgo::fill(sheet, bg);
+  const output::LabelFont font;
+  const std::array<float, 3> white{0.9f, 0.9f, 0.9f};
+  const std::array<float, 3> grey{0.35f, 0.37f, 0.4f};
+  const int titlePx = std::max(12, captionH * 6 / 10);
+  const int subPx = std::max(10, captionH * 4 / 10);
+
+  const deform::Deformer deformer(in.face);
+  render::Renderer renderer(in.face, letterScene);
+  bool rendererOnLetters = true;
+  deform::Pose pose;
+  progress.stage(fmt::format("rendering {} tiles of {}x{}", tiles.size(), w, h));
+  progress.begin(static_cast<int>(tiles.size()));
+
+  font.draw(sheet, gap + 2, headerH - headerH / 4, "Letter shapes (data/letters.toml)", titlePx, white);
+  const int exprHeaderY = headerH + letterRows * (h + captionH + gap) + gap;
+  font.draw(sheet, gap + 2, exprHeaderY + headerH - headerH / 4,
+            "Expressions at low, middle and full degree (data/expressions.toml)", titlePx, white);
+
+  for (size_t i = 0; i < tiles.size(); ++i) {
+    const Tile& t = tiles[i];
+    if (t.letters != rendererOnLetters) {
+      renderer.setScene(t.letters ? letterScene : exprScene);
+      rendererOnLetters = t.letters;
+    }
+    deformer.deform(t.state, pose);
+    const render::Image img = renderer.render(pose);
+    int x0 = 0;
+    int y0 = 0;
+    if (i < letterCount) {
+      const int k = static_cast<int>(i);
+      x0 = gap + (k % cols) * (w + gap);
+      y0 = headerH + (k / cols) * (h + captionH + gap);
+    } else {
+      const int k = static_cast<int>(i - letterCount);
+      x0 = gap + (k % exprCols) * (w + gap);
+      y0 = exprHeaderY + headerH + (k / exprCols) * (h + captionH + gap);
+    }
+    // The renderer's premultiplied RGBA, composited over the sheet.
+    OIIO::ImageBuf tile(OIIO::ImageSpec(img.width, img.height, 4, OIIO::TypeDesc::FLOAT),
+                        const_cast<float*>(img.pixels.data()));
+    if (!OIIO::ImageBufAlgo::paste(sheet, x0, y0, 0, 0, tile))
+      throw core::InternalError(fmt::format("sheet: cannot paste a tile: {}", sheet.geterror()));
+    font.draw(sheet, x0 + 4, y0 + h + titlePx, t.title, titlePx, white);
+    font.draw(sheet, x0 + 4 + font.width(t.title, titlePx) + titlePx / 2, y0 + h + titlePx, t.subtitle, subPx,
+              grey);
+    progress.frameDone();
+  }
+  progress.end();
+
+  render::Image out;
+  out.resize(sheetW, sheetH);
+  if (!sheet.get_pixels(sheet.roi(), OIIO::TypeDesc::FLOAT, out.pixels.data()))
+    throw core::InternalError(fmt::format("sheet: cannot read the sheet back: {}", sheet.geterror()));
+  output::writeImage(o.output, out, output::WriteOptions{});
+  progress.stage(fmt::format("wrote {} ({}x{}, {} letter shapes, {} expression tiles)", o.output, sheetW, sheetH,
+                             letterCount, exprCount));
+}
+
+}  // namespace
 
 void addSheetCommand(CLI::App& app, int& status) {
-  CLI::App* cmd = app.add_subcommand("sheet", "(not built yet)");
-  cmd->callback([&status] {
-    status = 3;
-    throw core::InternalError("'faceanim sheet' is not built yet");
+  auto opts = std::make_shared<SheetOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "sheet", "A labelled contact sheet of every letter shape and every expression (low, middle, full)");
+  cmd->add_option("-o,--output", opts->output, "the sheet image (.png or .exr)")->required();
+  cmd->add_option("--face", opts->face, "face rig file or folder (default: the bundled face)");
+  cmd->add_option("--scene", opts->scene,
+                  "scene for every tile (default: scenes/mouth.toml for letters, portrait.toml for expressions)");
+  cmd->add_option("--letters", opts->letters, "letter database (default: data/letters.toml)");
+  cmd->add_option("--expressions", opts->expressions, "expression database (default: data/expressions.toml)");
+  cmd->add_option("--size", opts->size, "size of one tile, WxH (default 240x180)");
+  cmd->add_option("--spp", opts->spp, "samples per pixel, overrides the scene");
+  cmd->add_option("--threads", opts->threads, "render threads (default: all cores)");
+  cmd->add_option("--columns", opts->columns, "tiles per row (default 8)");
+  cmd->add_flag("--quiet", opts->quiet, "no progress output");
+  cmd->callback([opts, &status] {
+    runSheet(*opts);
+    status = 0;
   });
 }
 

@@ -1,2 +1,3 @@
 # End-to-end and golden tests live here; unit tests sit beside their modules in lib/.
 add_subdirectory(golden)
+add_subdirectory(e2e)

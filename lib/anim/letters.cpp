@@ -297,6 +297,10 @@ LetterDatabase LetterDatabase::parse(std::string_view text, const std::string& s
     rep.diagnostics.error(core::SourceLoc{sourceName, 0, 0}, "the letter database has no [shapes]");
   }
 
+  // toml++ iterates a table in key order; keep the file's order (the sheet shows it).
+  std::stable_sort(db.shapes_.begin(), db.shapes_.end(), [](const MouthShape& a, const MouthShape& b) {
+    return a.loc.line < b.loc.line;
+  });
   auto shapeRef = [&](const toml::node& n, std::string_view what, bool allowPrevious) -> int {
     if (!n.is_string()) {
       rep.error(n.source(), fmt::format("{} must name a shape (a string), not {}", what, typeName(n)));

@@ -71,6 +71,7 @@ class LetterDatabase {
   static LetterDatabase parse(std::string_view text, const std::string& sourceName,
                               const RigLimits& rig);
 
+  /// The shapes in the order of the file.
   const std::vector<MouthShape>& shapes() const { return shapes_; }
   /// Index of a shape by name, or -1.
   int findShape(std::string_view name) const;

@@ -8,8 +8,9 @@ faceanim_add_test(faceanim_output_test image_writer_test.cpp frame_writer_test.c
 target_link_libraries(faceanim_output_test PRIVATE faceanim_output)
 
 # The timing sidecar, output-folder rules, progress and interrupts of `say` (helper "speech").
-target_sources(faceanim_output PRIVATE sidecar.cpp frame_dir.cpp progress.cpp interrupt.cpp)
-target_link_libraries(faceanim_output PUBLIC faceanim_core fmt::fmt)
+target_sources(faceanim_output PRIVATE sidecar.cpp frame_dir.cpp progress.cpp interrupt.cpp label.cpp)
+find_package(Freetype REQUIRED)  # sheet labels: OIIO 2.4.7's render_text garbles non-ASCII
+target_link_libraries(faceanim_output PUBLIC faceanim_core fmt::fmt PRIVATE Freetype::Freetype)
 faceanim_add_test(faceanim_frame_dir_test frame_dir_test.cpp)
 target_link_libraries(faceanim_frame_dir_test PRIVATE faceanim_output)
 

@@ -9,6 +9,13 @@ target_compile_definitions(faceanim_say_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(faceanim_say_test faceanim)
 
+faceanim_add_test(faceanim_say_golden_test say_golden_test.cpp LABELS golden e2e)
+target_link_libraries(faceanim_say_golden_test PRIVATE OpenImageIO::OpenImageIO)
+target_compile_definitions(faceanim_say_golden_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}"
+  FACEANIM_GOLDEN_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
+add_dependencies(faceanim_say_golden_test faceanim)
+
 # `faceanim check` and `plan` end to end (helper "text"): exit codes, messages, the
 # paper's example as JSON.
 faceanim_add_test(faceanim_cli_test cli_test.cpp LABELS e2e)

@@ -27,17 +27,17 @@ const std::string kBin = FACEANIM_BIN;
 const fs::path kSource = FACEANIM_SOURCE_ROOT;
 const std::string kSmall = " --size 64x48 --spp 1 --quiet";
 
-struct Run {
+struct RunResult {
   int code = -1;
   std::string err;
 };
 
 /// Runs faceanim with `args` (a shell-quoted string), capturing stderr.
-Run faceanim(const std::string& args) {
+RunResult faceanim(const std::string& args) {
   const fs::path errFile = fs::temp_directory_path() / ("faceanim_e2e_err_" + std::to_string(::getpid()));
   const std::string cmd = kBin + " " + args + " 2>" + errFile.string();
   const int status = std::system(cmd.c_str());
-  Run r;
+  RunResult r;
   r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   std::ifstream in(errFile);
   std::stringstream ss;
@@ -74,7 +74,7 @@ class Say : public ::testing::Test {
     static const fs::path dir = [] {
       const fs::path d = tmp("full");
       fs::remove_all(d);
-      const Run r = faceanim("say " + (kSource / "examples/paper.txt").string() + " -o " + d.string() + kSmall);
+      const RunResult r = faceanim("say " + (kSource / "examples/paper.txt").string() + " -o " + d.string() + kSmall);
       EXPECT_EQ(r.code, 0) << r.err;
       return d;
     }();
@@ -118,15 +118,15 @@ TEST_F(Say, ExpressionDegreesFollowTheTags) {
   bool sawLine2 = false;
   for (const auto& f : t["frames"]) {
     const std::string src = f["source"];
-    if (src.empty() || !f["keyframe"].get<bool>()) continue;
+    if (src.empty() || f["kind"] != "letter") continue;
     const auto& ex = f["expressions"];
-    // Past the 0.3 s ramps: line 1 after its first letters, line 2 from "araban" on.
+    // Past the 0.3 s ramps: line 1 after its first letters, line 2 from "raban" on.
     const int column = std::stoi(src.substr(src.find(':') + 1));
     if (src.rfind("1:", 0) == 0 && f["time_s"].get<double>() >= 0.6) {
       sawLine1 = true;
       EXPECT_DOUBLE_EQ(ex.value("SMILE", 0.0), 3.0) << src;
       EXPECT_FALSE(ex.contains("EYEBROW")) << src;
-    } else if (src.rfind("2:", 0) == 0 && column >= 20) {
+    } else if (src.rfind("2:", 0) == 0 && column >= 21) {
       sawLine2 = true;
       EXPECT_NEAR(ex.value("SMILE", 0.0), 2.0, 1e-9) << src;
       EXPECT_NEAR(ex.value("EYEBROW", 0.0), 4.0, 1e-9) << src;
@@ -150,13 +150,13 @@ TEST_F(Say, ExpressionDegreesFollowTheTags) {
 TEST_F(Say, FrameRangeGivesTheSameBytesAsTheFullRun) {
   const fs::path d = tmp("range");
   fs::remove_all(d);
-  const Run r = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 5-8 --threads 1");
+  const RunResult r = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 5-8 --threads 1");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(listDir(d), (std::vector<std::string>{"frame_00005.png", "frame_00006.png", "frame_00007.png",
                                                   "frame_00008.png", "timing.json"}));
   for (int i = 5; i <= 8; ++i) {
     const std::string n = "frame_0000" + std::to_string(i) + ".png";
-    EXPECT_EQ(readBytes(d / n), readBytes(full() / n)) << n;
+    EXPECT_TRUE(readBytes(d / n) == readBytes(full() / n)) << n << " differs from the full run's";
   }
   EXPECT_EQ(readJson(d / "timing.json")["frames"], readJson(full() / "timing.json")["frames"]);
   EXPECT_THAT(faceanim("say " + paper() + " -o " + tmp("badrange").string() + kSmall + " --frames 9-5").err,
@@ -169,11 +169,11 @@ TEST_F(Say, RefusesAnEarlierRunUnlessOverwrite) {
   fs::remove_all(d);
   ASSERT_EQ(faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 1-3").code, 0);
   std::ofstream(d / "mine.txt") << "not faceanim's";
-  const Run again = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 1-3");
+  const RunResult again = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 1-3");
   EXPECT_EQ(again.code, 1);
   EXPECT_THAT(again.err, HasSubstr("holds 3 frames of an earlier run"));
   EXPECT_THAT(again.err, HasSubstr("--overwrite"));
-  const Run over = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 2-2 --overwrite");
+  const RunResult over = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --frames 2-2 --overwrite");
   EXPECT_EQ(over.code, 0) << over.err;
   EXPECT_EQ(listDir(d), (std::vector<std::string>{"frame_00002.png", "mine.txt", "timing.json"}));
   fs::remove_all(d);
@@ -187,13 +187,14 @@ TEST_F(Say, ResumeCompletesAPartialRun) {
   fs::remove(d / "frame_00010.png");
   std::ofstream(d / "frame_00004.png.tmp") << "half a frame";
   const auto t4 = fs::last_write_time(d / "frame_00001.png");
-  const Run r = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --resume");
+  const RunResult r = faceanim("say " + paper() + " -o " + d.string() + kSmall + " --resume");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_EQ(listDir(d), listDir(full()));
-  for (const std::string& n : listDir(full())) EXPECT_EQ(readBytes(d / n), readBytes(full() / n)) << n;
+  for (const std::string& n : listDir(full()))
+    EXPECT_TRUE(readBytes(d / n) == readBytes(full() / n)) << n << " differs from the full run's";
   EXPECT_EQ(fs::last_write_time(d / "frame_00001.png"), t4);  // not rendered again
   // Other settings: refused, naming them.
-  const Run other = faceanim("say " + paper() + " -o " + d.string() + " --size 32x24 --spp 1 --quiet --resume");
+  const RunResult other = faceanim("say " + paper() + " -o " + d.string() + " --size 32x24 --spp 1 --quiet --resume");
   EXPECT_EQ(other.code, 1);
   EXPECT_THAT(other.err, HasSubstr("width: was 64, now 32"));
   fs::remove_all(d);
@@ -226,9 +227,9 @@ TEST_F(Say, InterruptLeavesOnlyCompleteFramesAndResumeFinishes) {
     frames += n.rfind("frame_", 0) == 0;
   }
   EXPECT_GE(frames, 1);
-  const Run again = faceanim(args);
+  const RunResult again = faceanim(args);
   EXPECT_EQ(again.code, 1);  // an earlier run is there
-  const Run resumed = faceanim(args + " --resume");
+  const RunResult resumed = faceanim(args + " --resume");
   ASSERT_EQ(resumed.code, 0) << resumed.err;
   const nlohmann::json t = readJson(d / "timing.json");
   EXPECT_EQ(listDir(d).size(), t["frame_count"].get<size_t>() + 1);
@@ -240,7 +241,7 @@ TEST_F(Say, BadInputLeavesNothingBehind) {
   fs::remove_all(d);
   const fs::path input = tmp("bad.txt");
   std::ofstream(input) << "\\b{SMLE 3} merhaba\n";
-  const Run r = faceanim("say " + input.string() + " -o " + d.string() + kSmall);
+  const RunResult r = faceanim("say " + input.string() + " -o " + d.string() + kSmall);
   EXPECT_EQ(r.code, 1);
   EXPECT_THAT(r.err, HasSubstr(":1:4: error:"));
   EXPECT_THAT(r.err, HasSubstr("SMILE"));
@@ -250,7 +251,7 @@ TEST_F(Say, BadInputLeavesNothingBehind) {
 
 TEST_F(Say, SheetShowsEveryShape) {
   const fs::path out = tmp("sheet.png");
-  const Run r = faceanim("sheet -o " + out.string() + " --size 48x36 --spp 1 --quiet");
+  const RunResult r = faceanim("sheet -o " + out.string() + " --size 48x36 --spp 1 --quiet");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_GT(fs::file_size(out), 1000u);
   fs::remove(out);
