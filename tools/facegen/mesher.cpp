@@ -74,12 +74,24 @@ vec3 triNormal(const HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_
   return glm::cross(h.pos[b] - h.pos[a], h.pos[c] - h.pos[a]);
 }
 
+float aboveHairline(const vec3& p) { return p.y - hairlineY(headAzimuth(p)); }
+
 void skinTri(HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
   const vec3 centroid = (h.pos[a] + h.pos[b] + h.pos[c]) / 3.0f;
   vec3 n = triNormal(h, a, b, c);
   const float len = glm::length(n);
   if (len > 0.0f) n /= len;
-  h.tri(a, b, c, skinMaterial(centroid, n));
+  // Hair where all three corners are on or above the hairline (grid vertices next to
+  // it are moved onto it), so that its edge follows mesh edges.
+  constexpr float kOnLine = -0.05f;
+  if (aboveHairline(h.pos[a]) >= kOnLine && aboveHairline(h.pos[b]) >= kOnLine &&
+      aboveHairline(h.pos[c]) >= kOnLine) {
+    h.tri(a, b, c, Material::kHair);
+    return;
+  }
+  Material m = skinMaterial(centroid, n);
+  if (m == Material::kHair) m = Material::kSkin;
+  h.tri(a, b, c, m);
 }
 
 bool pointInPolygon(const vec2& p, const std::vector<vec2>& poly) {
@@ -301,6 +313,28 @@ void buildSkin(face::Face& face) {
                                 400.0f);
       G(i, j) = h.add(p, i == 0 || i == nc - 1, Part::kSkin);
     }
+  // Move, in each column, the grid vertex nearest the hairline onto it, so that the
+  // hair's edge runs along mesh edges instead of stepping from cell to cell.
+  std::vector<std::uint8_t> onHairline(h.pos.size(), 0);
+  for (int i = 0; i < nc; ++i) {
+    const float th = theta[static_cast<std::size_t>(i)];
+    for (int j = 0; j + 1 < nr; ++j) {
+      const float f0 = aboveHairline(h.pos[G(i, j)]), f1 = aboveHairline(h.pos[G(i, j + 1)]);
+      if (!(f0 < 0.0f && f1 >= 0.0f)) continue;
+      float lo = phi[static_cast<std::size_t>(j)], hi = phi[static_cast<std::size_t>(j + 1)];
+      for (int it = 0; it < 24; ++it) {
+        const float mid = 0.5f * (lo + hi);
+        (aboveHairline(castInward(kGridOrigin, gridDir(th, mid), 400.0f)) < 0.0f ? lo : hi) = mid;
+      }
+      const std::uint32_t v = -f0 < f1 ? G(i, j) : G(i, j + 1);
+      vec3 p = castInward(kGridOrigin, gridDir(th, hi), 400.0f);
+      if (h.midline[v]) p.x = 0.0f;
+      h.pos[v] = p;
+      onHairline[v] = 1;
+    }
+  }
+  onHairline.resize(h.pos.size() + 4096, 0);
+
   const std::uint32_t bottomPole =
       h.add(castInward(kGridOrigin, {0.0f, -1.0f, 0.0f}, 400.0f), true, Part::kSkin);
   const std::uint32_t topPole =
@@ -520,18 +554,16 @@ void buildSkin(face::Face& face) {
     for (int i = 0; i < ncell; ++i) {
       if (R(i, j) != 0) continue;
       const std::uint32_t a = G(i, j), b = G(i + 1, j), c = G(i + 1, j + 1), d = G(i, j + 1);
-      // One material per quad (a cleaner hairline than per triangle), split along the
-      // shorter diagonal.
-      const vec3 centre = 0.25f * (h.pos[a] + h.pos[b] + h.pos[c] + h.pos[d]);
-      vec3 n = glm::cross(h.pos[c] - h.pos[a], h.pos[d] - h.pos[b]);
-      if (glm::length(n) > 0.0f) n = glm::normalize(n);
-      const Material mat = skinMaterial(centre, n);
-      if (glm::length(h.pos[a] - h.pos[c]) <= glm::length(h.pos[b] - h.pos[d])) {
-        h.tri(a, b, c, mat);
-        h.tri(a, c, d, mat);
+      // Split along the hairline where it crosses the quad diagonally, else along the
+      // shorter diagonal; each triangle's material from where it lies.
+      const bool acOnLine = onHairline[a] && onHairline[c], bdOnLine = onHairline[b] && onHairline[d];
+      const bool splitAC = acOnLine || (!bdOnLine && glm::length(h.pos[a] - h.pos[c]) <= glm::length(h.pos[b] - h.pos[d]));
+      if (splitAC) {
+        skinTri(h, a, b, c);
+        skinTri(h, a, c, d);
       } else {
-        h.tri(a, b, d, mat);
-        h.tri(b, c, d, mat);
+        skinTri(h, a, b, d);
+        skinTri(h, b, c, d);
       }
     }
   for (int i = 0; i < ncell; ++i) {
