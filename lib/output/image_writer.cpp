@@ -18,6 +18,8 @@ namespace faceanim::output {
 
 namespace {
 
+constexpr int kPngFilterSub = 0x10;  // libpng's PNG_FILTER_SUB
+
 float srgbToLinear(float s) {
   return s <= 0.04045f ? s / 12.92f : std::pow((s + 0.055f) / 1.055f, 2.4f);
 }
@@ -122,6 +124,10 @@ void writeImage(const std::filesystem::path& path, const render::Image& image,
     spec = OIIO::ImageSpec(image.width, image.height, channels, OIIO::TypeDesc::UINT8);
     spec.attribute("oiio:ColorSpace", "sRGB");
     spec.attribute("png:compressionLevel", options.pngCompression);
+    // One fixed row filter (Sub) instead of libpng's adaptive choice among all five:
+    // measured here at 1080p, level 1, it halves the time (23 against 54 ms) for a file
+    // 2 % larger.
+    spec.attribute("png:filter", kPngFilterSub);
     // We un-premultiply ourselves, before the sRGB encoding, as PNG wants.
     spec.attribute("oiio:UnassociatedAlpha", 1);
     bytes.resize(count * static_cast<std::size_t>(channels));

@@ -4,6 +4,7 @@
 
 #include <OpenImageIO/imagebuf.h>
 #include <filesystem>
+#include <fstream>
 #include <unistd.h>
 
 #include "core/error.h"
@@ -124,6 +125,34 @@ TEST(WriteImage, UnwritableFolderIsIoErrorAndLeavesNothing) {
   }
   fs::permissions(dir, fs::perms::owner_all);
   EXPECT_TRUE(fs::is_empty(dir));
+}
+
+TEST(WriteImage, FolderThatIsAFileIsIoError) {
+  // Works as root too, where permissions are not enforced.
+  const fs::path dir = tempDir("file");
+  const fs::path notADir = dir / "plain";
+  { std::ofstream(notADir) << "x"; }
+  const render::Image img = gradient(4, 4);
+  try {
+    writeImage(notADir / "frame_00001.png", img, WriteOptions{});
+    FAIL() << "no error";
+  } catch (const core::IoError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("frame_00001.png"), std::string::npos) << what;
+    EXPECT_NE(what.find("cannot open for writing"), std::string::npos) << what;
+  }
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
+}
+
+TEST(WriteImage, ReplacesAnExistingFileWhole) {
+  const fs::path dir = tempDir("replace");
+  const fs::path file = dir / "frame_00001.png";
+  writeImage(file, gradient(4, 4), WriteOptions{});
+  writeImage(file, gradient(8, 2), WriteOptions{});
+  auto in = OIIO::ImageInput::open(file.string());
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().width, 8);
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
 }
 
 TEST(WriteImage, MissingFolderIsIoError) {

@@ -217,6 +217,9 @@ struct Renderer::Impl {
     std::vector<glm::vec3> pending;  ///< contribution of each shadow ray if unoccluded
     std::vector<std::uint32_t> pendingSample;
     std::vector<glm::vec3> colour;   ///< per primary sample
+    std::vector<Hit> hits;           ///< one pixel's surfaces
+    std::vector<glm::vec3> origins;  ///< one pixel's shadow-ray origins
+    std::vector<std::pair<std::uint32_t, glm::vec3>> lit;  ///< shadowed lights to test
   };
 
   const face::Face& face;
@@ -353,15 +356,19 @@ struct Renderer::Impl {
     return *arena;
   }
 
-  /// The surface at a primary hit, in world space.
-  /// `shadowOrigin`, when given, receives where shadow rays should start: the hit moved
-  /// onto the smooth surface that the vertex normals describe (Hanika 2021, "Hacking
-  /// the Shadow Terminator", Ray Tracing Gems II ch. 4: p' = Σ wᵢ (vᵢ + tᵢ − min(0, tᵢ·nᵢ) nᵢ),
+  int partIndex(const RTCRayHit& rh) const {
+    const unsigned topId = rh.hit.instID[0] != kInvalidId ? rh.hit.instID[0] : rh.hit.geomID;
+    return partOfTopGeom[topId];
+  }
+
+  /// The surface at a primary hit, in world space. `shadowOrigin`, when given,
+  /// receives where shadow rays should start: the hit moved onto the smooth surface
+  /// that the vertex normals describe (Hanika 2021, "Hacking the Shadow Terminator",
+  /// Ray Tracing Gems II ch. 4: p' = Σ wᵢ (vᵢ + tᵢ − min(0, tᵢ·nᵢ) nᵢ),
   /// tᵢ = p − vᵢ), so that coarse facets do not shadow their neighbours' smooth shading,
   /// and lifted off it along the geometric normal.
   Hit surface(const RTCRayHit& rh, glm::vec3* shadowOrigin = nullptr) const {
-    const unsigned topId = rh.hit.instID[0] != kInvalidId ? rh.hit.instID[0] : rh.hit.geomID;
-    const Part& part = parts[static_cast<std::size_t>(partOfTopGeom[topId])];
+    const Part& part = parts[static_cast<std::size_t>(partIndex(rh))];
     const glm::uvec3 tri = part.mesh->triangles[rh.hit.primID];
     const float u = rh.hit.u;
     const float v = rh.hit.v;
@@ -466,6 +473,174 @@ struct Renderer::Impl {
     }
   }
 
+  /// Where sample k of a pixel aims at light li, and what arrives from there.
+  /// Returns false when the point is at the light's centre.
+  bool lightSample(const PreparedLight& pl, std::uint32_t li, std::uint32_t k, std::uint32_t spp,
+                   std::uint32_t seed, std::uint32_t rot0, bool sampled, glm::vec3 origin,
+                   glm::vec3& toLight, float& dist, glm::vec3& irradiance) const {
+    const Light& light = *pl.light;
+    glm::vec2 disc(0.0f);
+    const bool soft = pl.soft && sampled;
+    if (soft) {
+      const glm::vec2 d = lightPatterns[((seed >> 8) + 97U * li) % kPatterns * spp + k];
+      const glm::vec2 rot = rotations[(rot0 + 23U * li) % kRotations];
+      disc = {rot.x * d.x - rot.y * d.y, rot.y * d.x + rot.x * d.y};
+    }
+    irradiance = pl.irradiance;
+    dist = std::numeric_limits<float>::infinity();
+    if (light.kind == LightKind::kDirectional) {
+      toLight = soft ? glm::normalize(light.direction + disc.x * pl.tangent + disc.y * pl.bitangent)
+                     : light.direction;
+      return true;
+    }
+    glm::vec3 target = light.position;
+    const glm::vec3 d0 = light.position - origin;
+    const float centreDist = glm::length(d0);
+    if (centreDist <= 0.0f) return false;
+    if (soft) {
+      glm::vec3 t, b;
+      basis(d0 / centreDist, t, b);
+      target += light.radiusMm * (disc.x * t + disc.y * b);
+    }
+    const glm::vec3 d = target - origin;
+    dist = glm::length(d);
+    if (dist <= 0.0f) return false;
+    toLight = d / dist;
+    const float scale = 1000.0f / centreDist;
+    irradiance *= scale * scale;
+    return true;
+  }
+
+  /// The direction a shadow ray tests: the light's, raised to at least ~3° above the
+  /// surface's tangent plane. Past the terminator, where only wrapped light arrives,
+  /// the ray then skims the surface instead of entering it: other geometry (the nose
+  /// over the lip) still shadows the wrapped light, the surface itself does not.
+  static glm::vec3 aboveHorizon(glm::vec3 toLight, glm::vec3 n) {
+    constexpr float kMinSin = 0.05f;
+    const float d = glm::dot(toLight, n);
+    if (d >= kMinSin) return toLight;
+    return glm::normalize(toLight + (kMinSin - d) * n);
+  }
+
+  void queueShadowRay(Scratch& s, glm::vec3 origin, glm::vec3 toLight, float dist,
+                      glm::vec3 contribution, std::size_t sample) const {
+    RTCRay sr;
+    sr.org_x = origin.x;
+    sr.org_y = origin.y;
+    sr.org_z = origin.z;
+    sr.tnear = 0.0f;
+    sr.dir_x = toLight.x;
+    sr.dir_y = toLight.y;
+    sr.dir_z = toLight.z;
+    sr.time = 0.0f;
+    sr.tfar = std::isinf(dist) ? dist : dist - kShadowOffsetMm;
+    sr.mask = 0xffffffffU;
+    sr.id = static_cast<unsigned>(sample);
+    sr.flags = 0;
+    s.shadowRays.push_back(sr);
+    s.pending.push_back(contribution);
+    s.pendingSample.push_back(static_cast<std::uint32_t>(sample));
+  }
+
+  /// Shades the spp samples of one pixel, starting at sample `first` of the tile.
+  /// When every sample hits the same part and material with nearly the same normal
+  /// (most pixels inside a surface), the lights are evaluated once at the samples' mean
+  /// point and only the shadow rays stay per sample (as MSAA does); otherwise each
+  /// sample is shaded on its own.
+  void shadePixel(const Scene& scene, Scratch& s, std::size_t first, std::uint32_t spp,
+                  std::uint32_t seed, std::uint32_t rot0) const {
+    s.hits.resize(spp);
+    s.origins.resize(spp);
+    bool coherent = true;
+    int part0 = -1;
+    for (std::uint32_t k = 0; k < spp; ++k) {
+      const RTCRayHit& rh = s.rays[first + k];
+      if (rh.hit.geomID == kInvalidId) {
+        coherent = false;
+        continue;
+      }
+      s.hits[k] = surface(rh, &s.origins[k]);
+      const int part = partIndex(rh);
+      if (k == 0) {
+        part0 = part;
+      } else if (coherent && (part != part0 || s.hits[k].material != s.hits[0].material ||
+                              glm::dot(s.hits[k].normal, s.hits[0].normal) < 0.995f)) {
+        coherent = false;
+      }
+    }
+
+    if (coherent && spp > 1) {
+      glm::vec3 n(0.0f), origin(0.0f), eye(0.0f);
+      for (std::uint32_t k = 0; k < spp; ++k) {
+        const RTCRayHit& rh = s.rays[first + k];
+        n += s.hits[k].normal;
+        origin += s.origins[k];
+        eye -= glm::vec3(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+      }
+      n = glm::normalize(n);
+      eye = glm::normalize(eye);
+      origin /= static_cast<float>(spp);
+      const face::Material mat = s.hits[0].material;
+      const MaterialParams& m = scene.material(mat);
+      const ShadeConstants& mk = constants[static_cast<std::size_t>(mat)];
+      const float up = 0.5f + 0.5f * n.y;
+      glm::vec3 base = m.colour * (scene.ambient.ground + up * (scene.ambient.sky - scene.ambient.ground));
+      s.lit.clear();
+      for (std::uint32_t li = 0; li < lights.size(); ++li) {
+        const PreparedLight& pl = lights[li];
+        glm::vec3 toLight, irradiance;
+        float dist;
+        if (!lightSample(pl, li, 0, spp, seed, rot0, false, origin, toLight, dist, irradiance)) continue;
+        const glm::vec3 contribution = shade(m, mk, n, toLight, eye, irradiance);
+        if (contribution.x <= 0.0f && contribution.y <= 0.0f && contribution.z <= 0.0f) continue;
+        if (!pl.light->shadows) {
+          base += contribution;
+        } else {
+          s.lit.push_back({li, contribution});
+        }
+      }
+      for (std::uint32_t k = 0; k < spp; ++k) {
+        s.colour[first + k] = base;
+        for (const auto& [li, contribution] : s.lit) {
+          glm::vec3 toLight, irradiance;
+          float dist;
+          if (!lightSample(lights[li], li, k, spp, seed, rot0, true, s.origins[k], toLight, dist,
+                           irradiance)) {
+            continue;
+          }
+          queueShadowRay(s, s.origins[k], aboveHorizon(toLight, n), dist, contribution, first + k);
+        }
+      }
+      return;
+    }
+
+    for (std::uint32_t k = 0; k < spp; ++k) {
+      const RTCRayHit& rh = s.rays[first + k];
+      if (rh.hit.geomID == kInvalidId) continue;
+      const Hit& h = s.hits[k];
+      const glm::vec3 origin = s.origins[k];
+      const MaterialParams& m = scene.material(h.material);
+      const ShadeConstants& mk = constants[static_cast<std::size_t>(h.material)];
+      const glm::vec3 toEye(-rh.ray.dir_x, -rh.ray.dir_y, -rh.ray.dir_z);
+      const float up = 0.5f + 0.5f * h.normal.y;
+      glm::vec3 c = m.colour * (scene.ambient.ground + up * (scene.ambient.sky - scene.ambient.ground));
+      for (std::uint32_t li = 0; li < lights.size(); ++li) {
+        const PreparedLight& pl = lights[li];
+        glm::vec3 toLight, irradiance;
+        float dist;
+        if (!lightSample(pl, li, k, spp, seed, rot0, true, origin, toLight, dist, irradiance)) continue;
+        const glm::vec3 contribution = shade(m, mk, h.normal, toLight, toEye, irradiance);
+        if (contribution.x <= 0.0f && contribution.y <= 0.0f && contribution.z <= 0.0f) continue;
+        if (!pl.light->shadows) {
+          c += contribution;
+          continue;
+        }
+        queueShadowRay(s, origin, aboveHorizon(toLight, h.normal), dist, contribution, first + k);
+      }
+      s.colour[first + k] = c;
+    }
+  }
+
   void renderTile(const Scene& scene, const CameraRays& cam, int tile, int tilesX, Image& out) {
     Scratch& s = scratch.local();
     const int x0 = (tile % tilesX) * kTileSize;
@@ -520,76 +695,8 @@ struct Renderer::Impl {
         const double r2 = static_cast<double>(x) * 0.7548776662466927 +
                           static_cast<double>(y) * 0.5698402909980532;
         const auto rot0 = static_cast<std::uint32_t>((r2 - std::floor(r2)) * kRotations);
-        for (std::uint32_t k = 0; k < spp; ++k, ++i) {
-          const RTCRayHit& rh = s.rays[i];
-          if (rh.hit.geomID == kInvalidId) continue;
-          glm::vec3 shadowOrigin;
-          Hit h = surface(rh, &shadowOrigin);
-          h.position = shadowOrigin;  // only lights and shadow rays use it from here
-          const MaterialParams& m = scene.material(h.material);
-          const ShadeConstants& mk = constants[static_cast<std::size_t>(h.material)];
-          const glm::vec3 toEye(-rh.ray.dir_x, -rh.ray.dir_y, -rh.ray.dir_z);
-          const float up = 0.5f + 0.5f * h.normal.y;
-          glm::vec3 c = m.colour * (scene.ambient.ground + up * (scene.ambient.sky - scene.ambient.ground));
-          for (std::size_t li = 0; li < lights.size(); ++li) {
-            const PreparedLight& pl = lights[li];
-            const Light& light = *pl.light;
-            glm::vec3 toLight;
-            float dist = std::numeric_limits<float>::infinity();
-            glm::vec3 irradiance = pl.irradiance;
-            glm::vec2 disc(0.0f);
-            if (pl.soft) {
-              const auto li32 = static_cast<std::uint32_t>(li);
-              const glm::vec2 d = lightPatterns[((seed >> 8) + 97U * li32) % kPatterns * spp + k];
-              const glm::vec2 rot = rotations[(rot0 + 23U * li32) % kRotations];
-              disc = {rot.x * d.x - rot.y * d.y, rot.y * d.x + rot.x * d.y};
-            }
-            if (light.kind == LightKind::kDirectional) {
-              toLight = pl.soft ? glm::normalize(light.direction + disc.x * pl.tangent + disc.y * pl.bitangent)
-                                : light.direction;
-            } else {
-              glm::vec3 target = light.position;
-              const glm::vec3 d0 = light.position - h.position;
-              const float centreDist = glm::length(d0);
-              if (centreDist <= 0.0f) continue;
-              if (pl.soft) {
-                glm::vec3 t, b;
-                basis(d0 / centreDist, t, b);
-                target += light.radiusMm * (disc.x * t + disc.y * b);
-              }
-              const glm::vec3 d = target - h.position;
-              dist = glm::length(d);
-              toLight = d / dist;
-              const float scale = 1000.0f / centreDist;
-              irradiance *= scale * scale;
-            }
-            const glm::vec3 contribution = shade(m, mk, h.normal, toLight, toEye, irradiance);
-            if (contribution.x <= 0.0f && contribution.y <= 0.0f && contribution.z <= 0.0f) continue;
-            if (!light.shadows || glm::dot(h.normal, toLight) <= 0.0f) {
-              // Unshadowed lights, and the wrapped light past the terminator (where a
-              // shadow ray would only find the surface itself).
-              c += contribution;
-              continue;
-            }
-            RTCRay sr;
-            sr.org_x = h.position.x;
-            sr.org_y = h.position.y;
-            sr.org_z = h.position.z;
-            sr.tnear = 0.0f;
-            sr.dir_x = toLight.x;
-            sr.dir_y = toLight.y;
-            sr.dir_z = toLight.z;
-            sr.time = 0.0f;
-            sr.tfar = std::isinf(dist) ? dist : dist - kShadowOffsetMm;
-            sr.mask = 0xffffffffU;
-            sr.id = static_cast<unsigned>(i);
-            sr.flags = 0;
-            s.shadowRays.push_back(sr);
-            s.pending.push_back(contribution);
-            s.pendingSample.push_back(static_cast<std::uint32_t>(i));
-          }
-          s.colour[i] = c;
-        }
+        shadePixel(scene, s, i, spp, seed, rot0);
+        i += spp;
       }
     }
     if (!s.shadowRays.empty()) {
