@@ -9,8 +9,10 @@
 //      step 1 for that muscle; a value outside the muscle's clamp is an error;
 //   3. --jaw DEGREES (0..jaw.maxOpenDeg, else an error) and --gaze X,Y (degrees, within
 //      deform::kMaxGazeYawDeg / kMaxGazePitchDeg, else an error).
-// A new source of muscle values (for example --letter L) slots in as another step in
-// buildState() below.
+//   1b. --letter L (helper "speech"): the letter's mouth shape of data/letters.toml
+//      combined with the expressions of step 1 by say's frame rule (anim::combineShape:
+//      expressions add, the shape's held muscles win, clamped), and the shape's jaw.
+// A new source of muscle values slots in as another step in buildState() below.
 
 #include <fmt/format.h>
 
@@ -23,7 +25,9 @@
 #include <vector>
 
 #include "anim/expressions.h"
+#include "anim/speech.h"
 #include "app/commands.h"
+#include "app/speech_common.h"
 #include "core/diagnostics.h"
 #include "core/error.h"
 #include "core/face_state.h"
@@ -43,6 +47,7 @@ struct PoseOptions {
   std::string facePath;
   std::vector<std::string> muscles;      ///< NAME=VALUE
   std::vector<std::string> expressions;  ///< NAME=DEGREE
+  std::string letter;                    ///< --letter L (a Turkish letter or a shape name)
   std::optional<float> jawDeg;
   std::string gaze;                      ///< X,Y
   std::string exportObj;
@@ -133,6 +138,15 @@ core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
     }
   }
 
+  // 1b. A letter's mouth shape, combined with the expressions as `say` does.
+  if (!o.letter.empty()) {
+    const anim::RigLimits rig = rigLimitsOf(face);
+    const anim::LetterDatabase letters = anim::LetterDatabase::load(anim::defaultLettersPath(), rig);
+    const anim::MouthShape& shape = letterShapeFor(letters, o.letter);
+    state.contractions = anim::combineShape(shape, state.contractions, rig);
+    state.jawDeg = shape.jawDeg;
+  }
+
   // 2. Explicit muscles.
   for (const std::string& arg : o.muscles) {
     const auto [name, value] = nameValue(arg, "--muscle", "VALUE");
@@ -215,6 +229,9 @@ void addPoseCommand(CLI::App& app, int& status) {
   cmd->add_option("--expression", o->expressions,
                   "NAME=DEGREE: an expression of data/expressions.toml; several add up")
       ->type_name("NAME=DEGREE");
+  cmd->add_option("--letter", o->letter,
+                  "L: the mouth shape of a Turkish letter (or a shape name) of data/letters.toml, "
+                  "combined with --expression as in `say`");
   cmd->add_option("--gaze", o->gaze, "X,Y: where both eyes look, degrees right and up")
       ->type_name("X,Y");
   cmd->add_option("--export-obj", o->exportObj, "Write the deformed face as OBJ (and a .mtl beside it)");

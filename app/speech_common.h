@@ -14,6 +14,7 @@
 #include "anim/letters.h"
 #include "core/error.h"
 #include "core/paths.h"
+#include "core/utf8.h"
 #include "face/face.h"
 #include "face/face_io.h"
 #include "render/scene.h"
@@ -80,6 +81,39 @@ inline SpeechInputs loadSpeechInputs(const std::string& facePath, const std::str
                   in.face.skin.positions.size() * sizeof(glm::vec3));
   in.faceFingerprint = fnv1a(face::rigText(in.face, "face.obj") + geometry);
   return in;
+}
+
+/// The mouth shape of a letter given on the command line (`pose --letter L`): one
+/// Turkish letter in either case (I is the capital of ı, İ of i), or a shape name of the
+/// database ("closed", "rest", ...). core::InputError otherwise, and for ğ, which has no
+/// shape of its own.
+inline const anim::MouthShape& letterShapeFor(const anim::LetterDatabase& letters, const std::string& arg,
+                                              std::string_view option = "--letter") {
+  if (const int s = letters.findShape(arg); s >= 0) return letters.shape(s);
+  std::u32string cps = core::decodeLossy(arg);
+  if (cps.size() == 1) {
+    char32_t c = cps[0];
+    switch (c) {
+      case U'I': c = U'ı'; break;
+      case U'İ': c = U'i'; break;
+      case U'Ç': c = U'ç'; break;
+      case U'Ğ': c = U'ğ'; break;
+      case U'Ö': c = U'ö'; break;
+      case U'Ş': c = U'ş'; break;
+      case U'Ü': c = U'ü'; break;
+      default:
+        if (c >= U'A' && c <= U'Z') c = c - U'A' + U'a';
+    }
+    if (const anim::LetterEntry* e = letters.letter(c)) {
+      if (e->shape < 0) {
+        throw core::InputError(fmt::format(
+            "{}: error: \"{}\" has no mouth shape of its own (it lengthens the vowel before it)", option, arg));
+      }
+      return letters.shape(e->shape);
+    }
+  }
+  throw core::InputError(fmt::format(
+      "{}: error: \"{}\" is neither a Turkish letter nor a shape of {}", option, arg, letters.source()));
 }
 
 /// The scene file `path`, or scenes/<fallback>.toml when `path` is empty, or the

@@ -7,11 +7,14 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <array>
 #include <map>
+#include <set>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -247,6 +250,64 @@ TEST_F(Say, BadInputLeavesNothingBehind) {
   EXPECT_THAT(r.err, HasSubstr("SMILE"));
   EXPECT_FALSE(fs::exists(d));
   fs::remove(input);
+}
+
+/// The mouth of an OBJ written by `pose --export-obj`: the skin object's lips-material
+/// vertices below the nose. Returns {width, central lip gap} in mm.
+std::pair<float, float> objMouth(const fs::path& obj) {
+  std::ifstream in(obj);
+  std::vector<std::array<float, 3>> v;
+  std::set<size_t> lips;
+  std::string line, object, material;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "o") ls >> object;
+    if (tag == "usemtl") ls >> material;
+    if (tag == "v") {
+      std::array<float, 3> p{};
+      ls >> p[0] >> p[1] >> p[2];
+      v.push_back(p);
+    }
+    if (tag == "f" && object == "skin" && material == "lips") {
+      std::string corner;
+      while (ls >> corner) lips.insert(std::stoul(corner.substr(0, corner.find('/'))) - 1);
+    }
+  }
+  float xMin = 1e9f, xMax = -1e9f;
+  std::vector<std::array<float, 3>> mid;
+  for (size_t i : lips) {
+    const auto& p = v[i];
+    if (p[1] > -45.0f || std::abs(p[0]) > 35.0f) continue;
+    xMin = std::min(xMin, p[0]);
+    xMax = std::max(xMax, p[0]);
+    if (std::abs(p[0]) < 2.0f) mid.push_back(p);
+  }
+  // The central gap: the largest vertical step between neighbouring midline lip points
+  // that face forward (the inner lip surfaces sit further back).
+  std::sort(mid.begin(), mid.end(), [](const auto& a, const auto& b) { return a[1] > b[1]; });
+  float gap = 0.0f;
+  for (size_t i = 1; i < mid.size(); ++i) gap = std::max(gap, mid[i - 1][1] - mid[i][1]);
+  return {xMax - xMin, gap};
+}
+
+TEST_F(Say, PoseLetterExportsTheLetterShape) {
+  std::map<std::string, std::pair<float, float>> mouth;
+  for (const char* letter : {"a", "u", "m", "İ"}) {
+    const fs::path obj = tmp(std::string("pose_") + (letter[0] == 'a' ? "a" : letter[0] == 'u' ? "u" : letter[0] == 'm' ? "m" : "i") + ".obj");
+    const RunResult r = faceanim(std::string("pose --letter ") + letter + " --export-obj " + obj.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    mouth[letter] = objMouth(obj);
+    fs::remove(obj);
+    fs::remove(fs::path(obj).replace_extension(".mtl"));
+  }
+  EXPECT_LT(mouth["u"].first, mouth["a"].first - 3.0f);   // round is narrower
+  EXPECT_GT(mouth["İ"].first, mouth["u"].first + 3.0f);   // İ is read as i: spread
+  EXPECT_GT(mouth["a"].second, mouth["m"].second + 5.0f); // a opens, m stays closed
+  const RunResult bad = faceanim("pose --letter ğ --export-obj " + tmp("g.obj").string());
+  EXPECT_EQ(bad.code, 1);
+  EXPECT_THAT(bad.err, HasSubstr("no mouth shape of its own"));
 }
 
 TEST_F(Say, SheetShowsEveryShape) {
