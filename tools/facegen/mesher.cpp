@@ -65,7 +65,7 @@ struct HalfMesh {
 Material skinMaterial(const vec3& c, const vec3& n) {
   if (c.y > hairlineY(headAzimuth(c))) return Material::kHair;
   if (c.z > -5.0f && inBrow(c.x, c.y)) return Material::kBrow;
-  const float nx = (std::abs(c.x) - 6.2f) / 3.1f, ny = (c.y + 42.0f) / 2.2f;
+  const float nx = (std::abs(c.x) - 6.2f) / 2.7f, ny = (c.y + 42.0f) / 1.9f;
   if (c.z > 14.0f && nx * nx + ny * ny < 1.0f && n.y < -0.2f) return Material::kCavity;
   return Material::kSkin;
 }

@@ -237,7 +237,7 @@ float headField(const vec3& p) {
     // Chin boss.
     out += 1.5f * gauss(q.x, 9.0f) * gauss(q.y + 101.0f, 6.0f);
     // Infraorbital hollow: the lower lid meets the cheek.
-    out -= 1.2f * gauss(q.x - 32.0f, 9.0f) * gauss(q.y + 15.0f, 3.5f);
+    out -= 0.5f * gauss(q.x - 32.0f, 9.0f) * gauss(q.y + 15.0f, 3.5f);
     out *= front;
   }
   // Hair: a 4 mm thicker cap above the hairline.
