@@ -19,6 +19,7 @@
 #include <glm/geometric.hpp>
 
 #include "deform/normals.h"
+#include "face/face_io.h"
 #include "output/frame_writer.h"
 #include "output/image_writer.h"
 #include "render/camera.h"
@@ -261,6 +262,36 @@ void BM_FramesWritten(benchmark::State& state) {
 }
 BENCHMARK(BM_FramesWritten)
     ->Args({640, 480, 2})->Args({1920, 1080, 2})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The bundled face (data/face), at rest, rendered and written through the FrameWriter.
+void BM_BundledFaceFramesWritten(benchmark::State& state) {
+  const face::Face f = face::loadFace(face::defaultFacePath());
+  const int w = static_cast<int>(state.range(0));
+  const int h = static_cast<int>(state.range(1));
+  render::Renderer r(f, benchScene(w, h, static_cast<int>(state.range(2))));
+  const deform::Pose pose = deform::restPose(f);
+  const fs::path dir = benchDir();
+  output::WriteOptions o;
+  o.pngCompression = 1;
+  {
+    output::FrameWriter writer(o, 2);
+    int frame = 0;
+    for (auto _ : state) {
+      r.setPose(pose);
+      render::Image img;
+      r.render(img);
+      writer.submit(dir / output::frameFileName(frame % 16 + 1, 16, "png"), std::move(img));
+      ++frame;
+    }
+    writer.finish();
+  }
+  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.SetLabel(std::to_string(f.skin.triangles.size()) + " skin triangles");
+  fs::remove_all(dir);
+}
+BENCHMARK(BM_BundledFaceFramesWritten)
+    ->Args({640, 480, 1})->Args({640, 480, 2})->Args({1920, 1080, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace
