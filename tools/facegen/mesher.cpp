@@ -91,6 +91,11 @@ void skinTri(HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
   }
   Material m = skinMaterial(centroid, n);
   if (m == Material::kHair) m = Material::kSkin;
+  // Brow where the centroid and at least two corners are in it (no slivers).
+  int inBrowCorners = 0;
+  for (std::uint32_t v : {a, b, c}) inBrowCorners += h.pos[v].z > -5.0f && inBrow(h.pos[v].x, h.pos[v].y);
+  if (m == Material::kBrow && inBrowCorners < 2) m = Material::kSkin;
+  if (m == Material::kSkin && inBrowCorners == 3) m = Material::kBrow;
   h.tri(a, b, c, m);
 }
 
@@ -142,10 +147,22 @@ void zipper(HalfMesh& h, const std::vector<std::uint32_t>& inner,
   };
   norm(ai);
   norm(ao);
+  // Counter-clockwise seen from the front (the zippers all face the viewer).
+  auto ccw = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+    const vec3 u = h.pos[b] - h.pos[a], v = h.pos[c] - h.pos[a];
+    return u.x * v.y - u.y * v.x > 0.0f;
+  };
   std::size_t i = 0, j = 0;
   while (i + 1 < inner.size() || j + 1 < outer.size()) {
-    const bool advanceInner =
+    bool advanceInner =
         j + 1 >= outer.size() || (i + 1 < inner.size() && ai[i + 1] < ao[j + 1]);
+    // Prefer the other choice when the angle rule's triangle would fold over.
+    if (advanceInner && j + 1 < outer.size() && !ccw(inner[i], outer[j], inner[i + 1]) &&
+        ccw(inner[i], outer[j], outer[j + 1]))
+      advanceInner = false;
+    else if (!advanceInner && i + 1 < inner.size() && !ccw(inner[i], outer[j], outer[j + 1]) &&
+             ccw(inner[i], outer[j], inner[i + 1]))
+      advanceInner = true;
     if (advanceInner) {
       skinTri(h, inner[i], outer[j], inner[i + 1]);
       ++i;
@@ -231,12 +248,10 @@ vec2 mouthRingXY(int k, int m) {
   if (mu == kMouthTop) x = 0.0f;
   const float s = std::max(std::sin(psi), 0.0f);
   const float xs = x * kMouthHalfWidth / a;  // the lip's x this ring point belongs to
-  float y = lipLineY(x);
-  if (upper) {
-    y += r.vermilion * upperVermilionHeight(xs) + r.skinUpper * std::pow(s, 0.8f);
-  } else {
-    y -= r.vermilion * lowerVermilionHeight(xs) + r.skinLower * std::pow(s, 0.8f);
-  }
+  const float up = r.vermilion * upperVermilionHeight(xs) + r.skinUpper * std::pow(s, 0.8f);
+  const float down = r.vermilion * lowerVermilionHeight(xs) + r.skinLower * std::pow(s, 0.8f);
+  // The corner (m = loop/2) lies between the two lips' curves.
+  const float y = lipLineY(x) + (m == kMouthLoop / 2 ? 0.5f * (up - down) : upper ? up : -down);
   return {x, y};
 }
 
