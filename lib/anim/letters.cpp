@@ -135,7 +135,7 @@ MouthShape parseShape(Reporter& rep, const RigLimits& rig, const toml::key& name
   shape.contractions.assign(rig.muscles.size(), 0.0f);
   shape.held.assign(rig.muscles.size(), false);
   const std::string where = fmt::format("shape \"{}\"", shape.name);
-  reportUnknownKeys(rep, t, where, {"jaw_deg", "muscles", "hold", "note"});
+  reportUnknownKeys(rep, t, where, {"jaw_deg", "muscles", "hold", "coarticulation", "note"});
 
   std::vector<std::string> muscleNames;
   for (const MuscleLimit& m : rig.muscles) muscleNames.push_back(m.name);
@@ -152,6 +152,16 @@ MouthShape parseShape(Reporter& rep, const RigLimits& rig, const toml::key& name
   } else {
     rep.error(name.source(), fmt::format("{} has no jaw_deg (the jaw angle in degrees)", where),
               static_cast<int>(core::decodeLossy(name.str()).size()));
+  }
+
+  if (const toml::node* co = t.get("coarticulation")) {
+    if (auto v = number(rep, *co, where + ": coarticulation")) {
+      if (*v < 0.0 || *v > 1.0) {
+        rep.error(co->source(), fmt::format("{}: coarticulation {} is out of range [0, 1]", where, *v));
+      } else {
+        shape.coarticulation = static_cast<float>(*v);
+      }
+    }
   }
 
   if (const toml::node* note = t.get("note")) {

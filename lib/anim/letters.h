@@ -45,6 +45,9 @@ struct MouthShape {
   /// shape's value wins over the expressions' (see speech.h for the rule).
   std::vector<bool> held;
   float jawDeg = 0.0f;
+  /// 0..1: how much of the neighbouring sounds' shapes this one takes on
+  /// (coarticulation: t d n l r k g h show the vowels around them; see speech_track.h).
+  float coarticulation = 0.0f;
   core::SourceLoc loc;              ///< where the shape is defined
 };
 

@@ -112,11 +112,13 @@ TEST(Letters, MinimalFileParses) {
 TEST(Letters, ErrorsNameTheirPlace) {
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\njaw_degs = 2")),
             "letters.toml:3:1: unknown key \"jaw_degs\" in shape \"x\" (did you mean \"jaw_deg\"?); "
-            "expected one of: jaw_deg, muscles, hold, note");
+            "expected one of: jaw_deg, muscles, hold, coarticulation, note");
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\nmuscles = { risorious_l = 0.2 }")),
             "letters.toml:3:13: shape \"x\": unknown muscle \"risorious_l\" (did you mean \"risorius_l\"?)");
   EXPECT_EQ(firstError(minimal("jaw_deg = \"wide\"")),
             "letters.toml:2:11: shape \"x\": jaw_deg must be a number, not a string");
+  EXPECT_EQ(firstError(minimal("jaw_deg = 1\ncoarticulation = 1.5")),
+            "letters.toml:3:18: shape \"x\": coarticulation 1.5 is out of range [0, 1]");
   EXPECT_EQ(firstError(minimal("jaw_deg = 45")),
             "letters.toml:2:11: shape \"x\": jaw_deg 45 is out of range [0, 30]");
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\nmuscles = { mentalis_l = 1.5 }")),

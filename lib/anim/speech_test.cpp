@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "anim/speech_track.h"
+#include "anim/timeline.h"
 
 #include <gtest/gtest.h>
 
@@ -124,6 +125,49 @@ TEST(SpeechTrack, SoftGKeepsThePreviousVowelAndKeyframesShowTheirShapes) {
   EXPECT_TRUE(sawM);
   EXPECT_EQ(track.frames.front().kind, "rest");
   EXPECT_EQ(track.frames.back().kind, "rest");
+}
+
+}  // namespace
+}  // namespace faceanim::anim
+
+namespace faceanim::anim {
+namespace {
+
+TEST(SpeechTrack, ConsonantsTakeOnTheVowelsAroundThem) {
+  const RigLimits rig = standardRig();
+  const LetterDatabase letters = LetterDatabase::load(defaultLettersPath(), rig);
+  const ExpressionDatabase expressions = ExpressionDatabase::load(ExpressionDatabase::defaultPath());
+  core::Diagnostics diags;
+  const text::Script script = text::parseScript("t.txt", "ana, nu", expressions.catalogue(), diags);
+  ASSERT_FALSE(diags.hasErrors());
+  const Timeline timeline = buildTimeline(script);
+  const std::vector<MouthShape> shapes = keyframeShapes(timeline, letters);
+  const MouthShape& a = letters.shape(letters.findShape("a"));
+  const MouthShape& u = letters.shape(letters.findShape("u"));
+  const MouthShape& n = letters.shape(letters.findShape("alveolar"));
+  const float c = n.coarticulation;
+  ASSERT_GT(c, 0.0f);
+  int seenN = 0;
+  for (size_t k = 0; k < timeline.keyframes().size(); ++k) {
+    const Keyframe& key = timeline.keyframes()[k];
+    if (key.kind != KeyKind::kLetter || key.letter != U'n') continue;
+    if (seenN++ == 0) {
+      // "ana": between two a's.
+      EXPECT_FLOAT_EQ(shapes[k].jawDeg, (1.0f - c) * n.jawDeg + c * a.jawDeg);
+    } else {
+      // ", nu": the pause cuts the phrase, so only the u counts.
+      EXPECT_FLOAT_EQ(shapes[k].jawDeg, (1.0f - c) * n.jawDeg + c * u.jawDeg);
+      const auto orb = static_cast<size_t>(rig.find("orbicularis_oris_l"));
+      EXPECT_FLOAT_EQ(shapes[k].contractions[orb], c * u.contractions[orb]);
+    }
+  }
+  EXPECT_EQ(seenN, 2);
+  // Vowels and labials are anchors: they keep their own shapes.
+  for (size_t k = 0; k < timeline.keyframes().size(); ++k) {
+    if (timeline.keyframes()[k].letter == U'a') {
+      EXPECT_FLOAT_EQ(shapes[k].jawDeg, a.jawDeg);
+    }
+  }
 }
 
 }  // namespace

@@ -60,10 +60,55 @@ std::vector<float> expressionSum(const ExpressionDatabase& expressions,
   return sum;
 }
 
+std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDatabase& letters) {
+  const std::vector<int> ids = keyShapes(timeline, letters);
+  const auto& keys = timeline.keyframes();
+  std::vector<MouthShape> shapes;
+  shapes.reserve(ids.size());
+  for (int id : ids) shapes.push_back(letters.shape(id));
+  auto isAnchor = [&](size_t k) {
+    return keys[k].kind == KeyKind::kLetter && letters.shape(ids[k]).coarticulation <= 0.0f;
+  };
+  for (size_t k = 0; k < ids.size(); ++k) {
+    const MouthShape& own = letters.shape(ids[k]);
+    const float c = own.coarticulation;
+    if (c <= 0.0f || keys[k].kind != KeyKind::kLetter) continue;
+    // The nearest anchor sound (a vowel, a labial) on each side, not across a pause.
+    std::vector<size_t> neighbours;
+    for (size_t j = k; j-- > 0;) {
+      if (keys[j].kind != KeyKind::kLetter) break;
+      if (isAnchor(j)) {
+        neighbours.push_back(j);
+        break;
+      }
+    }
+    for (size_t j = k + 1; j < ids.size(); ++j) {
+      if (keys[j].kind != KeyKind::kLetter) break;
+      if (isAnchor(j)) {
+        neighbours.push_back(j);
+        break;
+      }
+    }
+    if (neighbours.empty()) continue;
+    MouthShape& out = shapes[k];
+    const float w = c / static_cast<float>(neighbours.size());
+    for (size_t m = 0; m < out.contractions.size(); ++m) {
+      float v = (1.0f - c) * own.contractions[m];
+      for (size_t n : neighbours) v += w * letters.shape(ids[n]).contractions[m];
+      out.contractions[m] = v;
+    }
+    float jaw = (1.0f - c) * own.jawDeg;
+    for (size_t n : neighbours) jaw += w * letters.shape(ids[n]).jawDeg;
+    out.jawDeg = jaw;
+  }
+  return shapes;
+}
+
 SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& letters,
                              const ExpressionDatabase& expressions, const RigLimits& rig, double fps) {
   const Timeline timeline = buildTimeline(script);
-  const std::vector<int> shapes = keyShapes(timeline, letters);
+  const std::vector<int> shapeIds = keyShapes(timeline, letters);
+  const std::vector<MouthShape> shapes = keyframeShapes(timeline, letters);
   SpeechTrack track;
   track.fps = fps;
   track.durationSec = timeline.durationSec();
@@ -74,13 +119,13 @@ SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& l
     f.timeSec = s.timeSec;
     for (const ExpressionDegree& e : s.expressions) f.expressions.emplace_back(e.name, e.degree);
     const std::vector<float> sum = expressionSum(expressions, f.expressions, rig);
-    const MouthShape& from = letters.shape(shapes[static_cast<size_t>(s.fromKey)]);
-    const MouthShape& to = letters.shape(shapes[static_cast<size_t>(s.toKey)]);
+    const MouthShape& from = shapes[static_cast<size_t>(s.fromKey)];
+    const MouthShape& to = shapes[static_cast<size_t>(s.toKey)];
     f.state = composeFrame(from, to, static_cast<float>(s.s), sum, rig);
     const Keyframe& owner = timeline.keyframes()[static_cast<size_t>(s.ownerKey)];
     f.letter = owner.label;
     f.kind = kindName(owner);
-    f.shape = letters.shape(shapes[static_cast<size_t>(s.ownerKey)]).name;
+    f.shape = letters.shape(shapeIds[static_cast<size_t>(s.ownerKey)]).name;
     f.source = owner.loc.line > 0 ? fmt::format("{}:{}", owner.loc.line, owner.loc.column) : std::string();
     f.keyframe = s.isKeyframe;
     f.fraction = s.s;

@@ -7,6 +7,7 @@
 
 #include "anim/expressions.h"
 #include "anim/letters.h"
+#include "anim/timeline.h"
 #include "core/face_state.h"
 #include "text/script.h"
 
@@ -39,6 +40,15 @@ struct SpeechTrack {
 std::vector<float> expressionSum(const ExpressionDatabase& expressions,
                                  const std::vector<std::pair<std::string, double>>& degrees,
                                  const RigLimits& rig);
+
+/// The shape every keyframe of a timeline moves to: its letter's (ğ: the one before; a
+/// pause its pause shape; rest the rest shape), with coarticulation: a shape with
+/// coarticulation c > 0 (t d n l r k g h y s z …) becomes (1 − c)·itself + c·(the mean of
+/// the nearest "anchor" sounds on each side within the phrase: letters whose shapes have
+/// c = 0, the vowels and the labials), contractions and jaw alike; held muscles stay the
+/// letter's own. So "ana" keeps the jaw open through the n, as a speaker's does, instead
+/// of snapping shut on every consonant.
+std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDatabase& letters);
 
 /// Schedules `script` on the timeline (lib/anim/timeline.h: timing model, cosine
 /// in-betweens, expression ramps), samples it at `fps` and applies the frame rule
