@@ -58,7 +58,7 @@ class Reporter {
   void error(const core::SourceLoc& l, const std::string& message) {
     diags_.error(l, message, src_.lineText(l.line));
   }
-  void errorAtFile(const std::string& message) { diags_.error(src_.loc(0, 0), message); }
+  void errorAtFile(const std::string& message) { diags_.error(src_.loc(1, 1), message); }
   const std::string& fileName() const { return src_.fileName(); }
 
  private:

@@ -154,7 +154,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadDatabase{"wrong version", "version = 2\n",
                     "e.toml:1:11: version must be 1 (the format this faceanim reads)"},
         BadDatabase{"no version", "[SMILE]\ndescription = \"s\"\ndegrees = 5\n[SMILE.min]\n[SMILE.max]\n",
-                    "e.toml: missing \"version = 1\""}),
+                    "e.toml:1:1: missing \"version = 1\""}),
     [](const ::testing::TestParamInfo<BadDatabase>& p) {
       std::string n = p.param.name;
       for (char& ch : n) {

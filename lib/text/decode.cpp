@@ -4,6 +4,8 @@
 
 #include <algorithm>
 
+#include "core/utf8.h"
+
 namespace faceanim::text {
 namespace {
 
@@ -93,8 +95,12 @@ std::vector<DecodedChar> decodeStrict(const SourceBuffer& src, core::Diagnostics
 bool checkLooksLikeText(const SourceBuffer& src, core::Diagnostics& diags) {
   const std::string_view s = src.bytes();
   if (const auto nul = s.find('\0'); nul != std::string_view::npos) {
-    const auto line = 1 + std::count(s.begin(), s.begin() + static_cast<std::ptrdiff_t>(nul), '\n');
-    diags.error(src.loc(static_cast<int>(line), 0),
+    const std::string_view before = s.substr(0, nul);
+    const auto lineStart = before.rfind('\n');
+    const std::size_t from = lineStart == std::string_view::npos ? 0 : lineStart + 1;
+    const auto line = 1 + std::count(before.begin(), before.end(), '\n');
+    const auto column = 1 + core::decodeLossy(before.substr(from)).size();
+    diags.error(src.loc(static_cast<int>(line), static_cast<int>(column)),
                 fmt::format("this is a binary file, not text (a NUL byte at byte offset {}); "
                             "faceanim reads UTF-8 text",
                             nul));
@@ -110,7 +116,7 @@ bool checkLooksLikeText(const SourceBuffer& src, core::Diagnostics& diags) {
     }
   }
   if (control * 10 > head.size()) {
-    diags.error(src.loc(0, 0),
+    diags.error(src.loc(1, 1),
                 fmt::format("this is a binary file, not text ({} of its first {} bytes are "
                             "control characters); faceanim reads UTF-8 text",
                             control, head.size()));

@@ -62,7 +62,7 @@ TEST(LooksLikeText, NulByteMeansBinary) {
   core::Diagnostics diags;
   EXPECT_FALSE(checkLooksLikeText(src, diags));
   ASSERT_EQ(diags.errorCount(), 1);
-  EXPECT_EQ(diags.all()[0].loc.str(), "t.bin:2");
+  EXPECT_EQ(diags.all()[0].loc.str(), "t.bin:2:3");
   EXPECT_EQ(diags.all()[0].message,
             "this is a binary file, not text (a NUL byte at byte offset 5); faceanim reads UTF-8 "
             "text");

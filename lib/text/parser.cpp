@@ -99,13 +99,13 @@ void Parser::warning(std::size_t k, int width, const std::string& message) {
 void Parser::run() {
   const std::string_view bytes = src_.bytes();
   if (bytes.size() > kMaxInputBytes) {
-    diags_.error(src_.loc(0, 0), fmt::format("file is too large: {} bytes; faceanim reads at "
+    diags_.error(src_.loc(1, 1), fmt::format("file is too large: {} bytes; faceanim reads at "
                                              "most {} bytes (1 MiB) of text",
                                              bytes.size(), kMaxInputBytes));
     return;
   }
   if (bytes.empty()) {
-    diags_.error(src_.loc(0, 0), "file is empty: there is nothing to say");
+    diags_.error(src_.loc(1, 1), "file is empty: there is nothing to say");
     return;
   }
   if (!checkLooksLikeText(src_, diags_)) return;
@@ -183,7 +183,7 @@ void Parser::run() {
     }
   }
   if (letterCount_ == 0 && !tooManyErrors()) {
-    diags_.error(src_.loc(0, 0), "there is nothing to say: the text has no letters");
+    diags_.error(src_.loc(1, 1), "there is nothing to say: the text has no letters");
   }
 }
 

@@ -114,21 +114,21 @@ const BadInput kBadInputs[] = {
      "t.txt:1:1: error: unexpected '{' outside a tag; a tag starts with \\b or \\e, as in "
      "\\b{SMILE 2}",
      1},
-    {"empty file", "", "t.txt: error: file is empty: there is nothing to say", 1},
-    {"only spaces", "  \n\t\n", "t.txt: error: there is nothing to say: the text has no letters",
+    {"empty file", "", "t.txt:1:1: error: file is empty: there is nothing to say", 1},
+    {"only spaces", "  \n\t\n", "t.txt:1:1: error: there is nothing to say: the text has no letters",
      1},
     {"only tags and punctuation", "\\b{SMILE 1} ... !",
-     "t.txt: error: there is nothing to say: the text has no letters", 1},
+     "t.txt:1:1: error: there is nothing to say: the text has no letters", 1},
     {"invalid UTF-8", "merhaba\ndün\xfc" "ya",
      "t.txt:2:4: error: invalid UTF-8 at byte offset 12 (0xFC); save the file as UTF-8", 1},
     {"Latin-1 text", "g\xfcn",
      "t.txt:1:2: error: invalid UTF-8 at byte offset 1 (0xFC); save the file as UTF-8", 1},
     {"NUL byte", std::string("merhaba\0", 8),
-     "t.txt:1: error: this is a binary file, not text (a NUL byte at byte offset 7); faceanim "
+     "t.txt:1:8: error: this is a binary file, not text (a NUL byte at byte offset 7); faceanim "
      "reads UTF-8 text",
      1},
     {"control characters", "\x1b[31m\x1b[0m\x01\x02",
-     "t.txt: error: this is a binary file, not text (4 of its first 11 bytes are control "
+     "t.txt:1:1: error: this is a binary file, not text (4 of its first 11 bytes are control "
      "characters); faceanim reads UTF-8 text",
      1},
     {"one control character", "merhaba dünya, nasılsın\x07 bugün?",

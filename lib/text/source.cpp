@@ -48,7 +48,7 @@ std::string readInputFile(const std::filesystem::path& path, core::Diagnostics& 
   if (std::filesystem::is_regular_file(status)) {
     const auto size = std::filesystem::file_size(path, ec);
     if (!ec && size > kMaxInputBytes) {
-      diags.error({name, 0, 0},
+      diags.error({name, 1, 1},
                   fmt::format("file is too large: {} bytes; faceanim reads at most {} bytes "
                               "(1 MiB) of text",
                               size, kMaxInputBytes));
@@ -68,7 +68,7 @@ std::string readInputFile(const std::filesystem::path& path, core::Diagnostics& 
   }
   if (in.bad()) throw core::IoError(fmt::format("cannot read {}: read error", name));
   if (bytes.size() > kMaxInputBytes) {
-    diags.error({name, 0, 0}, fmt::format("file is too large: more than {} bytes; faceanim "
+    diags.error({name, 1, 1}, fmt::format("file is too large: more than {} bytes; faceanim "
                                           "reads at most {} bytes (1 MiB) of text",
                                           kMaxInputBytes, kMaxInputBytes));
     return {};

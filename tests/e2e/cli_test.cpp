@@ -183,7 +183,7 @@ TEST(CheckCommand, BinaryAndEmptyFiles) {
   EXPECT_THAT(bin.err, HasSubstr("error: this is a binary file, not text (a NUL byte at byte offset 2)"));
   const CliRun empty = faceanim("check " + writeFile("empty.txt", "").string());
   EXPECT_EQ(empty.code, 1);
-  EXPECT_THAT(empty.err, HasSubstr("empty.txt: error: file is empty: there is nothing to say"));
+  EXPECT_THAT(empty.err, HasSubstr("empty.txt:1:1: error: file is empty: there is nothing to say"));
 }
 
 TEST(CheckCommand, ExpressionDatabaseOverrideAndItsErrors) {
