@@ -207,6 +207,9 @@ struct Renderer::Impl {
     const glm::vec3* positions = nullptr;  ///< object space (Embree's buffer for the skin)
     std::vector<glm::vec3> normals;        ///< object space vertex normals
     bool instanced = false;
+    /// An eyeball: iris and pupil are shaded with the normal of the cornea's bulge,
+    /// a sphere centred this far in front of the eyeball's centre (its own +z).
+    float corneaOffsetMm = 0.0f;
     glm::mat4 toWorld{1.0f};
     glm::mat3 normalToWorld{1.0f};
   };
@@ -309,7 +312,11 @@ struct Renderer::Impl {
     }
     if (!face.eyeball.triangles.empty()) {
       RTCScene child = nullptr;
-      for (int i = 0; i < 2; ++i) eyeInst[i] = addInstance(face.eyeball, child, eyePart[i]);
+      for (std::size_t i = 0; i < 2; ++i) {
+        eyeInst[i] = addInstance(face.eyeball, child, eyePart[i]);
+        // The cornea's centre of curvature is ~5.5 mm in front of a 12 mm eyeball's.
+        parts[static_cast<std::size_t>(eyePart[i])].corneaOffsetMm = 0.45f * face.eyes[i].radiusMm;
+      }
     }
     Device::get().check("building the scene");
   }
@@ -379,6 +386,15 @@ struct Renderer::Impl {
     glm::vec3 p = w * p0 + u * p1 + v * p2;
     glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
     glm::vec3 n = w * part.normals[tri.x] + u * part.normals[tri.y] + v * part.normals[tri.z];
+    const face::Material material = rh.hit.primID < part.mesh->materials.size()
+                                        ? part.mesh->materials[rh.hit.primID]
+                                        : face::Material::kSkin;
+    if (part.corneaOffsetMm > 0.0f &&
+        (material == face::Material::kIris || material == face::Material::kPupil)) {
+      // A flat or slightly domed iris seen through a curved cornea: shade it with the
+      // cornea's normal, which puts the key light's highlight near the pupil.
+      n = p - glm::vec3(0.0f, 0.0f, part.corneaOffsetMm);
+    }
     if (part.instanced) {
       p = glm::vec3(part.toWorld * glm::vec4(p, 1.0f));
       ng = part.normalToWorld * ng;
@@ -413,8 +429,7 @@ struct Renderer::Impl {
     h.position = p;
     h.normal = n;
     h.geometricNormal = ng;
-    h.material = rh.hit.primID < part.mesh->materials.size() ? part.mesh->materials[rh.hit.primID]
-                                                              : face::Material::kSkin;
+    h.material = material;
     return h;
   }
 

@@ -381,8 +381,9 @@ Scene defaultScene() {
   set(Material::kGums, {0.5f, 0.15f, 0.15f}, 0.05f, 0.3f, 0.3f, warm);
   set(Material::kTeeth, {0.78f, 0.74f, 0.64f}, 0.06f, 0.25f, 0.15f, {1.0f, 0.9f, 0.8f});
   set(Material::kSclera, {0.78f, 0.76f, 0.72f}, 0.05f, 0.12f, 0.2f, {1.0f, 0.75f, 0.7f});
-  set(Material::kIris, {0.1f, 0.2f, 0.3f}, 0.06f, 0.05f, 0.0f, glm::vec3(1.0f));
-  set(Material::kPupil, {0.01f, 0.01f, 0.012f}, 0.06f, 0.03f, 0.0f, glm::vec3(1.0f));
+  // Iris and pupil carry the cornea's highlight (shaded with its normal, see renderer).
+  set(Material::kIris, {0.1f, 0.2f, 0.3f}, 0.15f, 0.09f, 0.0f, glm::vec3(1.0f));
+  set(Material::kPupil, {0.01f, 0.01f, 0.012f}, 0.15f, 0.09f, 0.0f, glm::vec3(1.0f));
   return s;
 }
 
