@@ -147,10 +147,10 @@ void zipper(HalfMesh& h, const std::vector<std::uint32_t>& inner,
   };
   norm(ai);
   norm(ao);
-  // Counter-clockwise seen from the front (the zippers all face the viewer).
+  // Counter-clockwise seen from outside: the normal agrees with the field's gradient.
   auto ccw = [&](std::uint32_t a, std::uint32_t b, std::uint32_t c) {
-    const vec3 u = h.pos[b] - h.pos[a], v = h.pos[c] - h.pos[a];
-    return u.x * v.y - u.y * v.x > 0.0f;
+    const vec3 n = glm::cross(h.pos[b] - h.pos[a], h.pos[c] - h.pos[a]);
+    return glm::dot(n, fieldGradient((h.pos[a] + h.pos[b] + h.pos[c]) / 3.0f)) > 0.0f;
   };
   std::size_t i = 0, j = 0;
   while (i + 1 < inner.size() || j + 1 < outer.size()) {
@@ -549,7 +549,14 @@ void buildSkin(face::Face& face) {
                              (u && r && cellAt(i + 1, j + 1) != hole) ||
                              (r && d && cellAt(i + 1, j - 1) != hole) ||
                              (d && l && cellAt(i - 1, j - 1) != hole);
-          if ((l && r) || (u && d) || (l + r + u + d >= 3) || pinch) {
+          // Steps in the hole's edge right next to the loops make zipper triangles fold:
+          // fill a cell in the corner of a step when it is that close.
+          bool step = false;
+          if (((l || r) && (u || d))) {
+            const vec3 cc = 0.25f * (h.pos[G(i, j)] + h.pos[G(i + 1, j)] + h.pos[G(i + 1, j + 1)] + h.pos[G(i, j + 1)]);
+            step = distToPolygon({cc.x, cc.y}, hole == 1 ? mouthPoly : eyePoly) < 9.0f;
+          }
+          if ((l && r) || (u && d) || (l + r + u + d >= 3) || pinch || step) {
             R(i, j) = hole;
             changed = true;
             break;

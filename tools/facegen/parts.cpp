@@ -145,7 +145,7 @@ void buildParts(face::Face& face) {
                               {6.9f, 11.0f, 7.2f, 0.6f, 0.45f}, {7.0f, 8.0f, 7.8f, 0.55f, 0.8f},
                               {7.1f, 8.0f, 8.4f, 0.55f, 0.8f},  {11.0f, 7.5f, 10.0f, 0.5f, 0.85f}};
   constexpr float kUpperFrontZ = 12.0f;
-  constexpr float kUpperEdgeY = kStomionY - 1.5f;
+  constexpr float kUpperEdgeY = kStomionY - 2.3f;  // ~2 mm of incisor shows below the upper lip
   constexpr float kOverjet = 2.5f, kOverbite = 2.5f;
   face.upperTeeth = {};
   face.lowerTeeth = {};
