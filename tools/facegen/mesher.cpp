@@ -76,7 +76,9 @@ vec3 triNormal(const HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_
 
 float aboveHairline(const vec3& p) { return p.y - hairlineY(headAzimuth(p)); }
 
-void skinTri(HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
+/// A skin triangle with its material from where it lies (hair, nostril, skin; brow
+/// only when `brows` — the eye loops draw the brows themselves).
+void skinTri(HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c, bool brows = false) {
   const vec3 centroid = (h.pos[a] + h.pos[b] + h.pos[c]) / 3.0f;
   vec3 n = triNormal(h, a, b, c);
   const float len = glm::length(n);
@@ -94,8 +96,8 @@ void skinTri(HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
   // Brow where the centroid and at least two corners are in it (no slivers).
   int inBrowCorners = 0;
   for (std::uint32_t v : {a, b, c}) inBrowCorners += h.pos[v].z > -5.0f && inBrow(h.pos[v].x, h.pos[v].y);
-  if (m == Material::kBrow && inBrowCorners < 2) m = Material::kSkin;
-  if (m == Material::kSkin && inBrowCorners == 3) m = Material::kBrow;
+  if (m == Material::kBrow && (inBrowCorners < 2 || !brows)) m = Material::kSkin;
+  if (brows && m == Material::kSkin && inBrowCorners == 3) m = Material::kBrow;
   h.tri(a, b, c, m);
 }
 
@@ -299,7 +301,9 @@ vec3 eyeRingPoint(int k, int m) {
   const vec2 xy = lidMargin(psi) * (1.0f - r.blendToOuter) + eyeOuter(psi) * r.blendToOuter;
   const vec2 d{xy.x - kEyeCentre.x, xy.y - kEyeCentre.y};
   const float rho2 = glm::dot(d, d);
-  vec3 onLid{xy.x, xy.y, std::sqrt(std::max(r.lidRadius * r.lidRadius - rho2, 0.0f))};
+  // The upper lid's crease: the third loop tucks in under the orbit's skin fold.
+  const float lidR = r.lidRadius - (k == 3 && std::sin(psi) > 0.2f ? 0.8f * std::sin(psi) : 0.0f);
+  vec3 onLid{xy.x, xy.y, std::sqrt(std::max(lidR * lidR - rho2, 0.0f))};
   vec3 p = onLid;
   if (r.toSurface > 0.0f) p = onLid * (1.0f - r.toSurface) + projectFront(xy.x, xy.y) * r.toSurface;
   // Never inside the eyeball (with a margin for the lids' thickness).
@@ -492,8 +496,19 @@ void buildSkin(face::Face& face) {
           h.tri(a, b, cc, Material::kLips);  // conjunctiva / caruncle, pink
           h.tri(a, cc, d, Material::kLips);
         } else {
-          skinTri(h, a, b, cc);
-          skinTri(h, a, cc, d);
+          // The brow: the upper arcs of the loops between the 5th and 7th eye loops,
+          // so that its edges follow the loops instead of cutting across triangles.
+          const int k = static_cast<int>(c) - 2;  // this strip runs from eye loop k to k + 1
+          const vec3 qc = 0.25f * (h.pos[a] + h.pos[b] + h.pos[cc] + h.pos[d]);
+          const float ax = std::abs(qc.x);
+          const bool brow = (k == 4 || k == 5) && qc.y > 7.0f && ax > 15.5f && ax < 51.0f;
+          if (brow) {
+            h.tri(a, b, cc, Material::kBrow);
+            h.tri(a, cc, d, Material::kBrow);
+          } else {
+            skinTri(h, a, b, cc, false);
+            skinTri(h, a, cc, d, false);
+          }
         }
       }
   }
