@@ -27,6 +27,11 @@
 namespace faceanim::app {
 namespace {
 
+/// Expression tiles narrow the portrait's field of view to the face (brows to chin).
+constexpr float kExpressionZoom = 0.62f;
+/// The height the expression tiles centre on: between the eyes (y = 0) and the mouth.
+constexpr float kFaceCentreYMm = -30.0f;
+
 struct SheetOptions {
   std::string output;
   std::string face;
@@ -107,6 +112,12 @@ void runSheet(const SheetOptions& o) {
   render::Scene exprScene = loadSceneOrDefault(o.scene, "portrait");
   render::applyOverrides(letterScene, ov);
   render::applyOverrides(exprScene, ov);
+  if (o.scene.empty()) {
+    // The portrait frames head and shoulders for a video; a tile needs the face itself.
+    exprScene.camera.fovDeg *= kExpressionZoom;
+    exprScene.camera.target.y = kFaceCentreYMm;
+    exprScene.camera.position.y = kFaceCentreYMm;
+  }
 
   std::vector<Tile> tiles = letterTiles(in);
   const size_t letterCount = tiles.size();
