@@ -717,7 +717,7 @@ struct Renderer::Impl {
     if (!s.shadowRays.empty()) {
       RTCIntersectContext sctx;
       rtcInitIntersectContext(&sctx);
-      sctx.flags = RTC_INTERSECT_CONTEXT_FLAG_INCOHERENT;
+      sctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
       rtcOccluded1M(top, &sctx, s.shadowRays.data(), static_cast<unsigned>(s.shadowRays.size()),
                     sizeof(RTCRay));
       for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
