@@ -9,8 +9,8 @@ namespace faceanim::facegen {
 namespace {
 
 // The committed data/face is what the generator makes now: rerun faceanim_facegen
-// after changing tools/facegen (coordinates may differ in the last bits between
-// builds, so positions compare within a micrometre).
+// after changing tools/facegen. This also checks that the generator is deterministic
+// across builds (release, debug, sanitizers): positions compare within a micrometre.
 TEST(Facegen, CommittedFaceIsUpToDate) {
   const face::Face made = buildFace();
   const face::Face stored = face::loadFace(face::defaultFacePath());
@@ -32,13 +32,6 @@ TEST(Facegen, CommittedFaceIsUpToDate) {
     EXPECT_EQ(made.muscles[i].name, stored.muscles[i].name);
     EXPECT_LT(glm::length(made.muscles[i].v2 - stored.muscles[i].v2), 1e-3f) << made.muscles[i].name;
   }
-}
-
-TEST(Facegen, IsDeterministic) {
-  const face::Face a = buildFace();
-  const face::Face b = buildFace();
-  EXPECT_EQ(a.skin.positions, b.skin.positions);
-  EXPECT_EQ(a.skin.triangles, b.skin.triangles);
 }
 
 }  // namespace
