@@ -2,8 +2,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "core/error.h"
 #include "core/utf8.h"
+#include "text/source.h"
 #include "text/test_catalogue.h"
 
 namespace faceanim::text {
@@ -154,6 +158,34 @@ TEST(Script, LabelsNameLettersAndPauses) {
   const Script s = parseOk("ş.");
   EXPECT_EQ(s.items[0].label(), "ş");
   EXPECT_EQ(s.items[1].label(), "pause_long");
+}
+
+TEST(Script, LoadScriptRejectsFilesOverTheLimitBeforeReading) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() / "faceanim_big_input.txt";
+  {
+    std::ofstream out(p, std::ios::binary);
+    out << std::string(kMaxInputBytes + 10, 'a');
+  }
+  core::Diagnostics diags;
+  const Script s = loadScript(p, testCatalogue(), diags);
+  std::filesystem::remove(p);
+  ASSERT_EQ(diags.errorCount(), 1);
+  EXPECT_EQ(diags.all()[0].loc.str(), p.string() + ":1:1");
+  EXPECT_EQ(diags.all()[0].message,
+            "file is too large: 1048586 bytes; faceanim reads at most 1048576 bytes (1 MiB) of "
+            "text");
+  EXPECT_TRUE(s.items.empty());
+}
+
+TEST(Script, LoadScriptReadsAFile) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() / "faceanim_small_input.txt";
+  std::ofstream(p, std::ios::binary) << "\\b{SMILE 2}selam";
+  core::Diagnostics diags;
+  const Script s = loadScript(p, testCatalogue(), diags);
+  std::filesystem::remove(p);
+  EXPECT_FALSE(diags.hasErrors());
+  EXPECT_EQ(compact(s), "[SMILE=2]selam");
+  EXPECT_EQ(s.fileName, p.string());
 }
 
 TEST(Script, LoadScriptReportsMissingFilesAsIoErrors) {
