@@ -279,7 +279,8 @@ vec2 lidMargin(float psi) {
 vec2 eyeOuter(float psi) {
   const float c = std::cos(psi), s = std::sin(psi);
   const float rx = c > 0.0f ? 17.5f : 24.0f;  // medial / lateral
-  const float ry = s > 0.0f ? 22.0f : 18.5f;  // above (brow) / below
+  // Above (the brow, whose arc peaks over the outer third of the eye) / below.
+  const float ry = s > 0.0f ? 22.0f * (1.0f - 0.16f * c) : 18.5f;
   return {-32.0f + rx * c, 3.0f + ry * s};
 }
 
