@@ -1,6 +1,6 @@
 # The animation stage: the expression database, the timing model, the timeline of
-# keyframes and its sampling at a fixed frame rate. (The letter database, letters.*,
-# joins this target later.)
+# keyframes and its sampling at a fixed frame rate; the letter database and the speech
+# track are added below.
 add_library(faceanim_anim STATIC
   expressions.cpp
   interpolation.cpp
