@@ -122,9 +122,11 @@ void buildRig(face::Face& face) {
       {"depressor_anguli_oris", {34.0f, -109.0f, -8.0f}, {27.5f, -71.0f, 0}, 2.0f, 30.0f, 0.9f, 10.0f, 7.0f, MotionTag::kLower},
       // Depressor labii inferioris: mandible beside the chin → the lower lip.
       {"depressor_labii_inferioris", {19.0f, -110.0f, 2.0f}, {10.0f, -75.5f, 0}, 2.0f, 25.0f, 0.9f, 9.0f, 6.0f, MotionTag::kLower},
-      // Mentalis: incisive fossa of the mandible → the chin's skin (raises and pouts
-      // the lower lip, wrinkles the chin).
-      {"mentalis", {5.0f, -86.0f, 5.0f}, {7.0f, -103.0f, 0}, 2.0f, 40.0f, 0.85f, 10.0f, 4.0f, MotionTag::kLower},
+      // Mentalis: the chin's skin pulled up towards the lower lip (raises the chin boss
+      // and pushes up the lower lip, the pout). Its V1 sits behind the lower lip rather
+      // than at the incisive fossa, so the pull is upward, not into the bone (with V1
+      // at the fossa it moved the chin only ~2.6 mm, mostly backwards).
+      {"mentalis", {5.0f, -70.0f, 18.0f}, {7.0f, -103.0f, 0}, 2.0f, 40.0f, 0.85f, 10.0f, 6.0f, MotionTag::kLower},
       // Buccinator: pterygomandibular raphe behind the molars → the corner, pulling it
       // back (compressing the cheek).
       {"buccinator", {44.0f, -68.0f, -36.0f}, {28.0f, -68.0f, 0}, 3.0f, 20.0f, 0.9f, 10.0f, 6.0f, MotionTag::kBoth},
@@ -134,11 +136,14 @@ void buildRig(face::Face& face) {
       {"frontalis_inner", {15.0f, 95.0f, -18.0f}, {17.0f, 16.0f, 0}, 2.0f, 18.0f, 0.9f, 12.0f, 8.0f, MotionTag::kUpper},
       {"frontalis_outer", {40.0f, 92.0f, -28.0f}, {41.0f, 18.0f, 0}, 2.0f, 18.0f, 0.9f, 12.0f, 7.0f, MotionTag::kUpper},
       // Corrugator supercilii: medial supraorbital rim → the middle of the brow, pulling
-      // it down and in (frowning).
-      {"corrugator_supercilii", {6.0f, 12.0f, 16.0f}, {27.0f, 17.0f, 0}, 2.0f, 30.0f, 0.85f, 8.0f, 4.0f, MotionTag::kUpper},
+      // it down and in (frowning). V1 low beside the nasal bridge and a wide zone, so
+      // the inner brows go down as well as together (~6 mm at full pull).
+      {"corrugator_supercilii", {6.0f, 3.0f, 16.0f}, {27.0f, 17.0f, 0}, 2.0f, 40.0f, 0.85f, 14.0f, 6.0f, MotionTag::kUpper},
       // Orbicularis oculi (its lower part as a linear muscle): the medial palpebral
-      // ligament → the lower lid and cheek, raising them (squinting).
-      {"orbicularis_oculi", {17.0f, 0.5f, 6.0f}, {36.0f, -11.0f, 0}, 1.5f, 35.0f, 0.85f, 8.0f, 3.0f, MotionTag::kUpper},
+      // ligament → the lower lid and cheek, raising them (squinting, the Duchenne smile).
+      // V1 is set up and lateral of the ligament so the cheek moves up (~6 mm), not only
+      // towards the nose.
+      {"orbicularis_oculi", {22.0f, 3.0f, 4.0f}, {36.0f, -11.0f, 0}, 1.5f, 40.0f, 0.85f, 10.0f, 7.0f, MotionTag::kUpper},
   };
   for (const Spec& s : kPairs) {
     const int li = static_cast<int>(face.muscles.size());
