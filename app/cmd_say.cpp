@@ -167,7 +167,9 @@ void runSay(const SayOptions& o) {
           break;
         }
         deformer.deform(track.frames[static_cast<size_t>(i - 1)].state, pose);
-        render::Image image = renderer.render(pose);
+        renderer.setPose(pose);
+        render::Image image = writer.takeSpare();  // a written frame's buffer, when one is free
+        renderer.render(image);
         writer.submit(dir / output::frameFileName(i, frameCount, ext), std::move(image));
         progress.frameDone();
       }

@@ -39,6 +39,14 @@ void FrameWriter::finish() {
   rethrowLocked(lock);
 }
 
+render::Image FrameWriter::takeSpare() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (spare_.empty()) return {};
+  render::Image image = std::move(spare_.back());
+  spare_.pop_back();
+  return image;
+}
+
 std::size_t FrameWriter::written() const {
   std::lock_guard<std::mutex> lock(mutex_);
   return written_;
@@ -72,6 +80,8 @@ void FrameWriter::run() {
       queue_.clear();
     } else {
       ++written_;
+      // Never more images than the queue can hold plus the one being rendered.
+      if (spare_.size() < maxQueued_ + 1) spare_.push_back(std::move(job.image));
     }
     changed_.notify_all();
   }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <mutex>
 #include <thread>
+#include <vector>
 
 #include "output/image_writer.h"
 #include "render/image.h"
@@ -30,6 +31,11 @@ class FrameWriter {
   /// written.
   void submit(std::filesystem::path path, render::Image image);
 
+  /// The image of a frame already written, to render the next frame into: its buffer
+  /// (33 MB of floats at 1920×1080) is reused instead of allocated and zeroed anew for
+  /// every frame. An empty Image while none is free (render() then sizes it).
+  render::Image takeSpare();
+
   /// Waits until every queued frame is written; rethrows the first error.
   void finish();
 
@@ -49,6 +55,7 @@ class FrameWriter {
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Job> queue_;
+  std::vector<render::Image> spare_;  ///< written frames' images, for takeSpare()
   bool busy_ = false;
   bool stop_ = false;
   std::size_t written_ = 0;

@@ -34,6 +34,26 @@ TEST(FrameWriter, WritesEveryFrame) {
   fs::remove_all(dir);
 }
 
+TEST(FrameWriter, HandsBackWrittenImagesForReuse) {
+  const fs::path dir = fs::temp_directory_path() / ("faceanim_fw_spare_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  {
+    FrameWriter w(WriteOptions{}, 1);
+    EXPECT_TRUE(w.takeSpare().pixels.empty());  // nothing written yet
+    for (int i = 1; i <= 4; ++i) w.submit(dir / frameFileName(i, 4, "png"), small());
+    w.finish();
+    int spares = 0;
+    for (render::Image img = w.takeSpare(); !img.pixels.empty(); img = w.takeSpare()) {
+      EXPECT_EQ(img.width, 8);
+      EXPECT_EQ(img.height, 6);
+      ++spares;
+    }
+    EXPECT_EQ(spares, 2);  // at most the queue's length plus one are kept
+  }
+  fs::remove_all(dir);
+}
+
 TEST(FrameWriter, PropagatesTheFirstError) {
   FrameWriter w(WriteOptions{}, 1);
   w.submit("/nonexistent/dir/frame_00001.png", small());

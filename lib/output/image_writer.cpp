@@ -117,8 +117,10 @@ void writeImage(const std::filesystem::path& path, const render::Image& image,
   }
 
   OIIO::ImageSpec spec;
-  std::vector<std::uint8_t> bytes;
-  std::vector<Imath::half> halves;
+  // Kept per thread (the FrameWriter's): no allocation and zeroing of 6 MB (1080p PNG)
+  // or 12 MB (EXR) per frame; every element is overwritten below.
+  thread_local std::vector<std::uint8_t> bytes;
+  thread_local std::vector<Imath::half> halves;
   const void* data = nullptr;
   if (format == ImageFormat::kPng) {
     spec = OIIO::ImageSpec(image.width, image.height, channels, OIIO::TypeDesc::UINT8);
