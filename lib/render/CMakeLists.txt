@@ -14,3 +14,9 @@ faceanim_add_test(faceanim_render_test
   scene_test.cpp
   sampling_test.cpp)
 target_link_libraries(faceanim_render_test PRIVATE faceanim_render)
+
+# The tracing loop: -O3 and no errno from sqrt (its result is IEEE-exact either way), so
+# sqrtss needs no branch to libm. Neither changes a bit of the output (no fast-math, no
+# FMA contraction on x86-64's SSE2 baseline); checked against a build without them.
+set_source_files_properties(renderer.cpp PROPERTIES
+  COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")
