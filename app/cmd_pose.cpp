@@ -31,6 +31,7 @@
 #include "core/diagnostics.h"
 #include "core/error.h"
 #include "core/face_state.h"
+#include "core/suggest.h"
 #include "deform/deform.h"
 #include "face/face_io.h"
 #include "output/image_writer.h"
@@ -80,20 +81,6 @@ std::pair<std::string, float> nameValue(const std::string& arg, std::string_view
   return {arg.substr(0, eq), *v};
 }
 
-std::string suggestion(std::string_view name, const std::vector<std::string>& names) {
-  std::string best;
-  int bestDistance = 1 << 30;
-  for (const std::string& n : names) {
-    const int d = text::editDistance(name, n);
-    if (d < bestDistance) {
-      bestDistance = d;
-      best = n;
-    }
-  }
-  if (best.empty() || bestDistance > std::max<int>(2, static_cast<int>(name.size()) / 3)) return {};
-  return fmt::format(" (did you mean \"{}\"?)", best);
-}
-
 core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
   core::FaceState state;
   state.contractions.assign(face.muscles.size(), 0.0f);
@@ -110,7 +97,7 @@ core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
       const anim::Expression* e = db.find(name);
       if (e == nullptr) {
         throw core::InputError(fmt::format("--expression: error: unknown expression \"{}\"{}", name,
-                                           suggestion(name, exprNames)));
+                                           core::didYouMean(name, exprNames)));
       }
       if (degree < 0.0f || degree > static_cast<float>(e->degrees)) {
         throw core::InputError(fmt::format("--expression: error: degree {} of {} is outside [0, {}]",
@@ -153,7 +140,7 @@ core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
     const int m = face.findMuscle(name);
     if (m < 0) {
       throw core::InputError(fmt::format("--muscle: error: face '{}' has no muscle \"{}\"{}", face.name,
-                                         name, suggestion(name, muscleNames)));
+                                         name, core::didYouMean(name, muscleNames)));
     }
     const face::Muscle& mu = face.muscles[static_cast<size_t>(m)];
     if (value < mu.clampMin || value > mu.clampMax) {

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "core/paths.h"
+#include "core/suggest.h"
 #include "text/source.h"
 
 namespace faceanim::anim {
@@ -66,23 +67,10 @@ class Reporter {
   core::Diagnostics& diags_;
 };
 
-std::string nearest(std::string_view word, const std::vector<std::string>& candidates) {
-  std::string best;
-  int bestDistance = 3;  // suggest only within two edits
-  for (const std::string& c : candidates) {
-    const int d = text::editDistance(word, c);
-    if (d < bestDistance) {
-      bestDistance = d;
-      best = c;
-    }
-  }
-  return best;
-}
-
 std::string unknownKeyMessage(std::string_view key, std::string_view where,
                               const std::vector<std::string>& known) {
   std::string msg = fmt::format("unknown key \"{}\" in {}", key, where);
-  if (const std::string n = nearest(key, known); !n.empty()) {
+  if (const std::string n = core::nearestName(key, known); !n.empty()) {
     msg += fmt::format(" (did you mean \"{}\"?)", n);
   } else {
     std::string list;
@@ -305,7 +293,7 @@ void ExpressionDatabase::validateMuscles(const std::vector<std::string>& faceMus
         }
         std::string msg = fmt::format("unknown muscle \"{}\": the face has no muscle of that name",
                                       m.muscle);
-        if (const std::string n = nearest(m.muscle, faceMuscleNames); !n.empty()) {
+        if (const std::string n = core::nearestName(m.muscle, faceMuscleNames); !n.empty()) {
           msg = fmt::format("unknown muscle \"{}\" (did you mean \"{}\"?)", m.muscle, n);
         }
         diags.error(m.loc, msg, src.lineText(m.loc.line),

@@ -10,6 +10,7 @@
 #include "core/diagnostics.h"
 #include "core/error.h"
 #include "core/paths.h"
+#include "core/suggest.h"
 #include "core/utf8.h"
 
 namespace faceanim::anim {
@@ -55,32 +56,6 @@ struct Reporter {
   }
 };
 
-int editDistance(std::string_view a, std::string_view b) {
-  std::vector<int> prev(b.size() + 1), cur(b.size() + 1);
-  for (size_t j = 0; j <= b.size(); ++j) prev[j] = static_cast<int>(j);
-  for (size_t i = 1; i <= a.size(); ++i) {
-    cur[0] = static_cast<int>(i);
-    for (size_t j = 1; j <= b.size(); ++j) {
-      const int sub = prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1);
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
-    }
-    std::swap(prev, cur);
-  }
-  return prev[b.size()];
-}
-
-/// " (did you mean "x"?)" when a candidate is close, else "".
-std::string suggestion(std::string_view word, const std::vector<std::string>& candidates) {
-  int best = 1 << 30;
-  std::string bestName;
-  for (const std::string& c : candidates) {
-    const int d = editDistance(word, c);
-    if (d < best) best = d, bestName = c;
-  }
-  if (bestName.empty() || best > std::max<int>(2, static_cast<int>(word.size()) / 3)) return {};
-  return fmt::format(" (did you mean \"{}\"?)", bestName);
-}
-
 std::string keyList(std::initializer_list<std::string_view> keys) {
   std::string out;
   for (std::string_view k : keys) out += (out.empty() ? "" : ", ") + std::string(k);
@@ -95,7 +70,7 @@ void reportUnknownKeys(Reporter& rep, const toml::table& table, std::string_view
       std::vector<std::string> names(allowed.begin(), allowed.end());
       rep.error(key.source(),
                 fmt::format("unknown key \"{}\" in {}{}; expected one of: {}", key.str(), where,
-                            suggestion(key.str(), names), keyList(allowed)),
+                            core::didYouMean(key.str(), names), keyList(allowed)),
                 static_cast<int>(core::decodeLossy(key.str()).size()));
     }
   }
@@ -179,7 +154,7 @@ MouthShape parseShape(Reporter& rep, const RigLimits& rig, const toml::key& name
         if (index < 0) {
           rep.error(mk.source(),
                     fmt::format("{}: unknown muscle \"{}\"{}", where, mk.str(),
-                                suggestion(mk.str(), muscleNames)),
+                                core::didYouMean(mk.str(), muscleNames)),
                     static_cast<int>(mk.str().size()));
           continue;
         }
@@ -210,7 +185,7 @@ MouthShape parseShape(Reporter& rep, const RigLimits& rig, const toml::key& name
         const int index = rig.find(m);
         if (index < 0) {
           rep.error(item.source(), fmt::format("{}: unknown muscle \"{}\" in hold{}", where, m,
-                                               suggestion(m, muscleNames)));
+                                               core::didYouMean(m, muscleNames)));
           continue;
         }
         shape.held[static_cast<size_t>(index)] = true;
@@ -320,7 +295,7 @@ LetterDatabase LetterDatabase::parse(std::string_view text, const std::string& s
     if (allowPrevious && s == kPrevious) return -1;
     const int index = db.findShape(s);
     if (index < 0) {
-      rep.error(n.source(), fmt::format("{}: unknown shape \"{}\"{}", what, s, suggestion(s, shapeNames)),
+      rep.error(n.source(), fmt::format("{}: unknown shape \"{}\"{}", what, s, core::didYouMean(s, shapeNames)),
                 static_cast<int>(core::decodeLossy(s).size()) + 2);
       return -2;
     }

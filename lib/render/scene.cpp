@@ -16,6 +16,7 @@
 
 #include "core/diagnostics.h"
 #include "core/error.h"
+#include "core/suggest.h"
 
 namespace faceanim::render {
 
@@ -24,40 +25,6 @@ namespace {
 constexpr int kMaxImageSide = 16384;
 constexpr int kMaxSpp = 1024;
 constexpr int kMaxThreads = 1024;
-
-std::size_t editDistance(std::string_view a, std::string_view b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diag = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0u : 1u)});
-      diag = up;
-    }
-  }
-  return row[b.size()];
-}
-
-/// " (did you mean "x"?)" for the closest candidate within two edits, else "".
-std::string suggestion(std::string_view word, const std::vector<std::string>& candidates) {
-  std::string best;
-  std::size_t bestDist = 3;
-  for (const std::string& c : candidates) {
-    std::size_t d = editDistance(word, c);
-    // "fov" for "fov_deg": a key without its unit suffix.
-    if (word.size() >= 3 && c.size() > word.size() && c.compare(0, word.size(), word) == 0 &&
-        c[word.size()] == '_') {
-      d = 1;
-    }
-    if (d < bestDist) {
-      bestDist = d;
-      best = c;
-    }
-  }
-  return best.empty() ? std::string() : fmt::format(" (did you mean \"{}\"?)", best);
-}
 
 const char* typeName(const toml::node& n) {
   switch (n.type()) {
@@ -162,7 +129,7 @@ class TableReader {
       std::string list;
       for (const std::string& c : choices) list += (list.empty() ? "\"" : ", \"") + c + "\"";
       ctx_.error(n->source(), fmt::format("{}{} = \"{}\" is not one of {}{}", prefix(), key, s, list,
-                                          suggestion(s, choices)));
+                                          core::didYouMean(s, choices)));
       return std::nullopt;
     }
     return s;
@@ -224,7 +191,7 @@ class TableReader {
       if (std::find(known_.begin(), known_.end(), k) != known_.end()) continue;
       ctx_.error(key.source(), fmt::format("unknown key \"{}\"{}{}", k,
                                            name_.empty() ? std::string() : " in [" + name_ + "]",
-                                           suggestion(k, known_)));
+                                           core::didYouMean(k, known_)));
     }
   }
 
@@ -452,7 +419,7 @@ Scene parseScene(std::string_view text, const std::string& sourceName) {
       const face::Material m = face::materialFromName(name);
       if (m == face::Material::kCount) {
         ctx.error(key.source(), fmt::format("unknown material \"{}\" in [materials]{}", name,
-                                            suggestion(name, names)));
+                                            core::didYouMean(name, names)));
         continue;
       }
       if (!value.is_table()) {

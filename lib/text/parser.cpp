@@ -7,6 +7,7 @@
 #include <charconv>
 #include <limits>
 
+#include "core/suggest.h"
 #include "core/utf8.h"
 #include "text/decode.h"
 #include "text/turkish.h"
@@ -383,28 +384,12 @@ void parseText(const SourceBuffer& src, const ExpressionCatalogue& catalogue, Pa
   Parser(src, catalogue, target, diags).run();
 }
 
-int editDistance(std::string_view a, std::string_view b) {
-  std::vector<int> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = static_cast<int>(j);
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    int diagonal = row[0];
-    row[0] = static_cast<int>(i);
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const int cost = asciiUpper(a[i - 1]) == asciiUpper(b[j - 1]) ? 0 : 1;
-      const int next = std::min({row[j] + 1, row[j - 1] + 1, diagonal + cost});
-      diagonal = row[j];
-      row[j] = next;
-    }
-  }
-  return row[b.size()];
-}
-
 std::string suggestName(std::string_view name, const ExpressionCatalogue& catalogue) {
   if (name.size() > 64) return {};
   std::string best;
   int bestScore = std::numeric_limits<int>::max();
   for (const ExpressionInfo& e : catalogue) {
-    const int d = editDistance(name, e.name);
+    const int d = core::editDistance(name, e.name);
     std::size_t common = 0;
     while (common < name.size() && common < e.name.size() &&
            asciiUpper(name[common]) == asciiUpper(e.name[common])) {

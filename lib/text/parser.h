@@ -61,10 +61,6 @@ class ParserTarget {
 void parseText(const SourceBuffer& src, const ExpressionCatalogue& catalogue,
                ParserTarget& target, core::Diagnostics& diags);
 
-/// Levenshtein distance between two ASCII strings, case-insensitive (for "did you
-/// mean" suggestions).
-int editDistance(std::string_view a, std::string_view b);
-
 /// The catalogue name nearest to `name` if it is close enough to be a likely typo
 /// (distance ≤ 2, or ≤ a third of the length for long names), else empty.
 std::string suggestName(std::string_view name, const ExpressionCatalogue& catalogue);

@@ -209,11 +209,7 @@ TEST(Parser, AcceptsBlanksInsideTags) {
   EXPECT_EQ(diags.all().size(), 0u);
 }
 
-TEST(EditDistance, CountsEditsIgnoringCase) {
-  EXPECT_EQ(editDistance("SMILE", "smile"), 0);
-  EXPECT_EQ(editDistance("SMLE", "SMILE"), 1);
-  EXPECT_EQ(editDistance("EYEBORW", "EYEBROW"), 2);
-  EXPECT_EQ(editDistance("", "FEAR"), 4);
+TEST(SuggestName, FindsLikelyTyposOnly) {
   EXPECT_EQ(suggestName("SUPRISE", testCatalogue()), "SURPRISE");
   EXPECT_EQ(suggestName("HAPPY", testCatalogue()), "HAPPINESS");
   EXPECT_EQ(suggestName("ANGRY", testCatalogue()), "ANGER");
