@@ -9,6 +9,7 @@
 
 #include "anim/expressions.h"
 #include "app/commands.h"
+#include "app/script_input.h"
 #include "core/error.h"
 #include "text/script.h"
 #include "text/source.h"
@@ -22,12 +23,8 @@ struct CheckOptions {
 };
 
 void runCheck(const CheckOptions& o, int& status) {
-  const auto db = anim::ExpressionDatabase::load(
-      o.expressions.empty() ? anim::ExpressionDatabase::defaultPath()
-                           : std::filesystem::path(o.expressions));
   core::Diagnostics diags;
-  const text::Script script = text::loadScript(o.input, db.catalogue(), diags);
-  diags.print(std::cerr);
+  const text::Script script = loadInputScript(o.input, o.expressions, diags);
   if (diags.hasErrors()) {
     std::cerr << fmt::format("{}: {} error{}, {} warning{}\n", o.input, diags.errorCount(),
                              diags.errorCount() == 1 ? "" : "s", diags.warningCount(),

@@ -12,6 +12,7 @@
 #include "anim/expressions.h"
 #include "anim/timeline.h"
 #include "app/commands.h"
+#include "app/script_input.h"
 #include "core/error.h"
 #include "text/script.h"
 
@@ -165,12 +166,8 @@ void printTable(const anim::Timeline& tl, const PlanOptions& o) {
 }
 
 void runPlan(const PlanOptions& o, int& status) {
-  const auto db = anim::ExpressionDatabase::load(
-      o.expressions.empty() ? anim::ExpressionDatabase::defaultPath()
-                           : std::filesystem::path(o.expressions));
   core::Diagnostics diags;
-  const text::Script script = text::loadScript(o.input, db.catalogue(), diags);
-  diags.print(std::cerr);
+  const text::Script script = loadInputScript(o.input, o.expressions, diags);
   if (diags.hasErrors()) {
     std::cerr << fmt::format("{}: {} error{}; no plan\n", o.input, diags.errorCount(),
                              diags.errorCount() == 1 ? "" : "s");
