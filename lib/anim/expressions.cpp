@@ -7,11 +7,11 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "core/error.h"
 #include "core/paths.h"
 #include "core/suggest.h"
+#include "core/toml_reader.h"
 #include "text/source.h"
 
 namespace faceanim::anim {
@@ -43,139 +43,34 @@ bool isMuscleName(std::string_view s) {
   });
 }
 
-/// Reports problems against the file's text, with the line and a caret.
-class Reporter {
- public:
-  Reporter(const std::string& fileName, std::string_view text, core::Diagnostics& diags)
-      : src_(fileName, std::string(text)), diags_(diags) {}
-
-  core::SourceLoc loc(const toml::source_region& r) const {
-    return src_.loc(static_cast<int>(r.begin.line), static_cast<int>(r.begin.column));
-  }
-  void error(const toml::source_region& r, const std::string& message) {
-    const core::SourceLoc l = loc(r);
-    diags_.error(l, message, src_.lineText(l.line));
-  }
-  void error(const core::SourceLoc& l, const std::string& message) {
-    diags_.error(l, message, src_.lineText(l.line));
-  }
-  void errorAtFile(const std::string& message) { diags_.error(src_.loc(1, 1), message); }
-  const std::string& fileName() const { return src_.fileName(); }
-
- private:
-  text::SourceBuffer src_;
-  core::Diagnostics& diags_;
-};
-
-std::string unknownKeyMessage(std::string_view key, std::string_view where,
-                              const std::vector<std::string>& known) {
-  std::string msg = fmt::format("unknown key \"{}\" in {}", key, where);
-  if (const std::string n = core::nearestName(key, known); !n.empty()) {
-    msg += fmt::format(" (did you mean \"{}\"?)", n);
-  } else {
-    std::string list;
-    for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-    msg += fmt::format("; the keys are {}", list);
-  }
-  return msg;
-}
-
-void readMuscles(const toml::node& node, const std::string& where, Reporter& rep,
-                 std::vector<MuscleValue>& out) {
-  const toml::table* table = node.as_table();
-  if (!table) {
-    rep.error(node.source(), fmt::format("{} must be a table of muscle = contraction", where));
-    return;
-  }
-  for (auto&& [key, value] : *table) {
-    const std::string name(key.str());
+/// `muscle = contraction` (or jaw_deg = degrees) of an expression's min or max table.
+void readMuscles(core::TomlTable& t, std::vector<MuscleValue>& out) {
+  core::TomlDocument& doc = t.document();
+  for (const core::TomlEntry& e : t.entries()) {
+    const std::string name(e.name());
     if (!isMuscleName(name)) {
-      rep.error(key.source(), fmt::format("\"{}\" in {} is not a muscle name (lower case "
-                                          "letters, digits and _, as in zygomatic_major_l)",
-                                          name, where));
+      doc.error(e.key->source(), fmt::format("\"{}\" in {} is not a muscle name (lower case "
+                                             "letters, digits and _, as in zygomatic_major_l)",
+                                             name, t.where()));
       continue;
     }
-    double v = 0.0;
-    if (auto f = value.value_exact<double>()) {
-      v = *f;
-    } else if (auto i = value.value_exact<std::int64_t>()) {
-      v = static_cast<double>(*i);
-    } else {
-      rep.error(value.source(),
-                fmt::format("{}.{} must be a number (a contraction from {} to {})", where, name,
-                            kMinContraction, kMaxContraction));
-      continue;
-    }
-    if (name == kExpressionJawKey) {
-      if (!std::isfinite(v) || v < 0.0 || v > static_cast<double>(kMaxExpressionJawDeg)) {
-        rep.error(value.source(), fmt::format("{}.{} = {} is out of range: the jaw opens from 0 "
-                                              "to {} degrees",
-                                              where, name, v, kMaxExpressionJawDeg));
-        continue;
-      }
-      out.push_back({name, static_cast<float>(v), rep.loc(value.source())});
-      continue;
-    }
-    if (!std::isfinite(v) || v < kMinContraction || v > kMaxContraction) {
-      rep.error(value.source(), fmt::format("{}.{} = {} is out of range: contractions run from "
-                                            "{} to {}",
-                                            where, name, v, kMinContraction, kMaxContraction));
-      continue;
-    }
-    out.push_back({name, static_cast<float>(v), rep.loc(value.source())});
+    const core::Range range = name == kExpressionJawKey
+                                  ? core::Range{0.0, kMaxExpressionJawDeg}
+                                  : core::Range{kMinContraction, kMaxContraction};
+    float v = 0.0f;
+    if (doc.read(*e.node, t.label(name), v, range)) out.push_back({name, v, doc.loc(e.node->source())});
   }
-  std::sort(out.begin(), out.end(), [](const MuscleValue& a, const MuscleValue& b) {
-    return a.loc.line != b.loc.line ? a.loc.line < b.loc.line : a.loc.column < b.loc.column;
-  });
+  t.finish();
 }
 
-void readExpression(const std::string& name, const toml::table& table,
-                    const toml::source_region& keyRegion, Reporter& rep, Expression& e) {
-  e.name = name;
-  e.loc = rep.loc(keyRegion);
-  static const std::vector<std::string> kKeys = {"description", "degrees", "min", "max"};
-  bool hasDescription = false;
-  bool hasDegrees = false;
-  bool hasMin = false;
-  bool hasMax = false;
-  for (auto&& [key, value] : table) {
-    const std::string k(key.str());
-    if (k == "description") {
-      hasDescription = true;
-      if (auto s = value.value_exact<std::string>()) {
-        e.description = *s;
-      } else {
-        rep.error(value.source(), fmt::format("{}.description must be a string", name));
-      }
-    } else if (k == "degrees") {
-      hasDegrees = true;
-      if (auto d = value.value_exact<std::int64_t>()) {
-        if (*d < 1 || *d > kMaxDegrees) {
-          rep.error(value.source(), fmt::format("{}.degrees = {} is out of range: 1 to {}", name,
-                                                *d, kMaxDegrees));
-        } else {
-          e.degrees = static_cast<int>(*d);
-        }
-      } else {
-        rep.error(value.source(), fmt::format("{}.degrees must be a whole number", name));
-      }
-    } else if (k == "min") {
-      hasMin = true;
-      readMuscles(value, name + ".min", rep, e.atMin);
-    } else if (k == "max") {
-      hasMax = true;
-      readMuscles(value, name + ".max", rep, e.atMax);
-    } else {
-      rep.error(key.source(), unknownKeyMessage(k, "[" + name + "]", kKeys));
-    }
-  }
-  const auto missing = [&](bool has, const char* key) {
-    if (!has) rep.error(e.loc, fmt::format("[{}] has no \"{}\"", name, key));
-  };
-  missing(hasDescription, "description");
-  missing(hasDegrees, "degrees");
-  missing(hasMin, "min");
-  missing(hasMax, "max");
+void readExpression(core::TomlTable& t, const core::SourceLoc& loc, Expression& e) {
+  e.name = t.name();
+  e.loc = loc;
+  t.require("description", e.description);
+  t.require("degrees", e.degrees, {1, kMaxDegrees});
+  if (auto m = t.table("min", core::Need::kRequired)) readMuscles(*m, e.atMin);
+  if (auto m = t.table("max", core::Need::kRequired)) readMuscles(*m, e.atMax);
+  t.finish();
 }
 
 }  // namespace
@@ -210,54 +105,43 @@ ExpressionDatabase ExpressionDatabase::parse(std::string_view tomlText, const st
   ExpressionDatabase db;
   db.fileName_ = fileName;
   db.text_ = std::string(tomlText);
-  Reporter rep(fileName, tomlText, diags);
-  toml::table root;
-  try {
-    root = toml::parse(tomlText, fileName);
-  } catch (const toml::parse_error& err) {
-    rep.error(err.source(), fmt::format("invalid TOML: {}", err.description()));
-    return db;
-  }
-  bool hasVersion = false;
-  for (auto&& [key, value] : root) {
-    const std::string k(key.str());
-    if (k == "version") {
-      hasVersion = true;
-      const auto v = value.value_exact<std::int64_t>();
-      if (!v || *v != kFormatVersion) {
-        rep.error(value.source(), fmt::format("version must be {} (the format this faceanim "
-                                              "reads)",
-                                              kFormatVersion));
-      }
-      continue;
+  core::TomlDocument doc(tomlText, fileName, diags);
+  if (!doc.ok()) return db;
+  core::TomlTable root = doc.root();
+  if (const toml::node* version = root.node("version", core::Need::kRequired)) {
+    const auto v = version->value_exact<std::int64_t>();
+    if (!v || *v != kFormatVersion) {
+      doc.error(*version, fmt::format("version must be {} (the format this faceanim reads)", kFormatVersion));
     }
-    const toml::table* table = value.as_table();
-    if (!table) {
-      rep.error(key.source(), fmt::format("unknown key \"{}\": the top level holds \"version\" "
-                                          "and one [NAME] table per expression",
-                                          k));
+  }
+  for (const core::TomlEntry& entry : root.entries()) {
+    const std::string k(entry.name());
+    if (k == "version") continue;
+    if (!entry.node->is_table()) {
+      doc.error(entry.key->source(), fmt::format("unknown key \"{}\": the top level holds \"version\" "
+                                                 "and one [NAME] table per expression",
+                                                 k));
       continue;
     }
     if (!isUpperName(k)) {
-      rep.error(key.source(), fmt::format("expression name \"{}\" must be upper case (A-Z, 0-9, "
-                                          "_), as in [SMILE]",
-                                          k));
+      doc.error(entry.key->source(), fmt::format("expression name \"{}\" must be upper case (A-Z, 0-9, "
+                                                 "_), as in [SMILE]",
+                                                 k));
       continue;
     }
     for (const Expression& other : db.expressions_) {
       if (equalsIgnoreCase(other.name, k)) {
-        rep.error(key.source(), fmt::format("expression \"{}\" is defined twice", k));
+        doc.error(entry.key->source(), fmt::format("expression \"{}\" is defined twice", k));
       }
     }
-    Expression e;
-    readExpression(k, *table, key.source(), rep, e);
-    db.expressions_.push_back(std::move(e));
+    if (auto t = root.table(entry)) {
+      Expression e;
+      readExpression(*t, doc.loc(entry.key->source()), e);
+      db.expressions_.push_back(std::move(e));
+    }
   }
-  if (!hasVersion) rep.errorAtFile(fmt::format("missing \"version = {}\"", kFormatVersion));
-  if (db.expressions_.empty()) rep.errorAtFile("the database defines no expressions");
-  // toml::table is ordered by key; keep the file's order instead.
-  std::stable_sort(db.expressions_.begin(), db.expressions_.end(),
-                   [](const Expression& a, const Expression& b) { return a.loc.line < b.loc.line; });
+  root.finish();
+  if (db.expressions_.empty()) root.error("the database defines no expressions");
   return db;
 }
 

@@ -148,27 +148,24 @@ INSTANTIATE_TEST_SUITE_P(
     Expressions, BadDatabases,
     ::testing::Values(
         BadDatabase{"syntax", "version = \n",
-                    "e.toml:1:11: invalid TOML: Error while parsing key-value pair: expected value, "
-                    "saw '\\n'"},
+                    "e.toml:1:11: Error while parsing key-value pair: expected value, saw '\\n'"},
         BadDatabase{"unknown key", kHead + "degree = 5\n[SMILE.min]\n[SMILE.max]\n",
                     "e.toml:4:1: unknown key \"degree\" in [SMILE] (did you mean \"degrees\"?)"},
         BadDatabase{"wrong type", kHead + "degrees = \"5\"\n[SMILE.min]\n[SMILE.max]\n",
-                    "e.toml:4:11: SMILE.degrees must be a whole number"},
+                    "e.toml:4:11: [SMILE] degrees must be an integer, not a string"},
         BadDatabase{"degrees out of range", kHead + "degrees = 0\n[SMILE.min]\n[SMILE.max]\n",
-                    "e.toml:4:11: SMILE.degrees = 0 is out of range: 1 to 20"},
+                    "e.toml:4:11: [SMILE] degrees = 0 is out of range (1 to 20)"},
         BadDatabase{"contraction out of range",
                     kHead + "degrees = 5\n[SMILE.min]\n[SMILE.max]\nrisorius_l = 1.5\n",
-                    "e.toml:7:14: SMILE.max.risorius_l = 1.5 is out of range: contractions run "
-                    "from 0 to 1"},
+                    "e.toml:7:14: [SMILE.max] risorius_l = 1.5 is out of range (0 to 1)"},
         BadDatabase{"contraction not a number",
                     kHead + "degrees = 5\n[SMILE.min]\nrisorius_l = true\n[SMILE.max]\n",
-                    "e.toml:6:14: SMILE.min.risorius_l must be a number (a contraction from 0 to "
-                    "1)"},
+                    "e.toml:6:14: [SMILE.min] risorius_l must be a number, not a boolean"},
         BadDatabase{"bad muscle name", kHead + "degrees = 5\n[SMILE.min]\nRisorius = 0.1\n[SMILE.max]\n",
-                    "e.toml:6:1: \"Risorius\" in SMILE.min is not a muscle name (lower case "
+                    "e.toml:6:1: \"Risorius\" in [SMILE.min] is not a muscle name (lower case "
                     "letters, digits and _, as in zygomatic_major_l)"},
         BadDatabase{"missing max", kHead + "degrees = 5\n[SMILE.min]\n",
-                    "e.toml:2:2: [SMILE] has no \"max\""},
+                    "e.toml:2:2: missing key \"max\" in [SMILE]"},
         BadDatabase{"lower-case name", "version = 1\n[smile]\ndegrees = 5\n",
                     "e.toml:2:2: expression name \"smile\" must be upper case (A-Z, 0-9, _), as "
                     "in [SMILE]"},
@@ -178,7 +175,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadDatabase{"wrong version", "version = 2\n",
                     "e.toml:1:11: version must be 1 (the format this faceanim reads)"},
         BadDatabase{"no version", "[SMILE]\ndescription = \"s\"\ndegrees = 5\n[SMILE.min]\n[SMILE.max]\n",
-                    "e.toml:1:1: missing \"version = 1\""}),
+                    "e.toml:1:1: missing key \"version\""}),
     [](const ::testing::TestParamInfo<BadDatabase>& p) {
       std::string n = p.param.name;
       for (char& ch : n) {

@@ -64,7 +64,7 @@ TEST(Letters, ExpressionJawShareIsReadAndChecked) {
   const LetterDatabase db = LetterDatabase::parse(minimal("jaw_deg = 1.0\nexpression_jaw = 0.25"), "t", rig);
   EXPECT_FLOAT_EQ(db.shape(0).expressionJawShare, 0.25f);
   EXPECT_FLOAT_EQ(LetterDatabase::parse(minimal(), "t", rig).shape(0).expressionJawShare, 1.0f);
-  EXPECT_THAT(firstError(minimal("jaw_deg = 1.0\nexpression_jaw = 1.5")), HasSubstr("expression_jaw 1.5 is out of range"));
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1.0\nexpression_jaw = 1.5")), HasSubstr("expression_jaw = 1.5 is out of range"));
 }
 
 TEST(Letters, AboutTwentySoundDefinitions) {
@@ -120,25 +120,27 @@ TEST(Letters, MinimalFileParses) {
 
 TEST(Letters, ErrorsNameTheirPlace) {
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\njaw_degs = 2")),
-            "letters.toml:3:1: unknown key \"jaw_degs\" in shape \"x\" (did you mean \"jaw_deg\"?); "
+            "letters.toml:3:1: unknown key \"jaw_degs\" in [shapes.x] (did you mean \"jaw_deg\"?)");
+  EXPECT_EQ(firstError(minimal("jaw_deg = 1\nopen = 2")),
+            "letters.toml:3:1: unknown key \"open\" in [shapes.x]; "
             "expected one of: jaw_deg, muscles, hold, coarticulation, expression_jaw, closure, note");
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\nmuscles = { risorious_l = 0.2 }")),
-            "letters.toml:3:13: shape \"x\": unknown muscle \"risorious_l\" (did you mean \"risorius_l\"?)");
+            "letters.toml:3:13: unknown muscle \"risorious_l\" in [shapes.x.muscles] (did you mean \"risorius_l\"?)");
   EXPECT_EQ(firstError(minimal("jaw_deg = \"wide\"")),
-            "letters.toml:2:11: shape \"x\": jaw_deg must be a number, not a string");
+            "letters.toml:2:11: [shapes.x] jaw_deg must be a number, not a string");
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\ncoarticulation = 1.5")),
-            "letters.toml:3:18: shape \"x\": coarticulation 1.5 is out of range [0, 1]");
+            "letters.toml:3:18: [shapes.x] coarticulation = 1.5 is out of range (0 to 1)");
   EXPECT_EQ(firstError(minimal("jaw_deg = 45")),
-            "letters.toml:2:11: shape \"x\": jaw_deg 45 is out of range [0, 30]");
+            "letters.toml:2:11: [shapes.x] jaw_deg = 45 is out of range (0 to 30)");
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\nmuscles = { mentalis_l = 1.5 }")),
-            "letters.toml:3:26: shape \"x\": contraction 1.5 of mentalis_l is out of its range [0, 1]");
+            "letters.toml:3:26: [shapes.x.muscles] mentalis_l = 1.5 is out of range (0 to 1)");
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\nhold = [\"lips\"]")),
-            "letters.toml:3:9: shape \"x\": unknown muscle \"lips\" in hold");
+            "letters.toml:3:9: unknown muscle \"lips\" in [shapes.x] hold");
   EXPECT_EQ(firstError(minimal("note = \"no jaw\"")),
-            "letters.toml:1:9: shape \"x\" has no jaw_deg (the jaw angle in degrees)");
-  EXPECT_THAT(firstError(minimal("jaw_deg = 1", "[extra]\n")), HasSubstr("unknown key \"extra\" in the letter database"));
+            "letters.toml:1:9: missing key \"jaw_deg\" in [shapes.x]");
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1", "[extra]\n")), HasSubstr("unknown key \"extra\"; expected one of: shapes, letters, pauses"));
   EXPECT_THAT(firstError(minimal("jaw_deg = 1", "[shapes.y]\njaw_deg = [1]\n")),
-              HasSubstr("jaw_deg must be a number, not an array"));
+              HasSubstr("[shapes.y] jaw_deg must be a number, not an array"));
   EXPECT_THAT(firstError("[shapes.x\njaw_deg = 1\n"), HasSubstr("letters.toml:1:"));
 }
 
@@ -147,21 +149,21 @@ TEST(Letters, LetterErrors) {
   // An unknown shape, a key that is not a Turkish letter, and a missing letter.
   std::string bad = text;
   bad.replace(bad.find("\"a\" = \"x\""), 9, "\"a\" = \"xx\"");
-  EXPECT_THAT(firstError(bad), HasSubstr("letter \"a\": unknown shape \"xx\" (did you mean \"x\"?)"));
+  EXPECT_THAT(firstError(bad), HasSubstr("unknown shape \"xx\" in [letters] (did you mean \"x\"?)"));
   bad = text + "\"q\" = \"x\"\n";
   EXPECT_THAT(firstError(bad), HasSubstr("\"q\" is not a lower-case letter of the Turkish alphabet"));
   bad = text;
   bad.erase(bad.find("\"z\" = \"x\"\n"), 10);
-  EXPECT_THAT(firstError(bad), HasSubstr("letter \"z\" has no entry in [letters]"));
+  EXPECT_THAT(firstError(bad), HasSubstr("missing key \"z\" in [letters]"));
 }
 
 TEST(Letters, MuscleLimitsComeFromTheRig) {
   RigLimits rig = standardRig();
   rig.muscles[static_cast<size_t>(rig.find("mentalis_l"))].maxValue = 0.4f;
   EXPECT_THAT(firstError(minimal("jaw_deg = 1\nmuscles = { mentalis_l = 0.5 }"), rig),
-              HasSubstr("out of its range [0, 0.4]"));
+              HasSubstr("mentalis_l = 0.5 is out of range (0 to 0.4)"));
   rig.maxJawDeg = 1.0f;
-  EXPECT_THAT(firstError(minimal("jaw_deg = 2"), rig), HasSubstr("out of range [0, 1]"));
+  EXPECT_THAT(firstError(minimal("jaw_deg = 2"), rig), HasSubstr("jaw_deg = 2 is out of range (0 to 1)"));
 }
 
 TEST(Letters, MissingFileIsAnIoError) {

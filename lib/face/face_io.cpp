@@ -10,6 +10,7 @@
 
 #include "core/error.h"
 #include "core/paths.h"
+#include "core/toml_reader.h"
 #include "face/obj.h"
 #include "face/waters.h"
 
@@ -30,165 +31,6 @@ std::string readFile(const std::filesystem::path& p) {
   return ss.str();
 }
 
-std::string lineOf(std::string_view text, int line) {
-  std::size_t pos = 0;
-  for (int l = 1; l < line && pos != std::string_view::npos; ++l) {
-    pos = text.find('\n', pos);
-    if (pos != std::string_view::npos) ++pos;
-  }
-  if (pos == std::string_view::npos || pos > text.size()) return {};
-  std::size_t end = text.find('\n', pos);
-  std::string s(text.substr(pos, end == std::string_view::npos ? std::string_view::npos : end - pos));
-  if (!s.empty() && s.back() == '\r') s.pop_back();
-  return s;
-}
-
-/// Reads one rig file, reporting into Diagnostics with the TOML node's position.
-class RigReader {
- public:
-  RigReader(std::string_view text, std::string file, core::Diagnostics& d)
-      : text_(text), file_(std::move(file)), diag_(d) {}
-
-  core::SourceLoc loc(const toml::node& n) const {
-    const auto& s = n.source();
-    return {file_, static_cast<int>(s.begin.line), static_cast<int>(s.begin.column)};
-  }
-  void error(const toml::node& n, const std::string& msg) {
-    const core::SourceLoc l = loc(n);
-    diag_.error(l, msg, lineOf(text_, l.line));
-  }
-  void errorAt(const core::SourceLoc& l, const std::string& msg) {
-    diag_.error(l, msg, lineOf(text_, l.line));
-  }
-
-  /// Reports every key of `t` not in `known` (pbrt's ReportUnused).
-  void checkKeys(const toml::table& t, std::initializer_list<std::string_view> known,
-                 std::string_view where) {
-    for (const auto& [k, v] : t) {
-      bool ok = false;
-      for (std::string_view n : known) ok = ok || k.str() == n;
-      if (!ok) {
-        std::string list;
-        for (std::string_view n : known) list += (list.empty() ? "" : ", ") + std::string(n);
-        const std::string msg = fmt::format("unknown key '{}' in {} (known keys: {})", k.str(), where, list);
-        if (k.source().begin.line > 0)
-          errorAt({file_, static_cast<int>(k.source().begin.line), static_cast<int>(k.source().begin.column)}, msg);
-        else
-          error(v, msg);
-      }
-    }
-  }
-
-  const toml::node* require(const toml::table& t, std::string_view key, std::string_view where) {
-    const toml::node* n = t.get(key);
-    if (!n) {
-      core::SourceLoc l{file_, static_cast<int>(t.source().begin.line),
-                        static_cast<int>(t.source().begin.column)};
-      errorAt(l, fmt::format("missing key '{}' in {}", key, where));
-    }
-    return n;
-  }
-
-  bool number(const toml::node& n, float& out, std::string_view what) {
-    double v = 0.0;
-    if (auto f = n.as_floating_point()) {
-      v = f->get();
-    } else if (auto i = n.as_integer()) {
-      v = static_cast<double>(i->get());
-    } else {
-      error(n, fmt::format("{} must be a number", what));
-      return false;
-    }
-    if (!std::isfinite(v)) {
-      error(n, fmt::format("{} must be finite (got {})", what, v));
-      return false;
-    }
-    out = static_cast<float>(v);
-    return true;
-  }
-
-  bool string(const toml::node& n, std::string& out, std::string_view what) {
-    if (auto s = n.as_string()) {
-      out = s->get();
-      return true;
-    }
-    error(n, fmt::format("{} must be a string", what));
-    return false;
-  }
-
-  bool vec3(const toml::node& n, glm::vec3& out, std::string_view what) {
-    const toml::array* a = n.as_array();
-    if (!a || a->size() != 3) {
-      error(n, fmt::format("{} must be an array of three numbers [x, y, z] in mm", what));
-      return false;
-    }
-    bool ok = true;
-    for (int i = 0; i < 3; ++i) ok = number(*a->get(static_cast<std::size_t>(i)), out[i], what) && ok;
-    return ok;
-  }
-
-  float getNumber(const toml::table& t, std::string_view key, std::string_view where, bool& ok) {
-    float v = 0.0f;
-    if (const toml::node* n = require(t, key, where)) {
-      ok = number(*n, v, fmt::format("'{}'", key)) && ok;
-    } else {
-      ok = false;
-    }
-    return v;
-  }
-  glm::vec3 getVec3(const toml::table& t, std::string_view key, std::string_view where, bool& ok) {
-    glm::vec3 v(0.0f);
-    if (const toml::node* n = require(t, key, where)) {
-      ok = vec3(*n, v, fmt::format("'{}'", key)) && ok;
-    } else {
-      ok = false;
-    }
-    return v;
-  }
-  std::string getString(const toml::table& t, std::string_view key, std::string_view where,
-                        bool& ok) {
-    std::string v;
-    if (const toml::node* n = require(t, key, where)) {
-      ok = string(*n, v, fmt::format("'{}'", key)) && ok;
-    } else {
-      ok = false;
-    }
-    return v;
-  }
-  const toml::table* getTable(const toml::table& t, std::string_view key, std::string_view where) {
-    const toml::node* n = require(t, key, where);
-    if (!n) return nullptr;
-    if (!n->is_table()) {
-      error(*n, fmt::format("'{}' must be a table", key));
-      return nullptr;
-    }
-    return n->as_table();
-  }
-  /// A per-vertex array of `count` entries, or nullptr after reporting why not.
-  const toml::array* getPerVertex(const toml::table& t, std::string_view key, std::size_t count) {
-    const toml::node* n = require(t, key, "[skin]");
-    if (!n) return nullptr;
-    const toml::array* a = n->as_array();
-    if (!a) {
-      error(*n, fmt::format("'{}' must be an array with one entry per skin vertex", key));
-      return nullptr;
-    }
-    if (a->size() != count) {
-      error(*n, fmt::format("'{}' has {} entries but the skin has {} vertices", key, a->size(),
-                            count));
-      return nullptr;
-    }
-    return a;
-  }
-
-  const std::string& file() const { return file_; }
-
- private:
-  std::string_view text_;
-  std::string file_;
-  core::Diagnostics& diag_;
-};
-
 bool isSnakeCase(std::string_view s) {
   if (s.empty() || !(s[0] >= 'a' && s[0] <= 'z')) return false;
   for (char c : s)
@@ -202,92 +44,59 @@ bool nearlyMirrored(const glm::vec3& a, const glm::vec3& b, float tol) {
 
 std::string fmtVec(const glm::vec3& p) { return fmt::format("({}, {}, {})", p.x, p.y, p.z); }
 
-bool parseVertexTag(std::string_view s, VertexTag& t) {
-  for (VertexTag c : {VertexTag::kUpper, VertexTag::kLower, VertexTag::kBoth, VertexTag::kNone,
-                      VertexTag::kJawRot})
-    if (tagName(c) == s) {
-      t = c;
-      return true;
-    }
-  return false;
+/// The names of `values` (tagName or regionName), for the message of a wrong one.
+template <class E, std::size_t N>
+std::vector<std::string> namesOf(const std::array<E, N>& values, std::string_view (*name)(E)) {
+  std::vector<std::string> out;
+  for (E v : values) out.emplace_back(name(v));
+  return out;
 }
 
-bool parseMotionTag(std::string_view s, MotionTag& t) {
-  for (MotionTag c : {MotionTag::kUpper, MotionTag::kLower, MotionTag::kBoth})
-    if (tagName(c) == s) {
-      t = c;
-      return true;
-    }
-  return false;
+constexpr std::array<VertexTag, 5> kVertexTags{VertexTag::kUpper, VertexTag::kLower, VertexTag::kBoth,
+                                               VertexTag::kNone, VertexTag::kJawRot};
+constexpr std::array<MotionTag, 3> kMotionTags{MotionTag::kUpper, MotionTag::kLower, MotionTag::kBoth};
+constexpr std::array<Region, 3> kRegions{Region::kUpper, Region::kIntermediate, Region::kLower};
+
+/// Element `i` of a per-vertex list of names into `out`, one of `values`.
+template <class E, std::size_t N>
+void readName(core::TomlTable& t, const toml::array& a, std::string_view key, std::size_t i,
+              const std::vector<std::string>& names, const std::array<E, N>& values, E& out) {
+  std::string s;
+  if (!t.document().readChoice(*a.get(i), t.label(key, static_cast<std::ptrdiff_t>(i)), names, s)) return;
+  for (std::size_t k = 0; k < N; ++k) {
+    if (names[k] == s) out = values[k];
+  }
 }
 
-bool parseRegion(std::string_view s, Region& r) {
-  for (Region c : {Region::kUpper, Region::kIntermediate, Region::kLower})
-    if (regionName(c) == s) {
-      r = c;
-      return true;
-    }
-  return false;
-}
-
-void readSkin(RigReader& rd, const toml::table& skin, Face& face) {
-  rd.checkKeys(skin, {"vertex_count", "tags", "regions", "jaw_weights", "mirror"}, "[skin]");
+void readSkin(core::TomlTable& skin, Face& face) {
   const std::size_t n = face.skin.positions.size();
-  if (const toml::node* c = rd.require(skin, "vertex_count", "[skin]")) {
-    const auto* i = c->as_integer();
-    if (!i)
-      rd.error(*c, "'vertex_count' must be an integer");
-    else if (i->get() != static_cast<std::int64_t>(n))
-      rd.error(*c, fmt::format("'vertex_count' is {} but the geometry's skin object has {} vertices",
-                               i->get(), n));
+  int count = 0;
+  if (skin.require("vertex_count", count) && static_cast<std::size_t>(count) != n) {
+    skin.error(*skin.peek("vertex_count"),
+               fmt::format("[skin] vertex_count = {} but the geometry's skin object has {} vertices", count, n));
   }
   face.vertexTags.assign(n, VertexTag::kNone);
   face.regions.assign(n, Region::kUpper);
   face.jawWeights.assign(n, 0.0f);
   face.mirrorOf.assign(n, 0);
-  if (const toml::array* a = rd.getPerVertex(skin, "tags", n)) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const toml::node& e = *a->get(i);
-      std::string s;
-      if (!rd.string(e, s, fmt::format("tags[{}]", i))) continue;
-      if (!parseVertexTag(s, face.vertexTags[i]))
-        rd.error(e, fmt::format("unknown vertex tag '{}' (known: UPPER, LOWER, BOTH, NONE, JAWROT)", s));
-    }
+  if (const toml::array* a = skin.array("tags", n, "strings (one per skin vertex)", core::Need::kRequired)) {
+    const std::vector<std::string> names = namesOf(kVertexTags, tagName);
+    for (std::size_t i = 0; i < n; ++i) readName(skin, *a, "tags", i, names, kVertexTags, face.vertexTags[i]);
   }
-  if (const toml::array* a = rd.getPerVertex(skin, "regions", n)) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const toml::node& e = *a->get(i);
-      std::string s;
-      if (!rd.string(e, s, fmt::format("regions[{}]", i))) continue;
-      if (!parseRegion(s, face.regions[i]))
-        rd.error(e, fmt::format("unknown region '{}' (known: upper, intermediate, lower)", s));
-    }
+  if (const toml::array* a = skin.array("regions", n, "strings (one per skin vertex)", core::Need::kRequired)) {
+    const std::vector<std::string> names = namesOf(kRegions, regionName);
+    for (std::size_t i = 0; i < n; ++i) readName(skin, *a, "regions", i, names, kRegions, face.regions[i]);
   }
-  if (const toml::array* a = rd.getPerVertex(skin, "jaw_weights", n)) {
-    for (std::size_t i = 0; i < n; ++i) {
-      const toml::node& e = *a->get(i);
-      float w = 0.0f;
-      if (!rd.number(e, w, fmt::format("jaw_weights[{}]", i))) continue;
-      if (w < 0.0f || w > 1.0f)
-        rd.error(e, fmt::format("jaw weight {} of vertex {} is outside 0..1", w, i));
-      face.jawWeights[i] = w;
-    }
+  const toml::array* weights = skin.array("jaw_weights", n, "numbers (one per skin vertex)", core::Need::kRequired);
+  if (weights != nullptr) {
+    for (std::size_t i = 0; i < n; ++i) skin.element(*weights, "jaw_weights", i, face.jawWeights[i], {0.0, 1.0});
   }
-  if (const toml::array* a = rd.getPerVertex(skin, "mirror", n)) {
+  if (const toml::array* a = skin.array("mirror", n, "vertex indices (one per skin vertex)", core::Need::kRequired)) {
     std::vector<bool> ok(n, false);
     for (std::size_t i = 0; i < n; ++i) {
-      const toml::node& e = *a->get(i);
-      const auto* v = e.as_integer();
-      if (!v) {
-        rd.error(e, fmt::format("mirror[{}] must be a vertex index", i));
-        continue;
-      }
-      if (v->get() < 0 || v->get() >= static_cast<std::int64_t>(n)) {
-        rd.error(e, fmt::format("mirror[{}] = {} is out of range (the skin has {} vertices)", i,
-                                v->get(), n));
-        continue;
-      }
-      face.mirrorOf[i] = static_cast<std::uint32_t>(v->get());
+      int m = 0;
+      if (!skin.element(*a, "mirror", i, m, {0.0, static_cast<double>(n) - 1.0})) continue;
+      face.mirrorOf[i] = static_cast<std::uint32_t>(m);
       ok[i] = true;
     }
     for (std::size_t i = 0; i < n; ++i) {
@@ -296,142 +105,130 @@ void readSkin(RigReader& rd, const toml::table& skin, Face& face) {
       const toml::node& e = *a->get(i);
       const glm::vec3& p = face.skin.positions[i];
       if (ok[m] && face.mirrorOf[m] != i) {
-        rd.error(e, fmt::format("mirror[{}] = {} but mirror[{}] = {}: pairs must point at each other",
-                                i, m, m, face.mirrorOf[m]));
+        skin.error(e, fmt::format("mirror[{}] = {} but mirror[{}] = {}: pairs must point at each other",
+                                  i, m, m, face.mirrorOf[m]));
       } else if (!nearlyMirrored(p, face.skin.positions[m], kMirrorToleranceMm)) {
-        rd.error(e, fmt::format("vertex {} at {} and its mirror {} at {} are not mirror images in "
-                                "x = 0",
-                                i, fmtVec(p), m, fmtVec(face.skin.positions[m])));
+        skin.error(e, fmt::format("vertex {} at {} and its mirror {} at {} are not mirror images in "
+                                  "x = 0",
+                                  i, fmtVec(p), m, fmtVec(face.skin.positions[m])));
       } else if (ok[m] && face.vertexTags[i] != face.vertexTags[m]) {
-        rd.error(e, fmt::format("vertex {} ({}) and its mirror {} ({}) have different tags", i,
-                                tagName(face.vertexTags[i]), m, tagName(face.vertexTags[m])));
+        skin.error(e, fmt::format("vertex {} ({}) and its mirror {} ({}) have different tags", i,
+                                  tagName(face.vertexTags[i]), m, tagName(face.vertexTags[m])));
       } else if (std::abs(face.jawWeights[i] - face.jawWeights[m]) > 1e-4f) {
-        rd.error(e, fmt::format("vertex {} and its mirror {} have different jaw weights ({} and {})",
-                                i, m, face.jawWeights[i], face.jawWeights[m]));
+        skin.error(e, fmt::format("vertex {} and its mirror {} have different jaw weights ({} and {})",
+                                  i, m, face.jawWeights[i], face.jawWeights[m]));
       }
     }
   }
   // Table 1: the jaw moves only LOWER, BOTH and JAWROT vertices, so a weight on another
   // tag would be silently ignored; refuse it instead.
-  if (const toml::node* w = skin.get("jaw_weights"); w && w->is_array() &&
-                                                    w->as_array()->size() == n &&
-                                                    face.vertexTags.size() == n) {
+  if (weights != nullptr) {
     for (std::size_t i = 0; i < n; ++i)
       if (face.jawWeights[i] > 0.0f && !moves(MotionTag::kJawRot, face.vertexTags[i]))
-        rd.error(*w->as_array()->get(i),
-                 fmt::format("vertex {} has jaw weight {} but its tag {} is not moved by the jaw",
-                             i, face.jawWeights[i], tagName(face.vertexTags[i])));
+        skin.error(*weights->get(i),
+                   fmt::format("vertex {} has jaw weight {} but its tag {} is not moved by the jaw",
+                               i, face.jawWeights[i], tagName(face.vertexTags[i])));
   }
+  skin.finish();
 }
 
-void readMuscles(RigReader& rd, const toml::node& node, Face& face) {
-  const toml::array* arr = node.as_array();
-  if (!arr || !arr->is_array_of_tables()) {
-    rd.error(node, "'muscles' must be an array of tables ([[muscles]])");
-    return;
-  }
+void readMuscles(std::vector<core::TomlTable>& tables, Face& face) {
+  const std::vector<std::string> tagNames = namesOf(kMotionTags, tagName);
   std::vector<std::string> mirrorNames;
-  std::vector<const toml::table*> tables;
-  for (const toml::node& e : *arr) {
-    const toml::table& t = *e.as_table();
-    rd.checkKeys(t, {"name", "v1", "v2", "zone_deg", "fall_start_mm", "fall_finish_mm",
-                     "spring_k_mm", "clamp", "tag", "mirror"},
-                 "[[muscles]]");
+  for (core::TomlTable& t : tables) {
     Muscle m;
-    bool ok = true;
-    m.name = rd.getString(t, "name", "[[muscles]]", ok);
-    m.v1 = rd.getVec3(t, "v1", "[[muscles]]", ok);
-    m.v2 = rd.getVec3(t, "v2", "[[muscles]]", ok);
-    m.zoneDeg = rd.getNumber(t, "zone_deg", "[[muscles]]", ok);
-    m.fallStart = rd.getNumber(t, "fall_start_mm", "[[muscles]]", ok);
-    m.fallFinish = rd.getNumber(t, "fall_finish_mm", "[[muscles]]", ok);
-    m.springK = rd.getNumber(t, "spring_k_mm", "[[muscles]]", ok);
-    const std::string tag = rd.getString(t, "tag", "[[muscles]]", ok);
-    const std::string mirror = rd.getString(t, "mirror", "[[muscles]]", ok);
-    if (const toml::node* c = rd.require(t, "clamp", "[[muscles]]")) {
-      const toml::array* ca = c->as_array();
-      if (!ca || ca->size() != 2) {
-        rd.error(*c, "'clamp' must be [min, max]");
-      } else if (rd.number(*ca->get(0), m.clampMin, "clamp min") &&
-                 rd.number(*ca->get(1), m.clampMax, "clamp max") && m.clampMin > m.clampMax) {
-        rd.error(*c, fmt::format("clamp min {} is greater than max {}", m.clampMin, m.clampMax));
+    std::string mirror;
+    bool ok = t.require("name", m.name);
+    ok = t.require("v1", m.v1) && ok;
+    ok = t.require("v2", m.v2) && ok;
+    ok = t.require("zone_deg", m.zoneDeg, core::Range::above(0.0, 180.0)) && ok;
+    ok = t.require("fall_start_mm", m.fallStart, core::Range::above(0.0)) && ok;
+    ok = t.require("fall_finish_mm", m.fallFinish) && ok;
+    ok = t.require("spring_k_mm", m.springK) && ok;
+    if (const toml::array* c = t.array("clamp", 2, "numbers ([min, max])", core::Need::kRequired)) {
+      if (t.element(*c, "clamp", 0, m.clampMin) && t.element(*c, "clamp", 1, m.clampMax) &&
+          m.clampMin > m.clampMax) {
+        t.error(*t.peek("clamp"), fmt::format("{} clamp min {} is greater than max {}", t.where(),
+                                              m.clampMin, m.clampMax));
       }
     }
-    if (const toml::node* n = t.get("name"); n && ok) {
+    if (const toml::node* n = t.node("tag", core::Need::kRequired)) {
+      std::string tag;
+      if (t.document().readChoice(*n, t.label("tag"), tagNames, tag)) {
+        for (MotionTag c : kMotionTags) {
+          if (tagName(c) == tag) m.tag = c;
+        }
+      } else {
+        ok = false;
+      }
+    } else {
+      ok = false;
+    }
+    ok = t.require("mirror", mirror) && ok;
+    if (const toml::node* n = t.peek("name"); n && n->is_string()) {
       if (!isSnakeCase(m.name))
-        rd.error(*n, fmt::format("muscle name '{}' must be lower_snake_case", m.name));
+        t.error(*n, fmt::format("muscle name \"{}\" must be lower_snake_case", m.name));
       if (face.findMuscle(m.name) >= 0)
-        rd.error(*n, fmt::format("muscle '{}' is defined twice", m.name));
+        t.error(*n, fmt::format("muscle \"{}\" is defined twice", m.name));
     }
-    if (const toml::node* n = t.get("tag"); n && !tag.empty() && !parseMotionTag(tag, m.tag))
-      rd.error(*n, fmt::format("unknown muscle tag '{}' (known: UPPER, LOWER, BOTH)", tag));
     if (ok) {
-      if (m.v1 == m.v2) rd.error(*t.get("v2"), "V1 and V2 are the same point: the muscle has no direction");
-      if (!(m.zoneDeg > 0.0f && m.zoneDeg <= 180.0f))
-        rd.error(*t.get("zone_deg"), fmt::format("zone {} degrees is outside (0, 180]", m.zoneDeg));
-      if (!(m.fallStart > 0.0f))
-        rd.error(*t.get("fall_start_mm"), fmt::format("fall start Rs = {} must be > 0", m.fallStart));
+      if (m.v1 == m.v2) t.error(*t.peek("v2"), "V1 and V2 are the same point: the muscle has no direction");
       if (!(m.fallFinish > m.fallStart))
-        rd.error(*t.get("fall_finish_mm"),
-                 fmt::format("fall finish Rf = {} must be greater than fall start Rs = {}",
-                             m.fallFinish, m.fallStart));
+        t.error(*t.peek("fall_finish_mm"),
+                fmt::format("fall finish Rf = {} must be greater than fall start Rs = {}",
+                            m.fallFinish, m.fallStart));
     }
+    t.finish();
     face.muscles.push_back(m);
     mirrorNames.push_back(mirror);
-    tables.push_back(&t);
   }
   // Pairs: each names the other, and the pair's geometry is mirror-symmetric.
   for (std::size_t i = 0; i < face.muscles.size(); ++i) {
     Muscle& m = face.muscles[i];
-    const toml::table& t = *tables[i];
-    const toml::node* mn = t.get("mirror");
+    core::TomlTable& t = tables[i];
+    const toml::node* mn = t.peek("mirror");
     if (!mn || !mn->is_string()) continue;
     if (mirrorNames[i] == "none") {
       if (m.v1.x != 0.0f || m.v2.x != 0.0f)
-        rd.error(*mn, fmt::format("muscle '{}' has no mirror partner but is not on the midline "
-                                  "(V1.x = {}, V2.x = {})",
-                                  m.name, m.v1.x, m.v2.x));
+        t.error(*mn, fmt::format("muscle \"{}\" has no mirror partner but is not on the midline "
+                                 "(V1.x = {}, V2.x = {})",
+                                 m.name, m.v1.x, m.v2.x));
       continue;
     }
     const int j = face.findMuscle(mirrorNames[i]);
     if (j < 0) {
-      rd.error(*mn, fmt::format("mirror '{}' is not a muscle of this face (or write \"none\")",
-                                mirrorNames[i]));
+      t.error(*mn, fmt::format("mirror \"{}\" is not a muscle of this face (or write \"none\")",
+                               mirrorNames[i]));
       continue;
     }
     if (static_cast<std::size_t>(j) == i) {
-      rd.error(*mn, fmt::format("muscle '{}' names itself as its mirror (write \"none\")", m.name));
+      t.error(*mn, fmt::format("muscle \"{}\" names itself as its mirror (write \"none\")", m.name));
       continue;
     }
     m.mirror = j;
     const Muscle& o = face.muscles[static_cast<std::size_t>(j)];
     if (mirrorNames[static_cast<std::size_t>(j)] != m.name) {
-      rd.error(*mn, fmt::format("muscle '{}' names '{}' as its mirror, but '{}' names '{}'", m.name,
-                                o.name, o.name, mirrorNames[static_cast<std::size_t>(j)]));
+      t.error(*mn, fmt::format("muscle \"{}\" names \"{}\" as its mirror, but \"{}\" names \"{}\"", m.name,
+                               o.name, o.name, mirrorNames[static_cast<std::size_t>(j)]));
     } else if (!nearlyMirrored(m.v1, o.v1, kMirrorToleranceMm) ||
                !nearlyMirrored(m.v2, o.v2, kMirrorToleranceMm)) {
-      rd.error(*mn, fmt::format("muscles '{}' and '{}' are not mirror images in x = 0", m.name, o.name));
+      t.error(*mn, fmt::format("muscles \"{}\" and \"{}\" are not mirror images in x = 0", m.name, o.name));
     } else if (m.zoneDeg != o.zoneDeg || m.fallStart != o.fallStart ||
                m.fallFinish != o.fallFinish || m.springK != o.springK ||
                m.clampMin != o.clampMin || m.clampMax != o.clampMax || m.tag != o.tag) {
-      rd.error(*mn, fmt::format("muscles '{}' and '{}' differ in zone, falloff, k, clamp or tag",
-                                m.name, o.name));
+      t.error(*mn, fmt::format("muscles \"{}\" and \"{}\" differ in zone, falloff, k, clamp or tag",
+                               m.name, o.name));
     }
   }
 }
 
-void readEye(RigReader& rd, const toml::table& eyes, std::string_view key, Eye& eye, bool& ok) {
-  const toml::table* t = rd.getTable(eyes, key, "[eyes]");
-  if (!t) {
-    ok = false;
-    return;
-  }
-  const std::string where = fmt::format("[eyes.{}]", key);
-  rd.checkKeys(*t, {"centre", "radius_mm"}, where);
-  eye.centre = rd.getVec3(*t, "centre", where, ok);
-  eye.radiusMm = rd.getNumber(*t, "radius_mm", where, ok);
-  if (ok && !(eye.radiusMm > 0.0f))
-    rd.error(*t->get("radius_mm"), fmt::format("eye radius {} must be > 0", eye.radiusMm));
+bool readEye(core::TomlTable& eyes, std::string_view key, Eye& eye) {
+  auto t = eyes.table(key, core::Need::kRequired);
+  if (!t) return false;
+  bool ok = t->require("centre", eye.centre);
+  ok = t->require("radius_mm", eye.radiusMm, core::Range::above(0.0)) && ok;
+  t->finish();
+  return ok;
 }
 
 void assignObjects(std::vector<ObjObject>& objects, Face& face, const std::string& objName,
@@ -486,55 +283,43 @@ Face parseFace(std::string_view rigText, const std::string& rigName, std::string
   }
   if (d.hasErrors()) throw core::InputError(std::move(d));
 
-  toml::table root;
-  try {
-    root = toml::parse(rigText, rigName);
-  } catch (const toml::parse_error& e) {
-    const auto& s = e.source();
-    d.error({rigName, static_cast<int>(s.begin.line), static_cast<int>(s.begin.column)},
-            std::string(e.description()), lineOf(rigText, static_cast<int>(s.begin.line)));
-    throw core::InputError(std::move(d));
-  }
-  RigReader rd(rigText, rigName, d);
-  rd.checkKeys(root, {"format", "name", "geometry", "jaw", "eyes", "skin", "muscles"}, "the rig file");
-  bool ok = true;
-  const std::string format = rd.getString(root, "format", "the rig file", ok);
-  if (ok && format != kFormat)
-    rd.error(*root.get("format"), fmt::format("unsupported format '{}' (expected '{}')", format, kFormat));
-  face.name = rd.getString(root, "name", "the rig file", ok);
-  rd.getString(root, "geometry", "the rig file", ok);
+  core::TomlDocument doc(rigText, rigName, d);
+  if (!doc.ok()) throw core::InputError(std::move(d));
+  core::TomlTable root = doc.root();
+  std::string format;
+  if (root.require("format", format) && format != kFormat)
+    root.error(*root.peek("format"), fmt::format("unsupported format \"{}\" (expected \"{}\")", format, kFormat));
+  root.require("name", face.name);
+  std::string geometry;
+  root.require("geometry", geometry);
 
-  if (const toml::table* jaw = rd.getTable(root, "jaw", "the rig file")) {
-    rd.checkKeys(*jaw, {"joint_right", "joint_left", "max_open_deg"}, "[jaw]");
-    bool jok = true;
-    face.jaw.jointRight = rd.getVec3(*jaw, "joint_right", "[jaw]", jok);
-    face.jaw.jointLeft = rd.getVec3(*jaw, "joint_left", "[jaw]", jok);
-    face.jaw.maxOpenDeg = rd.getNumber(*jaw, "max_open_deg", "[jaw]", jok);
-    if (jok) {
+  if (auto jaw = root.table("jaw", core::Need::kRequired)) {
+    bool ok = jaw->require("joint_right", face.jaw.jointRight);
+    ok = jaw->require("joint_left", face.jaw.jointLeft) && ok;
+    ok = jaw->require("max_open_deg", face.jaw.maxOpenDeg, core::Range::above(0.0, 90.0)) && ok;
+    if (ok) {
       if (!(face.jaw.jointLeft.x > 0.0f))
-        rd.error(*jaw->get("joint_left"), "the left jaw joint must have x > 0 (the face's left)");
+        jaw->error(*jaw->peek("joint_left"), "the left jaw joint must have x > 0 (the face's left)");
       if (!nearlyMirrored(face.jaw.jointLeft, face.jaw.jointRight, kMirrorToleranceMm))
-        rd.error(*jaw->get("joint_right"), "the jaw joints are not mirror images in x = 0");
-      if (!(face.jaw.maxOpenDeg > 0.0f && face.jaw.maxOpenDeg <= 90.0f))
-        rd.error(*jaw->get("max_open_deg"),
-                 fmt::format("max_open_deg {} is outside (0, 90]", face.jaw.maxOpenDeg));
+        jaw->error(*jaw->peek("joint_right"), "the jaw joints are not mirror images in x = 0");
     }
+    jaw->finish();
   }
-  if (const toml::table* eyes = rd.getTable(root, "eyes", "the rig file")) {
-    rd.checkKeys(*eyes, {"right", "left"}, "[eyes]");
-    bool eok = true;
-    readEye(rd, *eyes, "right", face.eyes[0], eok);
-    readEye(rd, *eyes, "left", face.eyes[1], eok);
-    if (eok) {
+  if (auto eyes = root.table("eyes", core::Need::kRequired)) {
+    bool ok = readEye(*eyes, "right", face.eyes[0]);
+    ok = readEye(*eyes, "left", face.eyes[1]) && ok;
+    if (ok) {
       if (!(face.eyes[1].centre.x > 0.0f))
-        rd.error(*eyes->get("left"), "the left eye must have x > 0 (the face's left)");
+        eyes->error(*eyes->peek("left"), "the left eye must have x > 0 (the face's left)");
       else if (!nearlyMirrored(face.eyes[0].centre, face.eyes[1].centre, kMirrorToleranceMm) ||
                face.eyes[0].radiusMm != face.eyes[1].radiusMm)
-        rd.error(*eyes->get("right"), "the eyes are not mirror images in x = 0");
+        eyes->error(*eyes->peek("right"), "the eyes are not mirror images in x = 0");
     }
+    eyes->finish();
   }
-  if (const toml::table* skin = rd.getTable(root, "skin", "the rig file")) readSkin(rd, *skin, face);
-  if (const toml::node* m = rd.require(root, "muscles", "the rig file")) readMuscles(rd, *m, face);
+  if (auto skin = root.table("skin", core::Need::kRequired)) readSkin(*skin, face);
+  if (auto muscles = root.tables("muscles", core::Need::kRequired)) readMuscles(*muscles, face);
+  root.finish();
   if (d.hasErrors()) throw core::InputError(std::move(d));
   return face;
 }

@@ -95,7 +95,7 @@ INSTANTIATE_TEST_SUITE_P(
         ErrorCase{"[image]\nwidth = 64.5\n",
                   "s.toml:2:9: [image] width must be an integer, not a floating-point number"},
         ErrorCase{"[camera]\nposition = [1, 2]\n",
-                  "s.toml:2:12: [camera] position must be an array of three numbers, not 2 elements"},
+                  "s.toml:2:12: [camera] position must be an array of 3 numbers, not 2 elements"},
         ErrorCase{"[materials.lip]\ncolour = [1, 0, 0]\n",
                   "s.toml:1:12: unknown material \"lip\" in [materials] (did you mean \"lips\"?)"},
         ErrorCase{"[materials.skin]\ncolor = [1, 0, 0]\n",
@@ -118,7 +118,8 @@ INSTANTIATE_TEST_SUITE_P(
                   "s.toml:1:1: [light #1] a point light needs a position"},
         ErrorCase{"[output]\npng_compression = 12\n",
                   "s.toml:2:19: [output] png_compression = 12 is out of range (0 to 9)"},
-        ErrorCase{"samples = 4\n", "s.toml:1:1: unknown key \"samples\""},
+        ErrorCase{"samples = 4\n", "s.toml:1:1: unknown key \"samples\"; expected one of: camera, image, "
+                                 "background, ambient, light, materials, output"},
         ErrorCase{"[camera\n", "s.toml:1:8: Error while parsing table header: expected ']', saw '\\n'"}));
 
 TEST(Scene, ReadsTheSkinLookKeys) {
