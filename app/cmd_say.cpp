@@ -1,5 +1,5 @@
 // faceanim say: text → timeline → face states → deformed meshes → ray-traced frames in
-// a folder, then the timing sidecar (README, section "speech").
+// a folder, then the timing sidecar (README.md, "Outputs"; docs/anim.md, "The frame rule").
 
 #include <fmt/format.h>
 
@@ -251,7 +251,7 @@ void runSay(const SayOptions& o) {
 void addSayCommand(CLI::App& app, int& status) {
   auto opts = std::make_shared<SayOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "say", "Make the face say a text: numbered frames and DIR/timing.json (README, \"speech\")");
+      "say", "Make the face say a text: numbered frames and DIR/timing.json (README.md, \"Outputs\")");
   cmd->add_option("INPUT", opts->input, "the text to say (UTF-8, with \\b{NAME n} / \\e{NAME n} tags)")
       ->required();
   cmd->add_option("-o,--output", opts->outDir, "output folder for frame_00001.png … and timing.json")

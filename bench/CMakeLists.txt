@@ -1,4 +1,4 @@
-# Google Benchmark programs (built when FACEANIM_BENCHMARKS is ON). Figures in the README.
+# Google Benchmark programs (built when FACEANIM_BENCHMARKS is ON). Figures in docs/performance.md.
 add_executable(faceanim_render_bench render_bench.cpp)
 target_link_libraries(faceanim_render_bench PRIVATE
   faceanim_render faceanim_output faceanim_options embree benchmark::benchmark)

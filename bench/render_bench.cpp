@@ -1,4 +1,4 @@
-// Benchmarks of the renderer's stages and of whole frames (figures in the README).
+// Benchmarks of the renderer's stages and of whole frames (figures in docs/performance.md).
 //   build/release/bench/faceanim_render_bench [--benchmark_filter=...]
 // Stages: the per-frame scene update (refit against rebuilds, measured on Embree
 // directly with the test face's skin), ray tracing (single rays against ray streams),

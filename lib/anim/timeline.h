@@ -98,7 +98,7 @@ class Timeline {
   double durationSec_ = 0.0;
 };
 
-/// Schedules a script (README, "Timeline"). Throws core::InputError when the timing
+/// Schedules a script (docs/anim.md, "Timeline"). Throws core::InputError when the timing
 /// model is invalid.
 ///
 /// With an `alignment` (one span per letter of the script, in order) the letters are not

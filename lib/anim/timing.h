@@ -4,7 +4,7 @@
 
 namespace faceanim::anim {
 
-/// How long each sound lasts when there is no audio to follow (README, "Timeline").
+/// How long each sound lasts when there is no audio to follow (docs/anim.md, "Timing model").
 /// The defaults give about 12 letters per second in running Turkish text, inside the
 /// 11–13 phonemes per second of natural conversational speech: with about 40 % vowels,
 /// 0.4·95 ms + 0.6·65 ms = 77 ms per letter, plus a 30 ms word gap every 6–7 letters

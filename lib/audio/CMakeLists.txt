@@ -1,4 +1,4 @@
-# lib/audio: the voice (espeak-ng) and the letter timing it gives (README, "audio").
+# lib/audio: the voice (espeak-ng) and the letter timing it gives (docs/audio.md).
 add_library(faceanim_audio STATIC speech_audio.cpp)
 target_include_directories(faceanim_audio PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(faceanim_audio PUBLIC faceanim_anim PRIVATE PkgConfig::ESPEAK_NG)

@@ -9,7 +9,7 @@
 
 // lib/audio: the voice. espeak-ng says a script's letters; its phoneme events time the
 // mouth (anim::SoundSpan per letter), so the frames and speech.wav stay in sync.
-// README, section "audio".
+// docs/audio.md.
 
 namespace faceanim::audio {
 

@@ -13,8 +13,8 @@ std::filesystem::path defaultFacePath();
 
 /// Loads a face: `path` is a rig file (rig.toml, which names its OBJ geometry), a
 /// folder holding rig.toml, or a folder holding Waters' classic faceline.dat (then
-/// loadWatersFace). Every key, value, index and pairing is checked (README, section
-/// "face"); all problems found are thrown together as core::InputError diagnostics in
+/// loadWatersFace). Every key, value, index and pairing is checked (docs/face.md,
+/// "The face format"); all problems found are thrown together as core::InputError diagnostics in
 /// "file:line:column: error: ..." form. A file that cannot be read is core::IoError.
 Face loadFace(const std::filesystem::path& path);
 

@@ -9,7 +9,7 @@ namespace faceanim::face {
 
 /// Loads Keith Waters' classic face ("geoface": Parke & Waters, Computer Facial
 /// Animation, 1996, Appendix 1) from a folder holding faceline.dat, index.dat and
-/// muscle.dat (format: ../shared/reference/waters-geoface/README.md), and converts it
+/// muscle.dat (format: docs/face.md, "Waters' face"), and converts it
 /// into our Face:
 ///
 /// - Geometry: the half face is mirrored in x = 0; vertices on the midline (x exactly

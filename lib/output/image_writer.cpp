@@ -156,7 +156,7 @@ void writeImage(const std::filesystem::path& path, const render::Image& image,
     spec = OIIO::ImageSpec(image.width, image.height, channels, OIIO::TypeDesc::HALF);
     spec.attribute("oiio:ColorSpace", "Linear");
     spec.attribute("compression", "zip");
-    // Converting to half here is far cheaper than handing OIIO floats (see README).
+    // Converting to half here is far cheaper than handing OIIO floats (docs/render.md, "Frames").
     halves.resize(count * static_cast<std::size_t>(channels));
     const float* src = image.pixels.data();
     Imath::half* dst = halves.data();

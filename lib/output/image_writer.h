@@ -17,8 +17,8 @@ enum class ImageFormat : std::uint8_t {
 struct WriteOptions {
   /// Write the alpha channel (RGBA); otherwise RGB, composited as rendered.
   bool alpha = false;
-  /// zlib level 0..9 for PNG. 1 costs about a third of OIIO's default 6 at
-  /// nearly the same size (see the README's figures).
+  /// zlib level 0..9 for PNG. 1 costs about half of OIIO's default 6, for larger
+  /// files (docs/performance.md, "Image writing").
   int pngCompression = 1;
 };
 

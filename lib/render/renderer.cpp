@@ -392,7 +392,7 @@ struct Renderer::Impl {
     rtcSetSceneBuildQuality(top, RTC_BUILD_QUALITY_LOW);
 
     if (!face.skin.triangles.empty()) {
-      // Refit beats a rebuild for a deforming mesh of fixed topology (see README).
+      // Refit beats a rebuild for a deforming mesh of fixed topology (docs/performance.md, "Renderer stages").
       skinGeom = newTriangles(device, face.skin, RTC_BUILD_QUALITY_REFIT, &skinVertices);
       geometries.push_back(skinGeom);
       skinPart = addPart(face.skin, reinterpret_cast<const glm::vec3*>(skinVertices), false);

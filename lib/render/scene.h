@@ -79,7 +79,7 @@ struct Background {
 
 /// Options that the output module reads (lib/output); kept here so one file says all.
 struct OutputSettings {
-  int pngCompression = 1;  ///< zlib level 0..9 (1: a third of level 6's cost, see README)
+  int pngCompression = 1;  ///< zlib level 0..9 (1 by default; docs/performance.md, "Image writing")
 };
 
 /// Everything a scene file describes (see scenes/README.md for the file format).

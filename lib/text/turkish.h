@@ -15,7 +15,7 @@ bool isTurkishLetter(char32_t c);
 /// True for the eight Turkish vowels a e ı i o ö u ü (lower case).
 bool isVowel(char32_t c);
 
-/// How the text front end treats one character (README, "Characters").
+/// How the text front end treats one character (docs/text.md, "Characters").
 enum class CharClass : std::uint8_t {
   kLetter,      ///< a Turkish letter in either case; `letters` holds its lower case
   kCircumflex,  ///< â î û (either case): read as a i u, silently

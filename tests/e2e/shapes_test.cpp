@@ -1,5 +1,5 @@
 // Measured checks of the letter shapes and the frame rule on the deformed default face
-// (README, section "speech"): lip closure of b m p (also under a smile), jaw and lip
+// (docs/anim.md, "The frame rule"): lip closure of b m p (also under a smile), jaw and lip
 // opening of low vs high vowels, mouth width of round vs non-round vowels, raised
 // eyebrows leaving the mouth alone, and the largest vertex step between two frames.
 
@@ -251,7 +251,7 @@ TEST(Shapes, FvTuckTheLowerLipUnderTheUpperTeeth) {
 }
 
 TEST(Shapes, SurpriseDropsTheJawButBmpStillClose) {
-  // The frame rule's jaw (README, section "speech"): a surprised face opens its mouth
+  // The frame rule's jaw (docs/anim.md, "The frame rule"): a surprised face opens its mouth
   // at rest and on free letters, and still closes the lips on b m p.
   const Fixture& fx = fixture();
   const anim::Expression* surprise = fx.expressions.find("SURPRISE");

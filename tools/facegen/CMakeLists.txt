@@ -1,5 +1,5 @@
 # The generator of the default face: `faceanim_facegen` rewrites data/face/ (see the
-# README, section "face"). Its output is committed; rerun it after changing the sculpt
+# docs/face.md, "The default head"). Its output is committed; rerun it after changing the sculpt
 # (faceanim_facegen_test fails while the committed data differs from what it makes).
 add_library(faceanim_facegen_lib STATIC
   mesher.cpp

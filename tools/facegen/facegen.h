@@ -6,7 +6,7 @@
 #include "face/face.h"
 
 // tools/facegen: the generator of the project's default face (data/face/). See the
-// README, section "face", and data/face/README.md.
+// docs/face.md, "The default head", and data/face/README.md.
 
 namespace faceanim::facegen {
 
