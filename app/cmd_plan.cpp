@@ -180,14 +180,13 @@ void runPlan(const PlanOptions& o, int& status) {
     status = static_cast<int>(core::ExitCode::kInvalidInput);
     return;
   }
-  anim::TimingModel timing;
-  timing.rate = o.rate;
-  // The closure letters (b m p f v) hold their shape: the letter database says which
-  // (checked against the paper's rig; plan loads no face).
-  timing.closureLetters =
+  // The letter database's timing, with its closure letters (checked against the paper's
+  // rig; plan loads no face).
+  anim::TimingModel timing =
       anim::LetterDatabase::load(o.letters.empty() ? anim::defaultLettersPath() : std::filesystem::path(o.letters),
                                  anim::standardRig())
-          .closureLetters();
+          .timing();
+  timing.rate = o.rate;
   // --audio: the schedule `say --audio` renders, timed by espeak-ng's voice.
   const std::vector<anim::SoundSpan> alignment =
       o.audio ? audio::synthesize(script, {o.voice, o.rate}).letters : std::vector<anim::SoundSpan>{};

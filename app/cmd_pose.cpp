@@ -4,14 +4,15 @@
 // it names:
 //   1. --expression NAME=DEGREE...: the expressions' contractions at their degrees
 //      (anim::ExpressionDatabase), summed muscle by muscle like the frames of `say`;
-//      a sum beyond a muscle's clamp is clamped with a warning;
+//   1b. --letter L: the letter's mouth shape of data/letters.toml (without it, the
+//      neutral shape: every muscle at 0), combined with the expressions of step 1 by
+//      say's frame rule (anim::combineKey: expressions add, the shape's held muscles win,
+//      clamped; the jaw from the shape's and the expressions'); a sum of expressions
+//      beyond a muscle's clamp is reported with a warning;
 //   2. --muscle NAME=VALUE...: explicit contractions, which replace the value from
 //      step 1 for that muscle; a value outside the muscle's clamp is an error;
 //   3. --jaw DEGREES (0..jaw.maxOpenDeg, else an error) and --gaze X,Y (degrees, within
 //      deform::kMaxGazeYawDeg / kMaxGazePitchDeg, else an error).
-//   1b. --letter L (helper "speech"): the letter's mouth shape of data/letters.toml
-//      combined with the expressions of step 1 by say's frame rule (anim::combineShape:
-//      expressions add, the shape's held muscles win, clamped), and the shape's jaw.
 // A new source of muscle values slots in as another step in buildState() below.
 
 #include <fmt/format.h>
@@ -82,17 +83,17 @@ std::pair<std::string, float> nameValue(const std::string& arg, std::string_view
 }
 
 core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
-  core::FaceState state;
-  state.contractions.assign(face.muscles.size(), 0.0f);
   const std::vector<std::string> muscleNames = face.muscleNames();
-  float expressionJawDeg = 0.0f;  // the expressions' jaw_deg, summed (anim/speech.h)
+  const anim::RigLimits rig = rigLimitsOf(face);
 
   // 1. Expressions, summed.
+  anim::ExpressionSum expressions;
   if (!o.expressions.empty()) {
     const anim::ExpressionDatabase db =
         anim::ExpressionDatabase::load(anim::ExpressionDatabase::defaultPath());
     std::vector<std::string> exprNames;
     for (const auto& e : db.expressions()) exprNames.push_back(e.name);
+    std::vector<std::pair<std::string, double>> degrees;
     for (const std::string& arg : o.expressions) {
       const auto [name, degree] = nameValue(arg, "--expression", "DEGREE");
       const anim::Expression* e = db.find(name);
@@ -104,39 +105,30 @@ core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
         throw core::InputError(fmt::format("--expression: error: degree {} of {} is outside [0, {}]",
                                            degree, e->name, e->degrees));
       }
-      expressionJawDeg += e->jawDegAt(degree);
-      for (const auto& [muscle, c] : e->musclesAt(degree)) {
-        const int m = face.findMuscle(muscle);
-        if (m < 0) {
+      for (const auto& entry : e->musclesAt(degree)) {
+        if (face.findMuscle(entry.first) < 0) {
           std::cerr << fmt::format("faceanim: warning: face '{}' has no muscle '{}' (used by {}); ignored\n",
-                                   face.name, muscle, e->name);
-          continue;
+                                   face.name, entry.first, e->name);
         }
-        state.contractions[static_cast<size_t>(m)] += c;
       }
+      degrees.emplace_back(e->name, degree);
     }
-    for (size_t m = 0; m < face.muscles.size(); ++m) {
-      const face::Muscle& mu = face.muscles[m];
-      const float c = state.contractions[m];
-      if (c < mu.clampMin || c > mu.clampMax) {
-        const float clamped = std::clamp(c, mu.clampMin, mu.clampMax);
+    expressions = anim::sumExpressions(db, degrees, rig);
+    for (size_t m = 0; m < rig.muscles.size(); ++m) {
+      const anim::MuscleLimit& limit = rig.muscles[m];
+      const float c = expressions.contractions[m];
+      if (c < limit.minValue || c > limit.maxValue) {
         std::cerr << fmt::format("faceanim: warning: the expressions contract {} to {}, clamped to {}\n",
-                                 mu.name, c, clamped);
-        state.contractions[m] = clamped;
+                                 limit.name, c, std::clamp(c, limit.minValue, limit.maxValue));
       }
     }
   }
 
-  // 1b. A letter's mouth shape, combined with the expressions as `say` does.
-  if (!o.letter.empty()) {
-    const anim::RigLimits rig = rigLimitsOf(face);
-    const anim::LetterDatabase letters = anim::LetterDatabase::load(anim::defaultLettersPath(), rig);
-    const anim::MouthShape& shape = letterShapeFor(letters, o.letter);
-    state.contractions = anim::combineShape(shape, state.contractions, rig);
-    state.jawDeg = anim::combineJaw(shape, expressionJawDeg, rig);
-  } else {
-    state.jawDeg = std::clamp(expressionJawDeg, 0.0f, face.jaw.maxOpenDeg);
-  }
+  // 1b. A letter's mouth shape (or none), combined with the expressions by the frame rule.
+  std::optional<anim::LetterDatabase> letters;
+  if (!o.letter.empty()) letters = anim::LetterDatabase::load(anim::defaultLettersPath(), rig);
+  const anim::MouthShape shape = letters ? letterShapeFor(*letters, o.letter) : anim::neutralShape(rig);
+  core::FaceState state = anim::combineKey(shape, expressions, rig);
 
   // 2. Explicit muscles.
   for (const std::string& arg : o.muscles) {

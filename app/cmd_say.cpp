@@ -113,7 +113,7 @@ void runSay(const SayOptions& o) {
   ov.threads = o.threads;
   render::applyOverrides(scene, ov);
 
-  anim::TimingModel timing;
+  anim::TimingModel timing = in.letters.timing();
   timing.rate = o.rate;
   timing.validate();
   // With --audio the voice times the mouth: the letters land where espeak-ng says them.
@@ -124,7 +124,7 @@ void runSay(const SayOptions& o) {
   }
   progress.stage("planning the timeline");
   const anim::SpeechTrack track =
-      anim::buildSpeechTrack(script, in.letters, in.expressions, in.rig, o.fps, timing,
+      anim::buildSpeechTrack(script, in.letters, in.expressions, in.rig, o.fps, o.rate,
                              speech ? speech->letters : std::vector<anim::SoundSpan>{});
   const int frameCount = static_cast<int>(track.frames.size());
   if (frameCount == 0) throw core::InputError(fmt::format("{}: error: nothing to say", o.input));

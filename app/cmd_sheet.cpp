@@ -13,7 +13,6 @@
 #include <vector>
 
 #include "anim/speech.h"
-#include "anim/speech_track.h"
 #include "app/commands.h"
 #include "app/speech_common.h"
 #include "core/error.h"
@@ -55,7 +54,6 @@ struct Tile {
 /// Letters grouped by shape, in the file's shape order: "b m p" → closed.
 std::vector<Tile> letterTiles(const SpeechInputs& in) {
   std::vector<Tile> tiles;
-  const std::vector<float> none(in.rig.muscles.size(), 0.0f);
   for (size_t s = 0; s < in.letters.shapes().size(); ++s) {
     const anim::MouthShape& shape = in.letters.shapes()[s];
     std::string title;
@@ -67,7 +65,7 @@ std::vector<Tile> letterTiles(const SpeechInputs& in) {
     if (static_cast<int>(s) == in.letters.longPauseShape()) title += title.empty() ? ". ? !" : " / . ? !";
     if (title.empty()) title = "(unused)";
     Tile t;
-    t.state = anim::composeFrame(shape, shape, 1.0f, none, in.rig);
+    t.state = anim::combineKey(shape, {}, in.rig);
     t.title = title;
     t.subtitle = fmt::format("{}  jaw {:.1f}°", shape.name, shape.jawDeg);
     tiles.push_back(std::move(t));
@@ -83,10 +81,9 @@ std::vector<Tile> expressionTiles(const SpeechInputs& in) {
     std::vector<int> degrees = {1, (e.degrees + 1) / 2, e.degrees};
     degrees.erase(std::unique(degrees.begin(), degrees.end()), degrees.end());
     for (int d : degrees) {
-      const std::vector<float> sum = anim::expressionSum(in.expressions, {{e.name, static_cast<double>(d)}}, in.rig);
       Tile t;
-      t.state = anim::composeFrame(rest, rest, 1.0f, sum, in.rig,
-                                   anim::expressionJawDeg(in.expressions, {{e.name, static_cast<double>(d)}}));
+      t.state = anim::combineKey(
+          rest, anim::sumExpressions(in.expressions, {{e.name, static_cast<double>(d)}}, in.rig), in.rig);
       t.title = fmt::format("{} {}", e.name, d);
       t.subtitle = fmt::format("degree {} of {}", d, e.degrees);
       t.letters = false;

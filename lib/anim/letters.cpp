@@ -184,6 +184,7 @@ LetterDatabase LetterDatabase::parse(std::string_view text, const std::string& s
 
   root.finish();
   if (diagnostics.hasErrors()) throw core::InputError(std::move(diagnostics));
+  db.timing_.closureLetters = db.closureLetters();
   return db;
 }
 

@@ -8,6 +8,7 @@
 #include <string_view>
 #include <vector>
 
+#include "anim/timing.h"
 #include "core/source_loc.h"
 
 namespace faceanim::anim {
@@ -93,9 +94,12 @@ class LetterDatabase {
   /// Every letter of the file, in code point order.
   const std::map<char32_t, LetterEntry>& letters() const { return letters_; }
 
-  /// The letters whose shape has closure = true, in code point order (for
-  /// TimingModel::closureLetters).
+  /// The letters whose shape has closure = true, in code point order.
   std::u32string closureLetters() const;
+
+  /// How long this database's sounds last (rate 1): the timing model with
+  /// closureLetters() as its TimingModel::closureLetters. Callers set only the rate.
+  const TimingModel& timing() const { return timing_; }
 
   int restShape() const { return rest_; }        ///< the neutral mouth before and after speech
   int shortPauseShape() const { return shortPause_; }  ///< , ; : lips relaxing
@@ -107,6 +111,7 @@ class LetterDatabase {
   std::string source_;
   std::vector<MouthShape> shapes_;
   std::map<char32_t, LetterEntry> letters_;
+  TimingModel timing_;
   int rest_ = -1;
   int shortPause_ = -1;
   int longPause_ = -1;

@@ -7,6 +7,23 @@
 
 namespace faceanim::anim {
 
+ExpressionSum sumExpressions(const ExpressionDatabase& expressions,
+                             const std::vector<std::pair<std::string, double>>& degrees,
+                             const RigLimits& rig) {
+  ExpressionSum sum;
+  sum.contractions.assign(rig.muscles.size(), 0.0f);
+  for (const auto& [name, degree] : degrees) {
+    const Expression* e = expressions.find(name);
+    if (e == nullptr) continue;
+    for (const auto& [muscle, value] : e->musclesAt(degree)) {
+      const int m = rig.find(muscle);
+      if (m >= 0) sum.contractions[static_cast<size_t>(m)] += value;
+    }
+    sum.jawDeg += e->jawDegAt(degree);
+  }
+  return sum;
+}
+
 std::vector<float> combineShape(const MouthShape& shape, std::span<const float> expressionSum,
                                 const RigLimits& rig) {
   const size_t n = rig.muscles.size();
@@ -28,18 +45,33 @@ float combineJaw(const MouthShape& shape, float expressionJawDeg, const RigLimit
   return std::clamp(jaw, 0.0f, std::max(rig.maxJawDeg, 0.0f));
 }
 
+core::FaceState combineKey(const MouthShape& shape, const ExpressionSum& expressions,
+                           const RigLimits& rig) {
+  core::FaceState key;
+  key.contractions = combineShape(shape, expressions.contractions, rig);
+  key.jawDeg = combineJaw(shape, expressions.jawDeg, rig);
+  return key;
+}
+
 core::FaceState composeFrame(const MouthShape& from, const MouthShape& to, float fraction,
-                             std::span<const float> expressionSum, const RigLimits& rig,
-                             float expressionJawDeg) {
+                             const ExpressionSum& expressions, const RigLimits& rig) {
   const float s = std::clamp(fraction, 0.0f, 1.0f);
-  const std::vector<float> a = combineShape(from, expressionSum, rig);
-  const std::vector<float> b = combineShape(to, expressionSum, rig);
+  const core::FaceState a = combineKey(from, expressions, rig);
+  const core::FaceState b = combineKey(to, expressions, rig);
   core::FaceState state;
-  state.contractions.resize(a.size());
-  for (size_t m = 0; m < a.size(); ++m) state.contractions[m] = (1.0f - s) * a[m] + s * b[m];
-  state.jawDeg = (1.0f - s) * combineJaw(from, expressionJawDeg, rig) +
-                 s * combineJaw(to, expressionJawDeg, rig);
+  state.contractions.resize(a.contractions.size());
+  for (size_t m = 0; m < a.contractions.size(); ++m)
+    state.contractions[m] = (1.0f - s) * a.contractions[m] + s * b.contractions[m];
+  state.jawDeg = (1.0f - s) * a.jawDeg + s * b.jawDeg;
   return state;
+}
+
+MouthShape neutralShape(const RigLimits& rig) {
+  MouthShape shape;
+  shape.name = "neutral";
+  shape.contractions.assign(rig.muscles.size(), 0.0f);
+  shape.held.assign(rig.muscles.size(), false);
+  return shape;
 }
 
 }  // namespace faceanim::anim

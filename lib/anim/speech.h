@@ -1,8 +1,11 @@
 #pragma once
 
 #include <span>
+#include <string>
+#include <utility>
 #include <vector>
 
+#include "anim/expressions.h"
 #include "anim/letters.h"
 #include "core/face_state.h"
 
@@ -47,6 +50,28 @@ namespace faceanim::anim {
 /// with E taken at the frame's own time, so expression ramps stay smooth across
 /// keyframes and each keyframe (s = 1) shows exactly rule(B, E). The blend of two
 /// clamped vectors stays within the limits.
+///
+/// Every channel of the face follows the same two steps: combine at each keyframe
+/// (combineKey: one line per channel), then blend the two keyframes (composeFrame).
+/// A new channel is a field of MouthShape, ExpressionSum and core::FaceState and one line
+/// in each of the two.
+
+/// What the active expressions bring to a frame, each at its (ramped) degree: their
+/// contractions summed muscle by muscle and their jaw openings summed (E and E_jaw above).
+struct ExpressionSum {
+  std::vector<float> contractions;  ///< one per rig muscle; missing trailing entries are 0
+  float jawDeg = 0.0f;              ///< the expressions' jaw_deg, summed
+};
+
+/// The sum of the expressions at `degrees` (canonical name → degree), one contraction
+/// per rig muscle. Muscles the rig lacks are ignored here (ExpressionDatabase::
+/// validateMuscles reports them before a run), and so are names the database lacks.
+ExpressionSum sumExpressions(const ExpressionDatabase& expressions,
+                             const std::vector<std::pair<std::string, double>>& degrees,
+                             const RigLimits& rig);
+
+/// The muscles of one keyframe shape under the expressions' contractions (the rule
+/// above), one per rig muscle.
 std::vector<float> combineShape(const MouthShape& shape, std::span<const float> expressionSum,
                                 const RigLimits& rig);
 
@@ -54,11 +79,20 @@ std::vector<float> combineShape(const MouthShape& shape, std::span<const float> 
 /// rule above), in [0, rig.maxJawDeg].
 float combineJaw(const MouthShape& shape, float expressionJawDeg, const RigLimits& rig);
 
+/// The face state of one keyframe: `shape` under the expressions, every channel
+/// (muscles by combineShape, the jaw by combineJaw). Gaze stays 0. This is what `pose`
+/// and `sheet` show and what `say` shows on a keyframe.
+core::FaceState combineKey(const MouthShape& shape, const ExpressionSum& expressions,
+                           const RigLimits& rig);
+
 /// The face state of one frame between keyframe shapes `from` and `to` at shape fraction
-/// `fraction` (0 = from, 1 = to), with the summed expression contractions and jaw
-/// opening. Gaze stays 0.
+/// `fraction` (0 = from, 1 = to): the blend of combineKey(from) and combineKey(to).
 core::FaceState composeFrame(const MouthShape& from, const MouthShape& to, float fraction,
-                             std::span<const float> expressionSum, const RigLimits& rig,
-                             float expressionJawDeg = 0.0f);
+                             const ExpressionSum& expressions, const RigLimits& rig);
+
+/// The shape of no letter: every muscle at 0, the jaw closed, nothing held, all of the
+/// expressions' jaw let through. combineKey of it is the face of the expressions alone
+/// (`pose` without --letter).
+MouthShape neutralShape(const RigLimits& rig);
 
 }  // namespace faceanim::anim

@@ -49,14 +49,14 @@ TEST(Speech, FramesBlendTheCombinedKeyframesAndTheJaw) {
   const MouthShape a = shape({0.0f, 0.2f, 0.0f}, {false, false, false}, 8.0f);
   const MouthShape b = shape({0.6f, 0.0f, 0.0f}, {true, true, false}, 2.0f);
   const std::vector<float> smile = {0.0f, 0.5f, 0.0f};
-  const core::FaceState at0 = composeFrame(a, b, 0.0f, smile, rig);
+  const core::FaceState at0 = composeFrame(a, b, 0.0f, {smile}, rig);
   EXPECT_FLOAT_EQ(at0.contractions[1], 0.7f);
   EXPECT_FLOAT_EQ(at0.jawDeg, 8.0f);
-  const core::FaceState at1 = composeFrame(a, b, 1.0f, smile, rig);
+  const core::FaceState at1 = composeFrame(a, b, 1.0f, {smile}, rig);
   EXPECT_FLOAT_EQ(at1.contractions[0], 0.6f);
   EXPECT_FLOAT_EQ(at1.contractions[1], 0.0f);
   EXPECT_FLOAT_EQ(at1.jawDeg, 2.0f);
-  const core::FaceState mid = composeFrame(a, b, 0.25f, smile, rig);
+  const core::FaceState mid = composeFrame(a, b, 0.25f, {smile}, rig);
   EXPECT_FLOAT_EQ(mid.contractions[0], 0.15f);
   EXPECT_FLOAT_EQ(mid.contractions[1], 0.75f * 0.7f);
   EXPECT_FLOAT_EQ(mid.jawDeg, 6.5f);
@@ -66,7 +66,7 @@ TEST(Speech, FramesBlendTheCombinedKeyframesAndTheJaw) {
 TEST(Speech, ExpressionMusclesNeverMoveTheJaw) {
   const RigLimits rig = smallRig();
   const MouthShape a = shape({0.0f, 0.0f, 0.0f}, {false, false, false}, 3.0f);
-  EXPECT_FLOAT_EQ(composeFrame(a, a, 0.5f, std::vector<float>{1.0f, 1.0f, 1.0f}, rig).jawDeg, 3.0f);
+  EXPECT_FLOAT_EQ(composeFrame(a, a, 0.5f, {{1.0f, 1.0f, 1.0f}}, rig).jawDeg, 3.0f);
 }
 
 TEST(Speech, AnExpressionsJawOpensFreeShapesToTheLargerOfTheTwo) {
@@ -82,8 +82,8 @@ TEST(Speech, AnExpressionsJawOpensFreeShapesToTheLargerOfTheTwo) {
   EXPECT_FLOAT_EQ(combineJaw(rest, 0.0f, rig), 0.2f);
   EXPECT_FLOAT_EQ(combineJaw(rest, 50.0f, rig), 20.0f);  // the jaw's range
   EXPECT_FLOAT_EQ(combineJaw(rest, std::nanf(""), rig), 0.2f);
-  EXPECT_FLOAT_EQ(composeFrame(rest, a, 0.5f, none, rig, 12.0f).jawDeg, 12.0f);
-  EXPECT_FLOAT_EQ(composeFrame(rest, a, 0.5f, none, rig, 6.0f).jawDeg, 7.0f);
+  EXPECT_FLOAT_EQ(composeFrame(rest, a, 0.5f, {none, 12.0f}, rig).jawDeg, 12.0f);
+  EXPECT_FLOAT_EQ(composeFrame(rest, a, 0.5f, {none, 6.0f}, rig).jawDeg, 7.0f);
   // A letter that lets half of it through.
   MouthShape e = shape({0.0f, 0.0f, 0.0f}, {false, false, false}, 5.0f);
   e.expressionJawShare = 0.5f;
@@ -99,8 +99,47 @@ TEST(Speech, ShapesThatHoldMusclesKeepTheirJawUnderAnExpression) {
   const MouthShape rest = shape({0.0f, 0.0f, 0.0f}, {false, false, false}, 0.2f);
   const std::vector<float> none(3, 0.0f);
   EXPECT_FLOAT_EQ(combineJaw(closed, 13.0f, rig), 0.15f);
-  EXPECT_FLOAT_EQ(composeFrame(rest, closed, 1.0f, none, rig, 13.0f).jawDeg, 0.15f);
-  EXPECT_FLOAT_EQ(composeFrame(rest, closed, 0.0f, none, rig, 13.0f).jawDeg, 13.0f);
+  EXPECT_FLOAT_EQ(composeFrame(rest, closed, 1.0f, {none, 13.0f}, rig).jawDeg, 0.15f);
+  EXPECT_FLOAT_EQ(composeFrame(rest, closed, 0.0f, {none, 13.0f}, rig).jawDeg, 13.0f);
+}
+
+TEST(Speech, AKeyIsTheFrameThatLandsOnIt) {
+  RigLimits rig = smallRig();
+  rig.maxJawDeg = 20.0f;
+  const MouthShape a = shape({0.2f, 0.1f, -0.3f}, {false, true, false}, 7.0f);
+  const ExpressionSum e{{0.1f, 0.95f, 0.7f}, 9.0f};
+  const core::FaceState key = combineKey(a, e, rig);
+  const core::FaceState frame = composeFrame(a, a, 1.0f, e, rig);
+  EXPECT_EQ(key.contractions, frame.contractions);
+  EXPECT_EQ(key.contractions, combineShape(a, e.contractions, rig));
+  EXPECT_EQ(key.jawDeg, frame.jawDeg);
+  EXPECT_EQ(key.jawDeg, combineJaw(a, e.jawDeg, rig));
+}
+
+TEST(Speech, TheNeutralShapeShowsTheExpressionsAlone) {
+  RigLimits rig = smallRig();
+  rig.maxJawDeg = 20.0f;
+  const core::FaceState state = combineKey(neutralShape(rig), {{0.4f, 1.3f, -0.2f}, 12.0f}, rig);
+  EXPECT_EQ(state.contractions, (std::vector<float>{0.4f, 1.0f, -0.2f}));  // clamped, nothing held
+  EXPECT_FLOAT_EQ(state.jawDeg, 12.0f);
+  EXPECT_FLOAT_EQ(combineKey(neutralShape(rig), {}, rig).jawDeg, 0.0f);
+}
+
+TEST(Speech, ExpressionsSumMuscleByMuscleAndJaw) {
+  const RigLimits rig = standardRig();
+  const ExpressionDatabase db = ExpressionDatabase::load(ExpressionDatabase::defaultPath());
+  const Expression* smile = db.find("SMILE");
+  const Expression* surprise = db.find("SURPRISE");
+  ASSERT_NE(smile, nullptr);
+  ASSERT_NE(surprise, nullptr);
+  const ExpressionSum sum = sumExpressions(db, {{"SMILE", 2.0}, {"SURPRISE", 3.5}}, rig);
+  ASSERT_EQ(sum.contractions.size(), rig.muscles.size());
+  for (size_t m = 0; m < rig.muscles.size(); ++m) {
+    const std::string& name = rig.muscles[m].name;
+    EXPECT_FLOAT_EQ(sum.contractions[m], smile->contraction(name, 2.0) + surprise->contraction(name, 3.5)) << name;
+  }
+  EXPECT_FLOAT_EQ(sum.jawDeg, smile->jawDegAt(2.0) + surprise->jawDegAt(3.5));
+  EXPECT_GT(sum.jawDeg, 0.0f);
 }
 
 TEST(Speech, BundledClosedShapeHoldsAgainstASmile) {

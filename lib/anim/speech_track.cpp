@@ -47,28 +47,6 @@ std::vector<int> keyShapes(const Timeline& timeline, const LetterDatabase& lette
 
 }  // namespace
 
-std::vector<float> expressionSum(const ExpressionDatabase& expressions,
-                                 const std::vector<std::pair<std::string, double>>& degrees,
-                                 const RigLimits& rig) {
-  std::vector<float> sum(rig.muscles.size(), 0.0f);
-  for (const auto& [name, degree] : degrees) {
-    for (const auto& [muscle, value] : expressions.musclesAt(name, degree)) {
-      const int m = rig.find(muscle);
-      if (m >= 0) sum[static_cast<size_t>(m)] += value;
-    }
-  }
-  return sum;
-}
-
-float expressionJawDeg(const ExpressionDatabase& expressions,
-                       const std::vector<std::pair<std::string, double>>& degrees) {
-  float jaw = 0.0f;
-  for (const auto& [name, degree] : degrees) {
-    if (const Expression* e = expressions.find(name)) jaw += e->jawDegAt(degree);
-  }
-  return jaw;
-}
-
 std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDatabase& letters) {
   const std::vector<int> ids = keyShapes(timeline, letters);
   const auto& keys = timeline.keyframes();
@@ -115,12 +93,10 @@ std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDat
 
 SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& letters,
                              const ExpressionDatabase& expressions, const RigLimits& rig, double fps,
-                             const TimingModel& timing, const std::vector<SoundSpan>& alignment) {
-  // The letters that hold a closure are the database's (its closure shapes).
-  TimingModel withClosures = timing;
-  withClosures.closureLetters = letters.closureLetters();
-  const Timeline timeline = buildTimeline(script, withClosures, alignment);
-  const std::vector<int> shapeIds = keyShapes(timeline, letters);
+                             double rate, const std::vector<SoundSpan>& alignment) {
+  TimingModel timing = letters.timing();
+  timing.rate = rate;
+  const Timeline timeline = buildTimeline(script, timing, alignment);
   const std::vector<MouthShape> shapes = keyframeShapes(timeline, letters);
   SpeechTrack track;
   track.fps = fps;
@@ -131,15 +107,13 @@ SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& l
     SpeechFrame f;
     f.timeSec = s.timeSec;
     for (const ExpressionDegree& e : s.expressions) f.expressions.emplace_back(e.name, e.degree);
-    const std::vector<float> sum = expressionSum(expressions, f.expressions, rig);
     const MouthShape& from = shapes[static_cast<size_t>(s.fromKey)];
     const MouthShape& to = shapes[static_cast<size_t>(s.toKey)];
-    f.state = composeFrame(from, to, static_cast<float>(s.s), sum, rig,
-                           expressionJawDeg(expressions, f.expressions));
+    f.state = composeFrame(from, to, static_cast<float>(s.s), sumExpressions(expressions, f.expressions, rig), rig);
     const Keyframe& owner = timeline.keyframes()[static_cast<size_t>(s.ownerKey)];
     f.letter = owner.label;
     f.kind = kindName(owner);
-    f.shape = letters.shape(shapeIds[static_cast<size_t>(s.ownerKey)]).name;
+    f.shape = shapes[static_cast<size_t>(s.ownerKey)].name;  // coarticulation keeps the name
     f.source = owner.loc.line > 0 ? fmt::format("{}:{}", owner.loc.line, owner.loc.column) : std::string();
     f.keyframe = s.isKeyframe;
     f.fraction = s.s;

@@ -13,7 +13,8 @@
 
 namespace faceanim::anim {
 
-/// One frame of a spoken text: the face state to deform and what the sidecar says.
+/// One frame of a spoken text: the face state to deform and what the timing sidecar
+/// (output/sidecar.h) writes of it.
 struct SpeechFrame {
   double timeSec = 0.0;
   core::FaceState state;
@@ -34,37 +35,24 @@ struct SpeechTrack {
   std::vector<SpeechFrame> frames;
 };
 
-/// Sum of the expressions' contractions at their degrees, one per rig muscle
-/// (muscles the rig lacks are ignored here: ExpressionDatabase::validateMuscles reports
-/// them before a run).
-std::vector<float> expressionSum(const ExpressionDatabase& expressions,
-                                 const std::vector<std::pair<std::string, double>>& degrees,
-                                 const RigLimits& rig);
-
-/// Sum of the expressions' jaw openings (jaw_deg) at their degrees, for the frame rule's
-/// jaw (speech.h).
-float expressionJawDeg(const ExpressionDatabase& expressions,
-                       const std::vector<std::pair<std::string, double>>& degrees);
-
 /// The shape every keyframe of a timeline moves to: its letter's (ğ: the one before; a
 /// pause its pause shape; rest the rest shape), with coarticulation: a shape with
 /// coarticulation c > 0 (t d n l r k g h y s z …) becomes (1 − c)·itself + c·(the mean of
 /// the nearest "anchor" sounds on each side within the phrase: letters whose shapes have
 /// c = 0, the vowels and the labials), contractions and jaw alike; held muscles stay the
 /// letter's own. So "ana" keeps the jaw open through the n, as a speaker's does, instead
-/// of snapping shut on every consonant.
+/// of snapping shut on every consonant. Each keeps its database name.
 std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDatabase& letters);
 
-/// Schedules `script` on the timeline (lib/anim/timeline.h: timing model, cosine
-/// in-betweens, expression ramps), samples it at `fps` and applies the frame rule
-/// (speech.h) with the letter database to every frame. A letter whose entry is
-/// "previous" (ğ) shows the shape of the keyframe before it. With an `alignment` (one
-/// span per letter, e.g. from lib/audio) the letters are timed by the voice instead of
-/// the timing model (buildTimeline). The closure letters (TimingModel::closureLetters)
-/// are always the database's: LetterDatabase::closureLetters().
+/// Schedules `script` on the timeline (lib/anim/timeline.h) with the letter database's
+/// timing model (LetterDatabase::timing(): its durations and closure letters) at speaking
+/// rate `rate`, samples it at `fps` and applies the frame rule (speech.h) with the letter
+/// database to every frame. A letter whose entry is "previous" (ğ) shows the shape of the
+/// keyframe before it. With an `alignment` (one span per letter, e.g. from lib/audio) the
+/// letters are timed by the voice instead of the timing model (buildTimeline).
 SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& letters,
                              const ExpressionDatabase& expressions, const RigLimits& rig,
-                             double fps, const TimingModel& timing = {},
+                             double fps, double rate = 1.0,
                              const std::vector<SoundSpan>& alignment = {});
 
 }  // namespace faceanim::anim

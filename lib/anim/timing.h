@@ -26,8 +26,8 @@ struct TimingModel {
   /// half-duration cap.
   double closureHoldSec = 0.050;
   /// The letters (Turkish lower case) whose shapes hold the lips closed or on the teeth.
-  /// The timeline does not know the letter database: its caller fills this from
-  /// LetterDatabase::closureLetters() (buildSpeechTrack does). Empty: no holds.
+  /// The timeline does not know the letter database: LetterDatabase::timing() fills
+  /// this from the shapes marked closure. Empty: no holds.
   std::u32string closureLetters;
   double softGSec = 0.080;      ///< ğ has no shape of its own; it lengthens the vowel before it
   double wordGapSec = 0.030;    ///< added after the last letter of a word: a short transition

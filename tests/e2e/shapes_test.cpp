@@ -129,12 +129,12 @@ MouthMeasure measure(const deform::Pose& pose) {
   return m;
 }
 
-std::vector<float> smileAt(double degree) {
+anim::ExpressionSum smileAt(double degree) {
   const Fixture& fx = fixture();
-  return anim::expressionSum(fx.expressions, {{"SMILE", degree}}, fx.rig);
+  return anim::sumExpressions(fx.expressions, {{"SMILE", degree}}, fx.rig);
 }
 
-MouthMeasure letterMouth(char32_t letter, const std::vector<float>& expressions = {}) {
+MouthMeasure letterMouth(char32_t letter, const anim::ExpressionSum& expressions = {}) {
   const Fixture& fx = fixture();
   const anim::MouthShape& s = fx.letters.shape(fx.letters.letter(letter)->shape);
   const core::FaceState state = anim::composeFrame(s, s, 1.0f, expressions, fx.rig);
@@ -158,7 +158,7 @@ TEST(Shapes, BmpCloseTheLipsUnderAFullSmile) {
   const Fixture& fx = fixture();
   const anim::Expression* smile = fx.expressions.find("SMILE");
   ASSERT_NE(smile, nullptr);
-  const std::vector<float> full = smileAt(smile->degrees);
+  const anim::ExpressionSum full = smileAt(smile->degrees);
   EXPECT_LT(letterMouth(U'm', full).gapMm, kClosedGapMm);
   // ... while the smile alone, on an open vowel, does show in the mouth width.
   EXPECT_GT(letterMouth(U'a', full).widthMm, letterMouth(U'a').widthMm + 1.0f);
@@ -257,11 +257,10 @@ TEST(Shapes, SurpriseDropsTheJawButBmpStillClose) {
   const anim::Expression* surprise = fx.expressions.find("SURPRISE");
   ASSERT_NE(surprise, nullptr);
   const std::vector<std::pair<std::string, double>> full = {{"SURPRISE", surprise->degrees}};
-  const std::vector<float> sum = anim::expressionSum(fx.expressions, full, fx.rig);
-  const float jaw = anim::expressionJawDeg(fx.expressions, full);
-  EXPECT_GT(jaw, 8.0f);
+  const anim::ExpressionSum sum = anim::sumExpressions(fx.expressions, full, fx.rig);
+  EXPECT_GT(sum.jawDeg, 8.0f);
   auto mouth = [&](const anim::MouthShape& s) {
-    return measure(fx.deformer->deform(anim::composeFrame(s, s, 1.0f, sum, fx.rig, jaw)));
+    return measure(fx.deformer->deform(anim::composeFrame(s, s, 1.0f, sum, fx.rig)));
   };
   EXPECT_GT(mouth(fx.letters.shape(fx.letters.restShape())).gapMm, 10.0f);
   EXPECT_LT(mouth(fx.letters.shape(fx.letters.letter(U'm')->shape)).gapMm, kClosedGapMm);
@@ -271,7 +270,7 @@ TEST(Shapes, RaisedEyebrowsDoNotMoveTheMouth) {
   const Fixture& fx = fixture();
   const anim::Expression* brow = fx.expressions.find("EYEBROW");
   ASSERT_NE(brow, nullptr);
-  const std::vector<float> sum = anim::expressionSum(fx.expressions, {{"EYEBROW", brow->degrees}}, fx.rig);
+  const anim::ExpressionSum sum = anim::sumExpressions(fx.expressions, {{"EYEBROW", brow->degrees}}, fx.rig);
   for (char32_t c : {U'a', U'm', U'u'}) {
     const anim::MouthShape& s = fx.letters.shape(fx.letters.letter(c)->shape);
     const deform::Pose plain = fx.deformer->deform(anim::composeFrame(s, s, 1.0f, {}, fx.rig));
