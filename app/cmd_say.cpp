@@ -220,27 +220,9 @@ void runSay(const SayOptions& o) {
                      {"offset_s", offsetSec},
                      {"duration_s", offsetSec + speech->durationSec()}};
   }
-  sidecar.fps = o.fps;
-  sidecar.durationSec = track.durationSec;
   sidecar.settings = settings;
-  sidecar.frames.reserve(track.frames.size());
-  for (int i = 1; i <= frameCount; ++i) {
-    const anim::SpeechFrame& f = track.frames[static_cast<size_t>(i - 1)];
-    output::SidecarFrame s;
-    s.index = i;
-    s.file = output::frameFileName(i, frameCount, ext);
-    s.timeSec = f.timeSec;
-    s.letter = f.letter;
-    s.kind = f.kind;
-    s.shape = f.shape;
-    s.source = f.source;
-    s.keyframe = f.keyframe;
-    s.fraction = f.fraction;
-    s.expressions = f.expressions;
-    s.jawDeg = f.state.jawDeg;
-    sidecar.frames.push_back(std::move(s));
-  }
-  output::writeSidecar(dir / output::kSidecarName, sidecar);
+  sidecar.format = format;
+  output::writeSidecar(dir / output::kSidecarName, track, sidecar);
   output::removeRunRecord(dir);
   progress.stage(fmt::format("wrote {} and {} frames ({})", (dir / output::kSidecarName).string(),
                              frameCount, output::framePattern(frameCount, ext)));

@@ -2,7 +2,7 @@ add_library(faceanim_output STATIC
   frame_writer.cpp
   image_writer.cpp)
 target_include_directories(faceanim_output PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(faceanim_output PUBLIC faceanim_render OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+target_link_libraries(faceanim_output PUBLIC faceanim_anim faceanim_render OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 target_link_libraries(faceanim_output PRIVATE faceanim_options)
 faceanim_add_test(faceanim_output_test image_writer_test.cpp frame_writer_test.cpp)
 target_link_libraries(faceanim_output_test PRIVATE faceanim_output)

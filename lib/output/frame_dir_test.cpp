@@ -135,7 +135,7 @@ TEST_F(TempDir, ResumeReadsACompleteRunsSidecar) {
   Sidecar s;
   s.settings = {{"fps", 25}};
   fs::create_directories(dir_);
-  writeSidecar(dir_ / "timing.json", s);
+  writeSidecar(dir_ / "timing.json", anim::SpeechTrack{}, s);
   touch("frame_00002.png");
   EXPECT_EQ(prepareOutputDir(dir_, ExistingOutput::kResume, {{"fps", 25}}, 2), (std::set<int>{2}));
   EXPECT_THAT(message(ExistingOutput::kResume, {{"fps", 25}}, 1), HasSubstr("frame_00002.png is not a frame of this run"));
@@ -147,12 +147,10 @@ TEST_F(TempDir, ResumeWithoutARecordRefuses) {
 }
 
 TEST_F(TempDir, SidecarSchema) {
-  Sidecar s;
-  s.fps = 25;
-  s.durationSec = 0.08;
-  SidecarFrame f;
-  f.index = 1;
-  f.file = "frame_00001.png";
+  anim::SpeechTrack track;
+  track.fps = 25;
+  track.durationSec = 0.08;
+  anim::SpeechFrame f;
   f.timeSec = 0.04;
   f.letter = "m";
   f.kind = "letter";
@@ -161,11 +159,12 @@ TEST_F(TempDir, SidecarSchema) {
   f.keyframe = true;
   f.fraction = 1.0;
   f.expressions = {{"SMILE", 3.0}};
-  f.jawDeg = 1.6;
-  s.frames = {f, f};
-  s.frames[1].index = 2;
+  f.state.jawDeg = 1.6f;
+  track.frames = {f, f};
+  Sidecar s;
+  s.format = ImageFormat::kPng;
   fs::create_directories(dir_);
-  writeSidecar(dir_ / "timing.json", s);
+  writeSidecar(dir_ / "timing.json", track, s);
   auto doc = readJson(dir_ / "timing.json");
   ASSERT_TRUE(doc);
   EXPECT_EQ((*doc)["version"], kSidecarVersion);

@@ -26,19 +26,21 @@ double rounded(double v, int decimals) {
 
 }  // namespace
 
-nlohmann::json toJson(const Sidecar& s) {
+nlohmann::json toJson(const anim::SpeechTrack& track, const Sidecar& s) {
   nlohmann::json doc;
   doc["version"] = kSidecarVersion;
-  doc["fps"] = s.fps;
-  doc["frame_count"] = s.frames.size();
-  doc["duration_s"] = rounded(s.durationSec, 6);
+  doc["fps"] = track.fps;
+  doc["frame_count"] = track.frames.size();
+  doc["duration_s"] = rounded(track.durationSec, 6);
   doc["settings"] = s.settings;
   if (!s.audio.is_null()) doc["audio"] = s.audio;
+  const int count = static_cast<int>(track.frames.size());
   nlohmann::json frames = nlohmann::json::array();
-  for (const SidecarFrame& f : s.frames) {
+  for (int i = 1; i <= count; ++i) {
+    const anim::SpeechFrame& f = track.frames[static_cast<size_t>(i - 1)];
     nlohmann::json j;
-    j["index"] = f.index;
-    j["file"] = f.file;
+    j["index"] = i;
+    j["file"] = frameFileName(i, count, extension(s.format));
     j["time_s"] = rounded(f.timeSec, 6);
     j["letter"] = f.letter;
     j["kind"] = f.kind;
@@ -49,7 +51,7 @@ nlohmann::json toJson(const Sidecar& s) {
     nlohmann::json ex = nlohmann::json::object();
     for (const auto& [name, degree] : f.expressions) ex[name] = rounded(degree, 3);
     j["expressions"] = std::move(ex);
-    j["jaw_deg"] = rounded(f.jawDeg, 3);
+    j["jaw_deg"] = rounded(f.state.jawDeg, 3);
     frames.push_back(std::move(j));
   }
   doc["frames"] = std::move(frames);
@@ -81,8 +83,9 @@ void writeJsonAtomically(const std::filesystem::path& path, const nlohmann::json
   }
 }
 
-void writeSidecar(const std::filesystem::path& path, const Sidecar& sidecar) {
-  writeJsonAtomically(path, toJson(sidecar));
+void writeSidecar(const std::filesystem::path& path, const anim::SpeechTrack& track,
+                  const Sidecar& sidecar) {
+  writeJsonAtomically(path, toJson(track, sidecar));
 }
 
 std::optional<nlohmann::json> readJson(const std::filesystem::path& path) {
