@@ -91,16 +91,13 @@ void runSay(const SayOptions& o) {
   // Everything that can be wrong with the input is found before anything is written.
   progress.stage(fmt::format("reading {}", o.input));
   // The text first (its errors are the likeliest), then the face and the databases.
+  const fs::path expressionsPath = expressionsPathOr(o.expressions);
+  anim::ExpressionDatabase expressions = anim::ExpressionDatabase::load(expressionsPath);
   core::Diagnostics diags;
-  const text::Script script = text::loadScript(
-      o.input,
-      anim::ExpressionDatabase::load(o.expressions.empty() ? anim::ExpressionDatabase::defaultPath()
-                                                           : fs::path(o.expressions))
-          .catalogue(),
-      diags);
+  const text::Script script = text::loadScript(o.input, expressions.catalogue(), diags);
   if (diags.hasErrors()) throw core::InputError(std::move(diags));
   if (!o.quiet) diags.print(std::cerr);  // warnings
-  const SpeechInputs in = loadSpeechInputs(o.face, o.letters, o.expressions);
+  const SpeechInputs in = loadSpeechInputs(o.face, o.letters, o.expressions, std::move(expressions));
 
   render::Scene scene = loadSceneOrDefault(o.scene, "portrait");
   render::Overrides ov;

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -53,6 +54,11 @@ inline std::string fileFingerprint(const std::filesystem::path& path) {
   return fnv1a(ss.str());
 }
 
+/// `path`, or the bundled expression database when it is empty.
+inline std::filesystem::path expressionsPathOr(const std::string& path) {
+  return path.empty() ? anim::ExpressionDatabase::defaultPath() : std::filesystem::path(path);
+}
+
 /// The muscles' clamps and the jaw's range of a face, for the databases.
 inline anim::RigLimits rigLimitsOf(const face::Face& face) {
   anim::RigLimits rig;
@@ -61,18 +67,21 @@ inline anim::RigLimits rigLimitsOf(const face::Face& face) {
   return rig;
 }
 
-/// Loads the face (default when `facePath` is empty) and the databases (defaults when
-/// empty), checking every muscle name of the databases against the face.
+/// Loads the face (default when `facePath` is empty), the letter database and the
+/// expression database (defaults when empty), checking every muscle name of the
+/// databases against the face. `expressions`: the database already read from
+/// `expressionsPath` (say reads it first, for the text's tags); without it, it is read
+/// here after the face and the letters.
 inline SpeechInputs loadSpeechInputs(const std::string& facePath, const std::string& lettersPath,
-                                     const std::string& expressionsPath) {
+                                     const std::string& expressionsPath,
+                                     std::optional<anim::ExpressionDatabase> expressions = std::nullopt) {
   SpeechInputs in;
   in.face = face::loadFace(facePath.empty() ? face::defaultFacePath() : std::filesystem::path(facePath));
   in.rig = rigLimitsOf(in.face);
   in.lettersPath = lettersPath.empty() ? anim::defaultLettersPath() : std::filesystem::path(lettersPath);
-  in.expressionsPath =
-      expressionsPath.empty() ? anim::ExpressionDatabase::defaultPath() : std::filesystem::path(expressionsPath);
+  in.expressionsPath = expressionsPathOr(expressionsPath);
   in.letters = anim::LetterDatabase::load(in.lettersPath, in.rig);
-  in.expressions = anim::ExpressionDatabase::load(in.expressionsPath);
+  in.expressions = expressions ? std::move(*expressions) : anim::ExpressionDatabase::load(in.expressionsPath);
   core::Diagnostics diags;
   in.expressions.validateMuscles(in.face.muscleNames(), diags);
   if (diags.hasErrors()) throw core::InputError(std::move(diags));
