@@ -189,7 +189,7 @@ void runPose(const PoseOptions& o) {
     ov.threads = o.threads;
     render::applyOverrides(scene, ov);
     render::Renderer renderer(face, scene);
-    const render::Image image = renderer.render(pose);
+    const core::Image image = renderer.render(pose);
     output::WriteOptions wo;
     wo.alpha = scene.background.transparent;
     wo.pngCompression = scene.output.pngCompression;

@@ -16,6 +16,8 @@
 #include "anim/speech_track.h"
 #include "app/commands.h"
 #include "audio/speech_audio.h"
+#include "cli/interrupt.h"
+#include "cli/progress.h"
 #include "output/audio_writer.h"
 #include "app/speech_common.h"
 #include "core/error.h"
@@ -25,8 +27,6 @@
 #include "output/frame_dir.h"
 #include "output/frame_writer.h"
 #include "output/image_writer.h"
-#include "output/interrupt.h"
-#include "output/progress.h"
 #include "output/sidecar.h"
 #include "render/renderer.h"
 #include "render/scene.h"
@@ -81,7 +81,7 @@ std::pair<int, int> parseFrameRange(const std::string& text, int count) {
 }
 
 void runSay(const SayOptions& o) {
-  output::Progress progress(output::Progress::detect(stderr, o.quiet));
+  cli::Progress progress(cli::Progress::detect(stderr, o.quiet));
   if (o.resume && o.overwrite)
     throw core::InputError("faceanim say: error: --resume and --overwrite exclude each other");
   if (!(o.fps >= 1.0 && o.fps <= 240.0))
@@ -166,7 +166,7 @@ void runSay(const SayOptions& o) {
                              track.durationSec, o.fps, dir.string()));
 
   {
-    output::InterruptGuard guard;
+    cli::InterruptGuard guard;
     const deform::Deformer deformer(in.face);
     render::Renderer renderer(in.face, scene);
     output::WriteOptions wo;
@@ -178,13 +178,13 @@ void runSay(const SayOptions& o) {
     bool interrupted = false;
     try {
       for (int i : todo) {
-        if (output::InterruptGuard::requested()) {
+        if (cli::InterruptGuard::requested()) {
           interrupted = true;
           break;
         }
         deformer.deform(track.frames[static_cast<size_t>(i - 1)].state, pose);
         renderer.setPose(pose);
-        render::Image image = writer.takeSpare();  // a written frame's buffer, when one is free
+        core::Image image = writer.takeSpare();  // a written frame's buffer, when one is free
         renderer.render(image);
         writer.submit(dir / output::frameFileName(i, frameCount, ext), std::move(image));
         progress.frameDone();
@@ -194,7 +194,7 @@ void runSay(const SayOptions& o) {
       output::removeOurTempFiles(dir);
       throw;
     }
-    if (interrupted || output::InterruptGuard::requested()) {
+    if (interrupted || cli::InterruptGuard::requested()) {
       output::removeOurTempFiles(dir);
       progress.stage("interrupted");
       throw core::Error(core::ExitCode::kInterrupted,

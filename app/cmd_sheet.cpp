@@ -14,13 +14,13 @@
 
 #include "anim/speech.h"
 #include "app/commands.h"
+#include "app/label_font.h"
 #include "app/speech_common.h"
+#include "cli/progress.h"
 #include "core/error.h"
 #include "core/utf8.h"
 #include "deform/deform.h"
 #include "output/image_writer.h"
-#include "output/label.h"
-#include "output/progress.h"
 #include "render/renderer.h"
 
 namespace faceanim::app {
@@ -94,7 +94,7 @@ std::vector<Tile> expressionTiles(const SpeechInputs& in) {
 }
 
 void runSheet(const SheetOptions& o) {
-  output::Progress progress(output::Progress::detect(stderr, o.quiet));
+  cli::Progress progress(cli::Progress::detect(stderr, o.quiet));
   if (o.columns < 1 || o.columns > 64)
     throw core::InputError(fmt::format("faceanim sheet: error: --columns {} is out of range [1, 64]", o.columns));
   const output::ImageFormat format = output::formatFromPath(o.output);
@@ -140,7 +140,7 @@ void runSheet(const SheetOptions& o) {
   OIIO::ImageBuf sheet(OIIO::ImageSpec(sheetW, sheetH, 4, OIIO::TypeDesc::FLOAT));
   const float bg[4] = {0.012f, 0.013f, 0.016f, 1.0f};
   OIIO::ImageBufAlgo::fill(sheet, bg);
-  const output::LabelFont font;
+  const LabelFont font;
   const std::array<float, 3> white{0.9f, 0.9f, 0.9f};
   const std::array<float, 3> grey{0.35f, 0.37f, 0.4f};
   const int titlePx = std::max(12, captionH * 6 / 10);
@@ -165,7 +165,7 @@ void runSheet(const SheetOptions& o) {
       rendererOnLetters = t.letters;
     }
     deformer.deform(t.state, pose);
-    const render::Image img = renderer.render(pose);
+    const core::Image img = renderer.render(pose);
     int x0 = 0;
     int y0 = 0;
     if (i < letterCount) {
@@ -189,7 +189,7 @@ void runSheet(const SheetOptions& o) {
   }
   progress.end();
 
-  render::Image out;
+  core::Image out;
   out.resize(sheetW, sheetH);
   if (!sheet.get_pixels(sheet.roi(), OIIO::TypeDesc::FLOAT, out.pixels.data()))
     throw core::InternalError(fmt::format("sheet: cannot read the sheet back: {}", sheet.geterror()));

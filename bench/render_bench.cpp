@@ -188,9 +188,9 @@ void BM_ShadeLight(benchmark::State& state) {
 }
 BENCHMARK(BM_ShadeLight);
 
-render::Image renderedImage(int w, int h) {
+core::Image renderedImage(int w, int h) {
   render::Renderer r(testFace(), benchScene(w, h, 0));
-  render::Image img;
+  core::Image img;
   r.render(img);
   return img;
 }
@@ -200,7 +200,7 @@ void BM_WriteImage(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0));
   const int h = static_cast<int>(state.range(1));
   const int level = static_cast<int>(state.range(2));
-  const render::Image img = renderedImage(w, h);
+  const core::Image img = renderedImage(w, h);
   const fs::path dir = benchDir();
   output::WriteOptions o;
   o.pngCompression = level < 0 ? 1 : level;
@@ -222,7 +222,7 @@ void BM_Frame(benchmark::State& state) {
   render::Renderer r(testFace(), benchScene(w, h, static_cast<int>(state.range(2))));
   std::vector<deform::Pose> poses(8);
   for (int i = 0; i < 8; ++i) deformPose(testFace(), i, poses[static_cast<std::size_t>(i)]);
-  render::Image img;
+  core::Image img;
   int frame = 0;
   for (auto _ : state) {
     r.setPose(poses[static_cast<std::size_t>(frame++ % 8)]);
@@ -250,7 +250,7 @@ void BM_FramesWritten(benchmark::State& state) {
     int frame = 0;
     for (auto _ : state) {
       r.setPose(poses[static_cast<std::size_t>(frame % 8)]);
-      render::Image img;
+      core::Image img;
       r.render(img);
       writer.submit(dir / output::frameFileName(frame % 16 + 1, 16, "png"), std::move(img));
       ++frame;
@@ -279,7 +279,7 @@ void BM_BundledFaceFramesWritten(benchmark::State& state) {
     int frame = 0;
     for (auto _ : state) {
       r.setPose(pose);
-      render::Image img;
+      core::Image img;
       r.render(img);
       writer.submit(dir / output::frameFileName(frame % 16 + 1, 16, "png"), std::move(img));
       ++frame;

@@ -2,15 +2,15 @@ add_library(faceanim_output STATIC
   frame_writer.cpp
   image_writer.cpp)
 target_include_directories(faceanim_output PUBLIC ${PROJECT_SOURCE_DIR}/lib)
-target_link_libraries(faceanim_output PUBLIC faceanim_anim faceanim_render OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
+target_link_libraries(faceanim_output
+  PUBLIC faceanim_anim faceanim_deform faceanim_core OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json)
 target_link_libraries(faceanim_output PRIVATE faceanim_options)
 faceanim_add_test(faceanim_output_test image_writer_test.cpp frame_writer_test.cpp)
 target_link_libraries(faceanim_output_test PRIVATE faceanim_output)
 
-# The timing sidecar, output-folder rules, progress and interrupts of `say` (helper "speech").
-target_sources(faceanim_output PRIVATE sidecar.cpp frame_dir.cpp progress.cpp interrupt.cpp label.cpp)
-find_package(Freetype REQUIRED)  # sheet labels: OIIO 2.4.7's render_text garbles non-ASCII
-target_link_libraries(faceanim_output PUBLIC faceanim_core fmt::fmt PRIVATE Freetype::Freetype)
+# The timing sidecar and the output-folder rules of `say`.
+target_sources(faceanim_output PRIVATE sidecar.cpp frame_dir.cpp)
+target_link_libraries(faceanim_output PUBLIC fmt::fmt)
 faceanim_add_test(faceanim_frame_dir_test frame_dir_test.cpp)
 target_link_libraries(faceanim_frame_dir_test PRIVATE faceanim_output)
 

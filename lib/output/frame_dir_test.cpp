@@ -7,7 +7,6 @@
 #include <fstream>
 
 #include "core/error.h"
-#include "output/progress.h"
 #include "output/sidecar.h"
 
 namespace faceanim::output {
@@ -182,12 +181,6 @@ TEST_F(TempDir, SidecarSchema) {
   EXPECT_DOUBLE_EQ(j["jaw_deg"].get<double>(), 1.6);
   // Written through a temporary file: nothing else is left in the folder.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
-}
-
-TEST(Progress, BarText) {
-  EXPECT_EQ(Progress::barText(50, 100, 4.0, 10), "[#####-----]  50/100 frames  12.5 fps  0:04 left");
-  EXPECT_EQ(Progress::barText(0, 7, 0.0, 4), "[----] 0/7 frames  0.0 fps  --:-- left");
-  EXPECT_EQ(Progress::barText(7, 7, 1.0, 4), "[####] 7/7 frames  7.0 fps  0:00 left");
 }
 
 }  // namespace

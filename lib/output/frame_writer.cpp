@@ -24,7 +24,7 @@ void FrameWriter::rethrowLocked(std::unique_lock<std::mutex>& lock) {
   }
 }
 
-void FrameWriter::submit(std::filesystem::path path, render::Image image) {
+void FrameWriter::submit(std::filesystem::path path, core::Image image) {
   std::unique_lock<std::mutex> lock(mutex_);
   changed_.wait(lock, [this] { return error_ || queue_.size() < maxQueued_; });
   rethrowLocked(lock);
@@ -39,10 +39,10 @@ void FrameWriter::finish() {
   rethrowLocked(lock);
 }
 
-render::Image FrameWriter::takeSpare() {
+core::Image FrameWriter::takeSpare() {
   std::lock_guard<std::mutex> lock(mutex_);
   if (spare_.empty()) return {};
-  render::Image image = std::move(spare_.back());
+  core::Image image = std::move(spare_.back());
   spare_.pop_back();
   return image;
 }

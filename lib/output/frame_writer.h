@@ -9,8 +9,8 @@
 #include <thread>
 #include <vector>
 
+#include "core/image.h"
 #include "output/image_writer.h"
-#include "render/image.h"
 
 namespace faceanim::output {
 
@@ -29,12 +29,12 @@ class FrameWriter {
   /// Queues `image` to be written to `path` (moved in; pass a copy to keep it).
   /// Rethrows an earlier write's error (core::IoError), after which nothing more is
   /// written.
-  void submit(std::filesystem::path path, render::Image image);
+  void submit(std::filesystem::path path, core::Image image);
 
   /// The image of a frame already written, to render the next frame into: its buffer
   /// (33 MB of floats at 1920×1080) is reused instead of allocated and zeroed anew for
   /// every frame. An empty Image while none is free (render() then sizes it).
-  render::Image takeSpare();
+  core::Image takeSpare();
 
   /// Waits until every queued frame is written; rethrows the first error.
   void finish();
@@ -45,7 +45,7 @@ class FrameWriter {
  private:
   struct Job {
     std::filesystem::path path;
-    render::Image image;
+    core::Image image;
   };
   void run();
   void rethrowLocked(std::unique_lock<std::mutex>& lock);
@@ -55,7 +55,7 @@ class FrameWriter {
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   std::deque<Job> queue_;
-  std::vector<render::Image> spare_;  ///< written frames' images, for takeSpare()
+  std::vector<core::Image> spare_;  ///< written frames' images, for takeSpare()
   bool busy_ = false;
   bool stop_ = false;
   std::size_t written_ = 0;

@@ -12,8 +12,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-render::Image small() {
-  render::Image img;
+core::Image small() {
+  core::Image img;
   img.resize(8, 6);
   for (float& v : img.pixels) v = 0.5f;
   return img;
@@ -44,7 +44,7 @@ TEST(FrameWriter, HandsBackWrittenImagesForReuse) {
     for (int i = 1; i <= 4; ++i) w.submit(dir / frameFileName(i, 4, "png"), small());
     w.finish();
     int spares = 0;
-    for (render::Image img = w.takeSpare(); !img.pixels.empty(); img = w.takeSpare()) {
+    for (core::Image img = w.takeSpare(); !img.pixels.empty(); img = w.takeSpare()) {
       EXPECT_EQ(img.width, 8);
       EXPECT_EQ(img.height, 6);
       ++spares;

@@ -94,7 +94,7 @@ std::string_view extension(ImageFormat format) {
   return format == ImageFormat::kPng ? "png" : "exr";
 }
 
-void writeImage(const std::filesystem::path& path, const render::Image& image,
+void writeImage(const std::filesystem::path& path, const core::Image& image,
                 const WriteOptions& options) {
   const ImageFormat format = formatFromPath(path);
   if (image.width <= 0 || image.height <= 0 ||

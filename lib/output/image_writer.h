@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "render/image.h"
+#include "core/image.h"
 
 namespace faceanim::output {
 
@@ -34,7 +34,7 @@ std::string_view extension(ImageFormat format);
 /// renamed when complete, so `path` is either absent, the old file, or the whole new
 /// one. Every OpenImageIO call is checked; a failure throws core::IoError naming the path
 /// and OIIO's error text, and leaves no temporary file behind.
-void writeImage(const std::filesystem::path& path, const render::Image& image,
+void writeImage(const std::filesystem::path& path, const core::Image& image,
                 const WriteOptions& options);
 
 /// "frame_00001.png" for frame 1 of up to 99999; the zero padding grows to the digits

@@ -21,8 +21,8 @@ fs::path tempDir(const std::string& name) {
   return d;
 }
 
-render::Image gradient(int w, int h) {
-  render::Image img;
+core::Image gradient(int w, int h) {
+  core::Image img;
   img.resize(w, h);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
@@ -54,7 +54,7 @@ TEST(LinearToSrgb, KnownValues) {
 TEST(WriteImage, PngRoundTripIsSrgbEncoded) {
   const fs::path dir = tempDir("png");
   const fs::path file = dir / "frame_00001.png";
-  render::Image img = gradient(16, 4);
+  core::Image img = gradient(16, 4);
   img.at(0, 0)[1] = 0.2f;  // sRGB 0.48453 → 123.55 → 124
   writeImage(file, img, WriteOptions{});
   ASSERT_TRUE(fs::exists(file));
@@ -72,7 +72,7 @@ TEST(WriteImage, PngRoundTripIsSrgbEncoded) {
 TEST(WriteImage, PngAlphaIsStraight) {
   const fs::path dir = tempDir("alpha");
   const fs::path file = dir / "a.png";
-  render::Image img;
+  core::Image img;
   img.resize(2, 1);
   // Premultiplied: half-covered pure white.
   img.at(0, 0)[0] = img.at(0, 0)[1] = img.at(0, 0)[2] = 0.5f;
@@ -97,7 +97,7 @@ TEST(WriteImage, PngAlphaIsStraight) {
 TEST(WriteImage, ExrIsHalfFloatLinear) {
   const fs::path dir = tempDir("exr");
   const fs::path file = dir / "frame_00002.exr";
-  render::Image img = gradient(8, 2);
+  core::Image img = gradient(8, 2);
   img.at(3, 1)[0] = 4.0f;  // above 1 survives
   WriteOptions o;
   o.alpha = true;
@@ -115,7 +115,7 @@ TEST(WriteImage, ExrIsHalfFloatLinear) {
 TEST(WriteImage, UnwritableFolderIsIoErrorAndLeavesNothing) {
   const fs::path dir = tempDir("ro");
   fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
-  const render::Image img = gradient(4, 4);
+  const core::Image img = gradient(4, 4);
   if (access(dir.c_str(), W_OK) == 0) GTEST_SKIP() << "running as root: permissions not enforced";
   try {
     writeImage(dir / "x.png", img, WriteOptions{});
@@ -132,7 +132,7 @@ TEST(WriteImage, FolderThatIsAFileIsIoError) {
   const fs::path dir = tempDir("file");
   const fs::path notADir = dir / "plain";
   { std::ofstream(notADir) << "x"; }
-  const render::Image img = gradient(4, 4);
+  const core::Image img = gradient(4, 4);
   try {
     writeImage(notADir / "frame_00001.png", img, WriteOptions{});
     FAIL() << "no error";
@@ -156,12 +156,12 @@ TEST(WriteImage, ReplacesAnExistingFileWhole) {
 }
 
 TEST(WriteImage, MissingFolderIsIoError) {
-  const render::Image img = gradient(4, 4);
+  const core::Image img = gradient(4, 4);
   EXPECT_THROW(writeImage("/nonexistent/dir/x.png", img, WriteOptions{}), core::IoError);
 }
 
 TEST(WriteImage, UnknownExtensionIsInputError) {
-  const render::Image img = gradient(4, 4);
+  const core::Image img = gradient(4, 4);
   EXPECT_THROW(writeImage("/tmp/x.jpg", img, WriteOptions{}), core::InputError);
 }
 

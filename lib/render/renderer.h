@@ -6,13 +6,15 @@
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
+#include "core/image.h"
 #include "deform/pose.h"
 #include "face/face.h"
 #include "render/camera.h"
-#include "render/image.h"
 #include "render/scene.h"
 
 namespace faceanim::render {
+
+using core::Image;  ///< the frame the renderer fills
 
 /// What a ray hit, in world space.
 struct Hit {

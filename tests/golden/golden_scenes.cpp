@@ -35,7 +35,7 @@ std::vector<GoldenCase> goldenCases() {
   return cases;
 }
 
-render::Image renderCase(const GoldenCase& c) {
+core::Image renderCase(const GoldenCase& c) {
   render::Scene scene = render::loadScene(core::scenesDir() / c.sceneFile);
   render::Overrides o;
   o.width = 96;

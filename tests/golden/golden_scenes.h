@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "face/face.h"
-#include "render/image.h"
+#include "core/image.h"
 #include "render/scene.h"
 
 namespace faceanim::golden {
@@ -27,6 +27,6 @@ struct GoldenCase {
 std::vector<GoldenCase> goldenCases();
 
 /// Renders a case at 96×72, 4 spp, on 2 threads (the bits do not depend on it).
-render::Image renderCase(const GoldenCase& c);
+core::Image renderCase(const GoldenCase& c);
 
 }  // namespace faceanim::golden

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
     render::applyOverrides(scene, o);
     const face::Face face = realFace ? face::loadFace(face::defaultFacePath()) : render::makeTestFace();
     render::Renderer renderer(face, scene);
-    const render::Image img = renderer.render(deform::restPose(face));
+    const core::Image img = renderer.render(deform::restPose(face));
     output::WriteOptions w;
     w.alpha = scene.background.transparent;
     w.pngCompression = scene.output.pngCompression;

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string_view>
 
-namespace faceanim::output {
+namespace faceanim::app {
 
 /// Draws text labels into images (the contact sheet's captions).
 ///
@@ -41,4 +41,4 @@ class LabelFont {
   std::unique_ptr<Impl> impl_;
 };
 
-}  // namespace faceanim::output
+}  // namespace faceanim::app

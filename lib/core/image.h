@@ -3,10 +3,11 @@
 #include <cstddef>
 #include <vector>
 
-namespace faceanim::render {
+namespace faceanim::core {
 
 /// A rendered frame: linear-light RGBA floats, alpha premultiplied (associated), rows
 /// top to bottom. Alpha is the pixel's coverage (1 everywhere over an opaque background).
+/// The renderer fills it and lib/output writes it; neither depends on the other.
 struct Image {
   int width = 0;
   int height = 0;
@@ -27,4 +28,4 @@ struct Image {
   }
 };
 
-}  // namespace faceanim::render
+}  // namespace faceanim::core

@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-namespace faceanim::output {
+namespace faceanim::cli {
 
 /// Progress of a long run on stderr: a one-line bar redrawn in place when stderr is a
 /// terminal (frames done, frames per second, time left), one line per stage otherwise
@@ -51,4 +51,4 @@ class Progress {
   int lastLinePercent_ = 0;
 };
 
-}  // namespace faceanim::output
+}  // namespace faceanim::cli

@@ -1,9 +1,9 @@
-#include "output/interrupt.h"
+#include "cli/interrupt.h"
 
 #include <atomic>
 #include <csignal>
 
-namespace faceanim::output {
+namespace faceanim::cli {
 namespace {
 
 std::atomic<int> gSignal{0};
@@ -33,4 +33,4 @@ bool InterruptGuard::requested() { return gSignal.load() != 0; }
 int InterruptGuard::signalNumber() { return gSignal.load(); }
 void InterruptGuard::request(int signal) { gSignal.store(signal); }
 
-}  // namespace faceanim::output
+}  // namespace faceanim::cli

@@ -1,4 +1,4 @@
-#include "output/label.h"
+#include "app/label_font.h"
 
 #include <ft2build.h>
 #include FT_FREETYPE_H
@@ -11,7 +11,7 @@
 
 #include "core/utf8.h"
 
-namespace faceanim::output {
+namespace faceanim::app {
 
 struct LabelFont::Impl {
   FT_Library library = nullptr;
@@ -96,4 +96,4 @@ int LabelFont::draw(OIIO::ImageBuf& dst, int x, int y, std::string_view text, in
   return static_cast<int>(penX / 64) - x;
 }
 
-}  // namespace faceanim::output
+}  // namespace faceanim::app

@@ -1,6 +1,6 @@
 #pragma once
 
-namespace faceanim::output {
+namespace faceanim::cli {
 
 /// Turns SIGINT and SIGTERM into a flag while it lives, so a long run can stop after the
 /// frames in flight, clean up its temporary files and exit with code 130. The previous
@@ -20,4 +20,4 @@ class InterruptGuard {
   static void request(int signal);
 };
 
-}  // namespace faceanim::output
+}  // namespace faceanim::cli

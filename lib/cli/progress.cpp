@@ -1,4 +1,4 @@
-#include "output/progress.h"
+#include "cli/progress.h"
 
 #include <fmt/format.h>
 #include <unistd.h>
@@ -6,7 +6,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace faceanim::output {
+namespace faceanim::cli {
 namespace {
 
 std::string clock(double sec) {
@@ -105,4 +105,4 @@ void Progress::draw(bool force) {
   }
 }
 
-}  // namespace faceanim::output
+}  // namespace faceanim::cli
