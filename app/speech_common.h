@@ -6,14 +6,13 @@
 
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <optional>
-#include <sstream>
 #include <string>
 
 #include "anim/expressions.h"
 #include "anim/letters.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/paths.h"
 #include "core/utf8.h"
 #include "face/face.h"
@@ -47,11 +46,11 @@ inline std::string fnv1a(std::string_view bytes) {
 /// FNV-1a of a file's contents ("unreadable" when it cannot be read: the run then fails
 /// on the real read with a proper message).
 inline std::string fileFingerprint(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return "unreadable";
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return fnv1a(ss.str());
+  try {
+    return fnv1a(core::readFile(path));
+  } catch (const core::IoError&) {
+    return "unreadable";
+  }
 }
 
 /// `path`, or the bundled expression database when it is empty.

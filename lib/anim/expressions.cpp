@@ -5,10 +5,9 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
-#include <fstream>
-#include <sstream>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/paths.h"
 #include "core/suggest.h"
 #include "core/toml_reader.h"
@@ -146,15 +145,8 @@ ExpressionDatabase ExpressionDatabase::parse(std::string_view tomlText, const st
 }
 
 ExpressionDatabase ExpressionDatabase::load(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::error_code ec;
-  if (!in || std::filesystem::is_directory(path, ec)) {
-    throw core::IoError(fmt::format("cannot read the expression database {}", path.string()));
-  }
-  std::ostringstream ss;
-  ss << in.rdbuf();
   core::Diagnostics diags;
-  ExpressionDatabase db = parse(ss.str(), path.string(), diags);
+  ExpressionDatabase db = parse(core::readFile(path), path.string(), diags);
   if (diags.hasErrors()) throw core::InputError(std::move(diags));
   return db;
 }

@@ -3,12 +3,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <fstream>
 #include <optional>
-#include <sstream>
 
 #include "core/diagnostics.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/paths.h"
 #include "core/toml_reader.h"
 #include "core/utf8.h"
@@ -66,15 +65,6 @@ MouthShape parseShape(core::TomlTable& t, const RigLimits& rig, const core::Toml
   return shape;
 }
 
-std::string readFile(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw core::IoError(fmt::format("cannot open the letter database {}", path.string()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw core::IoError(fmt::format("cannot read the letter database {}", path.string()));
-  return ss.str();
-}
-
 }  // namespace
 
 int RigLimits::find(std::string_view name) const {
@@ -110,7 +100,7 @@ const std::vector<char32_t>& LetterDatabase::turkishLetters() {
 }
 
 LetterDatabase LetterDatabase::load(const std::filesystem::path& path, const RigLimits& rig) {
-  return parse(readFile(path), path.string(), rig);
+  return parse(core::readFile(path), path.string(), rig);
 }
 
 LetterDatabase LetterDatabase::parse(std::string_view text, const std::string& sourceName,

@@ -1,5 +1,6 @@
 add_library(faceanim_core STATIC
   diagnostics.cpp
+  file_io.cpp
   paths.cpp
   suggest.cpp
   toml_reader.cpp
@@ -12,6 +13,6 @@ target_compile_definitions(faceanim_core PRIVATE
   FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 
 if(NOT FACEANIM_FUZZ)
-  faceanim_add_test(faceanim_core_test diagnostics_test.cpp suggest_test.cpp toml_reader_test.cpp utf8_test.cpp)
+  faceanim_add_test(faceanim_core_test diagnostics_test.cpp file_io_test.cpp suggest_test.cpp toml_reader_test.cpp utf8_test.cpp)
   target_link_libraries(faceanim_core_test PRIVATE faceanim_core)
 endif()

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <filesystem>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -51,6 +52,16 @@ class InputError : public Error {
 class IoError : public Error {
  public:
   explicit IoError(const std::string& message) : Error(ExitCode::kIoError, message) {}
+  /// `message` ("cannot read PATH: REASON") with the path and the reason kept apart.
+  IoError(const std::string& message, std::filesystem::path path, std::string reason)
+      : Error(ExitCode::kIoError, message), path_(std::move(path)), reason_(std::move(reason)) {}
+
+  const std::filesystem::path& path() const { return path_; }  ///< empty when not known
+  const std::string& reason() const { return reason_; }        ///< "no such file", ...
+
+ private:
+  std::filesystem::path path_;
+  std::string reason_;
 };
 
 /// Something that should never happen: a bug, or a library failing unexpectedly

@@ -2,13 +2,12 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
-#include <fstream>
-#include <set>
-#include <sstream>
 #include <toml++/toml.h>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/paths.h"
 #include "core/toml_reader.h"
 #include "face/obj.h"
@@ -21,15 +20,6 @@ constexpr std::string_view kFormat = "faceanim-face 1";
 /// How far a mirror partner may be from the exact mirror image, in mm (files written
 /// by hand or by other tools round coordinates).
 constexpr float kMirrorToleranceMm = 1e-3f;
-
-std::string readFile(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  if (!in) throw core::IoError(fmt::format("{}: cannot open for reading", p.string()));
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  if (in.bad()) throw core::IoError(fmt::format("{}: read error", p.string()));
-  return ss.str();
-}
 
 bool isSnakeCase(std::string_view s) {
   if (s.empty() || !(s[0] >= 'a' && s[0] <= 'z')) return false;
@@ -338,7 +328,7 @@ Face loadFace(const std::filesystem::path& path) {
           path.string()));
     }
   }
-  const std::string rigTextStr = readFile(rig);
+  const std::string rigTextStr = core::readFile(rig);
   // The geometry file is named by the rig; find it before the full check so that its
   // errors come first.
   std::string geometry;
@@ -350,7 +340,7 @@ Face loadFace(const std::filesystem::path& path) {
   }
   if (geometry.empty()) return parseFace(rigTextStr, rig.string(), "", "(no geometry)");
   const std::filesystem::path obj = rig.parent_path() / geometry;
-  Face face = parseFace(rigTextStr, rig.string(), readFile(obj), obj.string());
+  Face face = parseFace(rigTextStr, rig.string(), core::readFile(obj), obj.string());
   face.source = path.string();
   return face;
 }
@@ -427,18 +417,7 @@ void writeFace(const Face& face, const std::filesystem::path& folder) {
   if (ec) throw core::IoError(fmt::format("{}: cannot create folder: {}", folder.string(), ec.message()));
   const std::array<std::pair<std::string, std::string>, 2> files{
       {{"face.obj", objText(face)}, {"rig.toml", rigText(face, "face.obj")}}};
-  for (const auto& [name, text] : files) {
-    const std::filesystem::path target = folder / name;
-    const std::filesystem::path tmp = folder / (name + ".tmp");
-    {
-      std::ofstream out(tmp, std::ios::binary);
-      out << text;
-      if (!out) throw core::IoError(fmt::format("{}: cannot write", tmp.string()));
-    }
-    std::filesystem::rename(tmp, target, ec);
-    if (ec) throw core::IoError(fmt::format("{}: cannot rename to {}: {}", tmp.string(),
-                                            target.string(), ec.message()));
-  }
+  for (const auto& [name, text] : files) core::writeFileAtomically(folder / name, text);
 }
 
 }  // namespace faceanim::face

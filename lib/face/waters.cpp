@@ -6,15 +6,14 @@
 #include <array>
 #include <charconv>
 #include <cmath>
-#include <fstream>
 #include <glm/geometric.hpp>
 #include <map>
 #include <numbers>
-#include <sstream>
 #include <string>
 #include <unordered_map>
 
 #include "core/error.h"
+#include "core/file_io.h"
 
 namespace faceanim::face {
 
@@ -34,12 +33,7 @@ struct Token {
 class TokenReader {
  public:
   explicit TokenReader(const std::filesystem::path& file) : file_(file.string()) {
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw core::IoError(fmt::format("cannot open '{}'", file_));
-    std::ostringstream ss;
-    ss << in.rdbuf();
-    if (in.bad()) throw core::IoError(fmt::format("cannot read '{}'", file_));
-    text_ = ss.str();
+    text_ = core::readFile(file);
     int line = 1, column = 1;
     size_t i = 0;
     while (i < text_.size()) {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/file_io.h"
 
 namespace faceanim::output {
 
@@ -66,11 +67,6 @@ std::string oiioError(const OIIO::ImageOutput* out) {
   if (e.empty()) e = OIIO::geterror();
   if (e.empty()) e = "unknown OpenImageIO error";
   return e;
-}
-
-void removeQuietly(const std::filesystem::path& p) {
-  std::error_code ec;
-  std::filesystem::remove(p, ec);
 }
 
 }  // namespace
@@ -166,31 +162,25 @@ void writeImage(const std::filesystem::path& path, const core::Image& image,
     data = halves.data();
   }
 
+  // "frame_00001.png.tmp": the name output::isOurTempFileName knows (--resume).
   const std::filesystem::path tmp = path.parent_path() / (path.filename().string() + ".tmp");
-  if (!out->open(tmp.string(), spec)) {
-    const std::string e = oiioError(out.get());
-    removeQuietly(tmp);
-    throw core::IoError(fmt::format("{}: cannot open for writing: {}", tmp.string(), e));
-  }
   const OIIO::TypeDesc type = format == ImageFormat::kPng ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::HALF;
-  if (!out->write_image(type, data)) {
-    const std::string e = oiioError(out.get());
-    out->close();
-    removeQuietly(tmp);
-    throw core::IoError(fmt::format("{}: cannot write the image: {}", tmp.string(), e));
-  }
-  if (!out->close()) {
-    const std::string e = oiioError(out.get());
-    removeQuietly(tmp);
-    throw core::IoError(fmt::format("{}: cannot finish writing: {}", tmp.string(), e));
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    removeQuietly(tmp);
-    throw core::IoError(fmt::format("{}: cannot rename {} to it: {}", path.string(),
-                                    tmp.filename().string(), ec.message()));
-  }
+  core::writeFileAtomically(
+      path,
+      [&](const std::filesystem::path& file) {
+        if (!out->open(file.string(), spec)) {
+          throw core::IoError(fmt::format("{}: cannot open for writing: {}", file.string(), oiioError(out.get())));
+        }
+        if (!out->write_image(type, data)) {
+          const std::string e = oiioError(out.get());
+          out->close();
+          throw core::IoError(fmt::format("{}: cannot write the image: {}", file.string(), e));
+        }
+        if (!out->close()) {
+          throw core::IoError(fmt::format("{}: cannot finish writing: {}", file.string(), oiioError(out.get())));
+        }
+      },
+      tmp);
 }
 
 std::string frameFileName(long long index1Based, long long frameCount, std::string_view ext) {

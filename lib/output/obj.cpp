@@ -2,15 +2,12 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <glm/mat4x4.hpp>
 #include <span>
-#include <system_error>
 #include <vector>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "deform/normals.h"
 
 namespace faceanim::output {
@@ -46,33 +43,6 @@ void appendRigid(std::string& out, std::string_view name, const face::TriMesh& m
   std::vector<glm::vec3> n;
   deform::computeVertexNormals(p, mesh.triangles, n);
   appendPart(out, name, p, n, mesh, base);
-}
-
-void writeAtomically(const std::filesystem::path& path, const std::string& text) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp, std::ios::binary | std::ios::trunc);
-    if (!f) {
-      throw core::IoError(fmt::format("cannot write '{}': {}", tmp.string(), std::strerror(errno)));
-    }
-    f.write(text.data(), static_cast<std::streamsize>(text.size()));
-    f.flush();
-    if (!f) {
-      const int err = errno;
-      f.close();
-      std::error_code ignore;
-      std::filesystem::remove(tmp, ignore);
-      throw core::IoError(fmt::format("cannot write '{}': {}", tmp.string(), std::strerror(err)));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignore;
-    std::filesystem::remove(tmp, ignore);
-    throw core::IoError(fmt::format("cannot rename '{}' to '{}': {}", tmp.string(), path.string(),
-                                    ec.message()));
-  }
 }
 
 }  // namespace
@@ -122,8 +92,8 @@ void writeObj(const std::filesystem::path& path, const face::Face& face, const d
   std::filesystem::path mtl = path;
   mtl.replace_extension(".mtl");
   const std::string text = objText(face, pose, mtl.filename().string());
-  writeAtomically(mtl, mtlText());
-  writeAtomically(path, text);
+  core::writeFileAtomically(mtl, mtlText());
+  core::writeFileAtomically(path, text);
 }
 
 }  // namespace faceanim::output

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "core/error.h"
@@ -95,7 +96,7 @@ TEST(Obj, WritesObjAndMtlAtomically) {
   writeObj(dir / "pose.obj", f, deform::deform(f, {}));
   EXPECT_TRUE(fs::exists(dir / "pose.obj"));
   EXPECT_TRUE(fs::exists(dir / "pose.mtl"));
-  EXPECT_FALSE(fs::exists(dir / "pose.obj.tmp"));
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);  // no temporaries
   std::ifstream mtl(dir / "pose.mtl");
   std::stringstream ss;
   ss << mtl.rdbuf();

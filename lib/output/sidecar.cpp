@@ -1,17 +1,9 @@
 #include "output/sidecar.h"
 
-#include <fmt/format.h>
-#include <unistd.h>
-
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <fstream>
-#include <sstream>
-#include <system_error>
 
 #include "core/error.h"
+#include "core/file_io.h"
 
 namespace faceanim::output {
 namespace {
@@ -59,28 +51,7 @@ nlohmann::json toJson(const anim::SpeechTrack& track, const Sidecar& s) {
 }
 
 void writeJsonAtomically(const std::filesystem::path& path, const nlohmann::json& doc) {
-  const std::filesystem::path tmp =
-      path.parent_path() / fmt::format(".{}.{}.tmp", path.filename().string(), ::getpid());
-  {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) {
-      throw core::IoError(fmt::format("cannot create {}: {}", tmp.string(), std::strerror(errno)));
-    }
-    out << doc.dump(1, '\t') << '\n';
-    out.flush();
-    if (!out) {
-      std::error_code ec;
-      std::filesystem::remove(tmp, ec);
-      throw core::IoError(fmt::format("cannot write {}: {}", tmp.string(), std::strerror(errno)));
-    }
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(tmp, ignored);
-    throw core::IoError(fmt::format("cannot rename {} to {}: {}", tmp.string(), path.string(), ec.message()));
-  }
+  core::writeFileAtomically(path, doc.dump(1, '\t') + '\n');
 }
 
 void writeSidecar(const std::filesystem::path& path, const anim::SpeechTrack& track,
@@ -89,11 +60,13 @@ void writeSidecar(const std::filesystem::path& path, const anim::SpeechTrack& tr
 }
 
 std::optional<nlohmann::json> readJson(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  nlohmann::json doc = nlohmann::json::parse(ss.str(), nullptr, /*allow_exceptions=*/false);
+  std::string text;
+  try {
+    text = core::readFile(path);
+  } catch (const core::IoError&) {
+    return std::nullopt;
+  }
+  nlohmann::json doc = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded()) return std::nullopt;
   return doc;
 }

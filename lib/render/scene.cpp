@@ -3,17 +3,14 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstring>
-#include <fstream>
-#include <sstream>
 
 #include <glm/geometric.hpp>
 
 #include "core/diagnostics.h"
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/toml_reader.h"
 
 namespace faceanim::render {
@@ -234,19 +231,7 @@ Scene parseScene(std::string_view text, const std::string& sourceName) {
   return scene;
 }
 
-Scene loadScene(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw core::IoError(fmt::format("{}: error: cannot open scene file: {}", path.string(),
-                                    std::strerror(errno)));
-  }
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) {
-    throw core::IoError(fmt::format("{}: error: cannot read scene file", path.string()));
-  }
-  return parseScene(buffer.str(), path.string());
-}
+Scene loadScene(const std::filesystem::path& path) { return parseScene(core::readFile(path), path.string()); }
 
 Size parseSize(std::string_view text, std::string_view what) {
   const std::size_t x = text.find_first_of("xX");

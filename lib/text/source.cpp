@@ -2,12 +2,10 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
-#include <cstring>
-#include <fstream>
 #include <system_error>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "core/utf8.h"
 
 namespace faceanim::text {
@@ -38,14 +36,7 @@ std::string readInputFile(const std::filesystem::path& path, core::Diagnostics& 
                           const std::string& displayName) {
   const std::string name = displayName.empty() ? path.string() : displayName;
   std::error_code ec;
-  const auto status = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(status)) {
-    throw core::IoError(fmt::format("cannot read {}: no such file", name));
-  }
-  if (std::filesystem::is_directory(status)) {
-    throw core::IoError(fmt::format("cannot read {}: it is a directory", name));
-  }
-  if (std::filesystem::is_regular_file(status)) {
+  if (std::filesystem::is_regular_file(path, ec)) {
     const auto size = std::filesystem::file_size(path, ec);
     if (!ec && size > kMaxInputBytes) {
       diags.error({name, 1, 1},
@@ -55,18 +46,14 @@ std::string readInputFile(const std::filesystem::path& path, core::Diagnostics& 
       return {};
     }
   }
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw core::IoError(fmt::format("cannot read {}: {}", name, std::strerror(errno)));
-  }
-  // Read at most one byte past the limit, so a pipe or device cannot exhaust memory.
+  // At most one byte past the limit, so a pipe or device cannot exhaust memory.
   std::string bytes;
-  char chunk[65536];
-  while (in && bytes.size() <= kMaxInputBytes) {
-    in.read(chunk, sizeof chunk);
-    bytes.append(chunk, static_cast<std::size_t>(in.gcount()));
+  try {
+    bytes = core::readFile(path, kMaxInputBytes);
+  } catch (const core::IoError& e) {
+    if (displayName.empty()) throw;
+    throw core::IoError(fmt::format("cannot read {}: {}", name, e.reason()), e.path(), e.reason());
   }
-  if (in.bad()) throw core::IoError(fmt::format("cannot read {}: read error", name));
   if (bytes.size() > kMaxInputBytes) {
     diags.error({name, 1, 1}, fmt::format("file is too large: more than {} bytes; faceanim "
                                           "reads at most {} bytes (1 MiB) of text",

@@ -1,0 +1,95 @@
+#include "core/file_io.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "core/error.h"
+
+namespace faceanim::core {
+namespace {
+
+namespace fs = std::filesystem;
+
+class FileIo : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / "faceanim_file_io_test";
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  /// The names in the folder, sorted.
+  std::vector<std::string> names() const {
+    std::vector<std::string> out;
+    for (const auto& e : fs::directory_iterator(dir_)) out.push_back(e.path().filename().string());
+    std::sort(out.begin(), out.end());
+    return out;
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(FileIo, WritesAtomicallyAndReadsBack) {
+  const fs::path p = dir_ / "a.txt";
+  writeFileAtomically(p, "first");
+  writeFileAtomically(p, std::string("second\0line", 11));
+  EXPECT_EQ(readFile(p), std::string("second\0line", 11));
+  EXPECT_EQ(names(), std::vector<std::string>{"a.txt"});  // no temporary left
+}
+
+TEST_F(FileIo, ReadWithALimitStopsOneBytePastIt) {
+  const fs::path p = dir_ / "big.txt";
+  writeFileAtomically(p, std::string(100, 'x'));
+  EXPECT_EQ(readFile(p, 10).size(), 11u);
+  EXPECT_EQ(readFile(p, 100).size(), 100u);
+}
+
+TEST_F(FileIo, ReadErrorsNameThePathAndTheReason) {
+  try {
+    readFile(dir_ / "missing.txt");
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.what(), "cannot read " + (dir_ / "missing.txt").string() + ": no such file");
+    EXPECT_EQ(e.path(), dir_ / "missing.txt");
+    EXPECT_EQ(e.reason(), "no such file");
+  }
+  try {
+    readFile(dir_);
+    FAIL();
+  } catch (const IoError& e) {
+    EXPECT_EQ(e.reason(), "it is a directory");
+  }
+}
+
+TEST_F(FileIo, UnwritableFolderIsAnIoErrorAndLeavesNothing) {
+  EXPECT_THROW(writeFileAtomically(dir_ / "no" / "such" / "folder.txt", "x"), IoError);
+  // A folder in the way of the rename.
+  fs::create_directories(dir_ / "taken" / "inside");
+  EXPECT_THROW(writeFileAtomically(dir_ / "taken", "x"), IoError);
+  EXPECT_EQ(names(), std::vector<std::string>{"taken"});
+}
+
+TEST_F(FileIo, AWriterThatFailsLeavesTheOldFileAndNoTemporary) {
+  const fs::path p = dir_ / "frame.png";
+  writeFileAtomically(p, "old");
+  const fs::path tmp = dir_ / "frame.png.tmp";
+  EXPECT_THROW(writeFileAtomically(
+                   p,
+                   [&](const fs::path& t) {
+                     EXPECT_EQ(t, tmp);
+                     writeFileAtomically(t, "half");
+                     throw std::runtime_error("disk full");
+                   },
+                   tmp),
+               std::runtime_error);
+  EXPECT_EQ(readFile(p), "old");
+  EXPECT_EQ(names(), std::vector<std::string>{"frame.png"});
+  EXPECT_EQ(temporaryPathFor(p).parent_path(), dir_);
+  EXPECT_EQ(temporaryPathFor(p).filename().string().rfind(".frame.png.", 0), 0u);
+}
+
+}  // namespace
+}  // namespace faceanim::core
