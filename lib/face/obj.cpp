@@ -178,18 +178,26 @@ std::vector<ObjObject> parseObj(std::string_view text, const std::string& fileNa
 }
 
 void appendObjObject(std::string& out, std::string_view name, const TriMesh& mesh,
-                     std::size_t vertexBase) {
+                     std::size_t vertexBase, const ObjPart& part) {
   out += fmt::format("o {}\n", name);
-  for (const glm::vec3& p : mesh.positions) out += fmt::format("v {} {} {}\n", p.x, p.y, p.z);
+  if (part.group) out += fmt::format("g {}\n", name);
+  const std::span<const glm::vec3> positions = part.positions.empty() ? mesh.positions : part.positions;
+  for (const glm::vec3& p : positions) out += fmt::format("v {} {} {}\n", p.x, p.y, p.z);
+  for (const glm::vec3& n : part.normals) out += fmt::format("vn {} {} {}\n", n.x, n.y, n.z);
   Material current = Material::kCount;
   for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
-    if (mesh.materials[i] != current) {
-      current = mesh.materials[i];
+    const Material m = i < mesh.materials.size() ? mesh.materials[i] : Material::kSkin;
+    if (m != current) {
+      current = m;
       out += fmt::format("usemtl {}\n", materialName(current));
     }
     const glm::uvec3& t = mesh.triangles[i];
-    out += fmt::format("f {} {} {}\n", vertexBase + t.x + 1, vertexBase + t.y + 1,
-                       vertexBase + t.z + 1);
+    const std::size_t a = vertexBase + t.x + 1, b = vertexBase + t.y + 1, c = vertexBase + t.z + 1;
+    if (part.normals.empty()) {
+      out += fmt::format("f {} {} {}\n", a, b, c);
+    } else {
+      out += fmt::format("f {}//{} {}//{} {}//{}\n", a, a, b, b, c, c);
+    }
   }
 }
 

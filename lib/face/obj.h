@@ -1,5 +1,6 @@
 #pragma once
 
+#include <span>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -28,10 +29,23 @@ struct ObjObject {
 std::vector<ObjObject> parseObj(std::string_view text, const std::string& fileName,
                                 core::Diagnostics& diagnostics);
 
+/// What appendObjObject writes of a mesh besides its triangles and materials.
+struct ObjPart {
+  /// The vertices, one per mesh vertex (a deformed pose); empty: the mesh's own.
+  std::span<const glm::vec3> positions;
+  /// When not empty, one per vertex: `vn` lines, and faces as `f a//a b//b c//c`.
+  std::span<const glm::vec3> normals;
+  bool group = false;  ///< a `g NAME` line after `o NAME` (mesh tools group by it)
+};
+
 /// Appends `mesh` as object `name` to an OBJ text whose earlier objects hold
-/// `vertexBase` vertices in all; positions are written with the shortest exact
-/// representation, so a write/parse round trip gives the same floats.
+/// `vertexBase` vertices in all: `o NAME`, `v` per vertex, `usemtl NAME`
+/// (materialName) before each run of triangles of one material (a triangle past the
+/// material list counts as skin), `f` per triangle, counter-clockwise seen from
+/// outside. Numbers are written in their shortest exact form, so a write/parse round
+/// trip gives the same floats. The one OBJ writer: the face files and `pose
+/// --export-obj` both use it.
 void appendObjObject(std::string& out, std::string_view name, const TriMesh& mesh,
-                     std::size_t vertexBase);
+                     std::size_t vertexBase, const ObjPart& part = {});
 
 }  // namespace faceanim::face

@@ -9,29 +9,18 @@
 #include "core/error.h"
 #include "core/file_io.h"
 #include "deform/normals.h"
+#include "face/obj.h"
 
 namespace faceanim::output {
 
 namespace {
 
-/// Appends one part; `base` counts the vertices written before it (OBJ is 1-based).
+/// Appends one part (face::appendObjObject) unless it is empty; `base` counts the
+/// vertices written before it (OBJ is 1-based).
 void appendPart(std::string& out, std::string_view name, std::span<const glm::vec3> positions,
                 std::span<const glm::vec3> normals, const face::TriMesh& mesh, size_t& base) {
   if (positions.empty() || mesh.triangles.empty()) return;
-  out += fmt::format("o {}\ng {}\n", name, name);
-  for (const glm::vec3& p : positions) out += fmt::format("v {} {} {}\n", p.x, p.y, p.z);
-  for (const glm::vec3& n : normals) out += fmt::format("vn {} {} {}\n", n.x, n.y, n.z);
-  face::Material current = face::Material::kCount;
-  for (size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const face::Material m = t < mesh.materials.size() ? mesh.materials[t] : face::Material::kSkin;
-    if (m != current) {
-      out += fmt::format("usemtl {}\n", face::materialName(m));
-      current = m;
-    }
-    const glm::uvec3& tri = mesh.triangles[t];
-    const size_t a = base + tri.x + 1, b = base + tri.y + 1, c = base + tri.z + 1;
-    out += fmt::format("f {}//{} {}//{} {}//{}\n", a, a, b, b, c, c);
-  }
+  face::appendObjObject(out, name, mesh, base, {positions, normals, true});
   base += positions.size();
 }
 
