@@ -18,6 +18,7 @@
 #include "face/face.h"
 #include "face/face_io.h"
 #include "render/scene.h"
+#include "text/turkish.h"
 
 namespace faceanim::app {
 
@@ -98,21 +99,9 @@ inline SpeechInputs loadSpeechInputs(const std::string& facePath, const std::str
 inline const anim::MouthShape& letterShapeFor(const anim::LetterDatabase& letters, const std::string& arg,
                                               std::string_view option = "--letter") {
   if (const int s = letters.findShape(arg); s >= 0) return letters.shape(s);
-  std::u32string cps = core::decodeLossy(arg);
+  const std::u32string cps = core::decodeLossy(arg);
   if (cps.size() == 1) {
-    char32_t c = cps[0];
-    switch (c) {
-      case U'I': c = U'ı'; break;
-      case U'İ': c = U'i'; break;
-      case U'Ç': c = U'ç'; break;
-      case U'Ğ': c = U'ğ'; break;
-      case U'Ö': c = U'ö'; break;
-      case U'Ş': c = U'ş'; break;
-      case U'Ü': c = U'ü'; break;
-      default:
-        if (c >= U'A' && c <= U'Z') c = c - U'A' + U'a';
-    }
-    if (const anim::LetterEntry* e = letters.letter(c)) {
+    if (const anim::LetterEntry* e = letters.letter(text::turkishLower(cps[0]))) {
       if (e->shape < 0) {
         throw core::InputError(fmt::format(
             "{}: error: \"{}\" has no mouth shape of its own (it lengthens the vowel before it)", option, arg));

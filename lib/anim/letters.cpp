@@ -2,7 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <optional>
 
 #include "core/diagnostics.h"
@@ -11,6 +10,7 @@
 #include "core/paths.h"
 #include "core/toml_reader.h"
 #include "core/utf8.h"
+#include "text/turkish.h"
 
 namespace faceanim::anim {
 namespace {
@@ -92,13 +92,6 @@ RigLimits standardRig() {
   return rig;
 }
 
-const std::vector<char32_t>& LetterDatabase::turkishLetters() {
-  static const std::vector<char32_t> kLetters = {
-      U'a', U'b', U'c', U'ç', U'd', U'e', U'f', U'g', U'ğ', U'h', U'ı', U'i', U'j', U'k', U'l',
-      U'm', U'n', U'o', U'ö', U'p', U'r', U's', U'ş', U't', U'u', U'ü', U'v', U'y', U'z'};
-  return kLetters;
-}
-
 LetterDatabase LetterDatabase::load(const std::filesystem::path& path, const RigLimits& rig) {
   return parse(core::readFile(path), path.string(), rig);
 }
@@ -144,10 +137,9 @@ LetterDatabase LetterDatabase::parse(std::string_view text, const std::string& s
   };
 
   if (auto letters = root.table("letters", core::Need::kRequired)) {
-    const auto& alphabet = turkishLetters();
     for (const core::TomlEntry& e : letters->entries()) {
       const std::u32string cps = core::decodeLossy(e.name());
-      if (cps.size() != 1 || std::find(alphabet.begin(), alphabet.end(), cps[0]) == alphabet.end()) {
+      if (cps.size() != 1 || !text::isTurkishLetter(cps[0])) {
         doc.error(e.key->source(),
                   fmt::format("\"{}\" is not a lower-case letter of the Turkish alphabet", e.name()));
         continue;
@@ -156,7 +148,7 @@ LetterDatabase LetterDatabase::parse(std::string_view text, const std::string& s
         db.letters_[cps[0]] = LetterEntry{*index, doc.loc(e.key->source())};
       }
     }
-    for (char32_t c : alphabet) {
+    for (char32_t c : text::kTurkishLetters) {
       if (!db.letters_.count(c) && !letters->peek(core::toUtf8(c))) letters->missing(core::toUtf8(c));
     }
     letters->finish();

@@ -71,9 +71,6 @@ struct LetterEntry {
 /// The letter database (data/letters.toml; its header documents the format).
 class LetterDatabase {
  public:
-  /// The 29 letters of the Turkish alphabet, in alphabetical order.
-  static const std::vector<char32_t>& turkishLetters();
-
   /// Reads and validates a letter file against a rig. Every problem (unknown key,
   /// unknown muscle, shape or letter, wrong type, value out of range, a missing letter)
   /// is collected and thrown together as core::InputError with file:line:column;

@@ -5,6 +5,7 @@
 
 #include "core/error.h"
 #include "core/utf8.h"
+#include "text/turkish.h"
 
 namespace faceanim::anim {
 namespace {
@@ -35,7 +36,7 @@ std::string firstError(const std::string& text, const RigLimits& rig = standardR
 std::string minimal(const std::string& shapeBody = "jaw_deg = 1.0", const std::string& extra = "") {
   std::string s = "[shapes.x]\n" + shapeBody + "\n[pauses]\nrest = \"x\"\nshort = \"x\"\nlong = \"x\"\n";
   s += "[letters]\n";
-  for (char32_t c : LetterDatabase::turkishLetters()) {
+  for (char32_t c : text::kTurkishLetters) {
     const std::string u8 = core::toUtf8(c);
     s += "\"" + u8 + "\" = \"x\"\n";
   }
@@ -44,8 +45,8 @@ std::string minimal(const std::string& shapeBody = "jaw_deg = 1.0", const std::s
 
 TEST(Letters, EveryTurkishLetterHasAShapeOrKeepsThePrevious) {
   const LetterDatabase& db = bundled();
-  EXPECT_EQ(LetterDatabase::turkishLetters().size(), 29u);
-  for (char32_t c : LetterDatabase::turkishLetters()) {
+  EXPECT_EQ(text::kTurkishLetters.size(), 29u);
+  for (char32_t c : text::kTurkishLetters) {
     const LetterEntry* e = db.letter(c);
     ASSERT_NE(e, nullptr) << static_cast<unsigned>(c);
     if (c == U'ğ') {

@@ -91,6 +91,11 @@ bool isTurkishLetter(char32_t c) { return kTurkishLetters.find(c) != std::u32str
 
 bool isVowel(char32_t c) { return std::u32string_view(U"aeıioöuü").find(c) != std::u32string_view::npos; }
 
+char32_t turkishLower(char32_t c) {
+  const std::u32string_view l = lookup(kLetters, c);
+  return l.empty() ? c : l[0];
+}
+
 CharInfo classify(char32_t c) {
   if (auto l = lookup(kLetters, c); !l.empty()) return {CharClass::kLetter, l};
   if (auto l = lookup(kCircumflex, c); !l.empty()) return {CharClass::kCircumflex, l};

@@ -43,6 +43,10 @@ struct CharInfo {
 /// Classifies a code point. Upper case follows Turkish rules: I → ı, İ → i.
 CharInfo classify(char32_t c);
 
+/// The lower case of a Turkish letter in either case (Turkish rules: I → ı, İ → i,
+/// Ç → ç, ...); any other character unchanged.
+char32_t turkishLower(char32_t c);
+
 /// Composes a letter with a following combining mark as Turkish text written in
 /// decomposed form (NFD) needs: c/s + cedilla → ç/ş, g + breve → ğ, o/u + diaeresis →
 /// ö/ü, I/i + dot above → i, a/i/u + circumflex → a/i/u. Returns 0 when the pair is not

@@ -20,6 +20,16 @@ TEST(Turkish, HasTwentyNineLettersAndEightVowels) {
   EXPECT_FALSE(isTurkishLetter(U'x'));
 }
 
+TEST(Turkish, LowerCaseFollowsTurkishRules) {
+  EXPECT_EQ(turkishLower(U'I'), U'ı');
+  EXPECT_EQ(turkishLower(U'İ'), U'i');
+  EXPECT_EQ(turkishLower(U'Ğ'), U'ğ');
+  EXPECT_EQ(turkishLower(U'A'), U'a');
+  EXPECT_EQ(turkishLower(U'ş'), U'ş');
+  EXPECT_EQ(turkishLower(U'Q'), U'Q');  // not a Turkish letter
+  EXPECT_EQ(turkishLower(U'-'), U'-');
+}
+
 TEST(Turkish, CapitalsFollowTurkishRules) {
   EXPECT_EQ(classify(U'I').letters, U"ı");
   EXPECT_EQ(classify(U'İ').letters, U"i");
