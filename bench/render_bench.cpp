@@ -22,6 +22,7 @@
 #include "face/face_io.h"
 #include "output/frame_writer.h"
 #include "output/image_writer.h"
+#include "render/brdf.h"
 #include "render/camera.h"
 #include "render/renderer.h"
 #include "render/test_face.h"

@@ -1,8 +1,17 @@
 add_library(faceanim_render STATIC
+  brdf.cpp
   camera.cpp
+  device.cpp
+  geometry.cpp
+  integrator.cpp
+  lights.cpp
+  occlusion.cpp
   renderer.cpp
+  sampling.cpp
   scene.cpp
-  test_face.cpp)
+  skin_zones.cpp
+  test_face.cpp
+  tiles.cpp)
 target_include_directories(faceanim_render PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(faceanim_render
   PUBLIC faceanim_deform faceanim_face faceanim_core embree TBB::tbb glm::glm
@@ -18,5 +27,6 @@ target_link_libraries(faceanim_render_test PRIVATE faceanim_render)
 # The tracing loop: -O3 and no errno from sqrt (its result is IEEE-exact either way), so
 # sqrtss needs no branch to libm. Neither changes a bit of the output (no fast-math, no
 # FMA contraction on x86-64's SSE2 baseline); checked against a build without them.
-set_source_files_properties(renderer.cpp PROPERTIES
+set_source_files_properties(brdf.cpp geometry.cpp integrator.cpp lights.cpp occlusion.cpp
+  renderer.cpp sampling.cpp skin_zones.cpp tiles.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")

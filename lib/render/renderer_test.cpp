@@ -10,6 +10,8 @@
 
 #include "core/error.h"
 #include "deform/normals.h"
+#include "render/brdf.h"
+#include "render/skin_zones.h"
 #include "render/terminator.h"
 #include "render/test_face.h"
 

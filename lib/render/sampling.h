@@ -1,10 +1,21 @@
 #pragma once
 
+// Sample patterns: per-pixel seeds, Kensler's correlated multi-jittered points, the
+// concentric disc mapping, tangent frames, and the tables of patterns the renderer
+// draws its pixel, light and occlusion samples from.
+
+#include <array>
 #include <cmath>
 #include <cstdint>
+#include <vector>
+
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 
 namespace faceanim::render {
+
+/// The seed every pattern of the renderer is derived from.
+constexpr std::uint32_t kSceneSeed = 0x5eed1234U;
 
 /// A 32-bit integer hash (Chris Wellons' "lowbias32"), for per-pixel seeds.
 inline std::uint32_t hash32(std::uint32_t x) {
@@ -97,5 +108,64 @@ inline glm::vec2 concentricDisc(glm::vec2 u) {
   const float phi = 2.0f * kQuarterPi - kQuarterPi * (a / b);
   return {b * std::cos(phi), b * std::sin(phi)};
 }
+
+/// A tangent frame (t, b) around unit n (Duff et al. 2017, "Building an Orthonormal
+/// Basis, Revisited", Listing 3).
+inline void orthonormalBasis(glm::vec3 n, glm::vec3& t, glm::vec3& b) {
+  const float sign = std::copysign(1.0f, n.z);
+  const float a = -1.0f / (sign + n.z);
+  const float c = n.x * n.y * a;
+  t = {1.0f + sign * n.x * n.x * a, sign * c, -sign * n.x};
+  b = {c, sign + n.y * n.y * a, -n.y};
+}
+
+/// `d` turned by the unit rotation `rot` = (cos, sin).
+inline glm::vec2 rotate(glm::vec2 rot, glm::vec2 d) {
+  return {rot.x * d.x - rot.y * d.y, rot.y * d.x + rot.x * d.y};
+}
+
+/// The renderer's sample tables: kPatterns correlated multi-jittered sets of spp points
+/// for pixel positions and as many, mapped to the unit disc, for light positions (a
+/// pixel picks one of each by its seed: a cheap table instead of hashing every sample),
+/// and kRotations unit rotations that turn light and occlusion patterns.
+class SamplePatterns {
+ public:
+  static constexpr std::uint32_t kPatterns = 256;
+  static constexpr std::uint32_t kRotations = 64;
+
+  SamplePatterns();
+
+  /// Builds the tables for `spp` samples per pixel (nothing to do if they are).
+  void prepare(int spp);
+  std::uint32_t spp() const { return spp_; }
+
+  /// The spp sub-pixel positions in [0, 1)² of the pixel with seed `seed`.
+  const glm::vec2* pixel(std::uint32_t seed) const { return &pixelPatterns_[(seed % kPatterns) * spp_]; }
+
+  /// Sample k's point on the unit disc of light `li` at the pixel with seed `seed` and
+  /// dither rotation `rot0` (pixelRotation): each light takes its own pattern and turn.
+  glm::vec2 lightDisc(std::uint32_t seed, std::uint32_t rot0, std::uint32_t li, std::uint32_t k) const {
+    const glm::vec2 d = lightPatterns_[((seed >> 8) + 97U * li) % kPatterns * spp_ + k];
+    return rotate(rotation(rot0 + 23U * li), d);
+  }
+
+  /// Rotation i (mod kRotations) of kRotations evenly spaced ones.
+  glm::vec2 rotation(std::uint32_t i) const { return rotations_[i % kRotations]; }
+
+  /// The dither rotation of pixel (x, y): the light samples of neighbouring pixels are
+  /// turned by a plastic-constant dither (Roberts' R2 sequence over pixels), so
+  /// penumbrae look evenly grained.
+  static std::uint32_t pixelRotation(int x, int y) {
+    const double r2 = static_cast<double>(x) * 0.7548776662466927 +
+                      static_cast<double>(y) * 0.5698402909980532;
+    return static_cast<std::uint32_t>((r2 - std::floor(r2)) * kRotations);
+  }
+
+ private:
+  std::uint32_t spp_ = 0;
+  std::vector<glm::vec2> pixelPatterns_;
+  std::vector<glm::vec2> lightPatterns_;
+  std::array<glm::vec2, kRotations> rotations_{};
+};
 
 }  // namespace faceanim::render

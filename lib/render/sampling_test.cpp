@@ -2,7 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
+
+#include <glm/geometric.hpp>
 
 namespace faceanim::render {
 namespace {
@@ -45,6 +48,40 @@ TEST(Sampling, ConcentricDiscStaysInside) {
       EXPECT_LE(d.x * d.x + d.y * d.y, 1.0001f);
     }
   }
+}
+
+TEST(Sampling, OrthonormalBasisIsOrthonormal) {
+  for (const glm::vec3 n : {glm::vec3(0, 0, 1), glm::vec3(0, 0, -1), glm::vec3(1, 0, 0),
+                            glm::normalize(glm::vec3(0.3f, -0.8f, 0.2f))}) {
+    glm::vec3 t, b;
+    orthonormalBasis(n, t, b);
+    EXPECT_NEAR(glm::length(t), 1.0f, 1e-6f);
+    EXPECT_NEAR(glm::length(b), 1.0f, 1e-6f);
+    EXPECT_NEAR(glm::dot(t, n), 0.0f, 1e-6f);
+    EXPECT_NEAR(glm::dot(b, n), 0.0f, 1e-6f);
+    EXPECT_NEAR(glm::dot(t, b), 0.0f, 1e-6f);
+  }
+}
+
+TEST(Sampling, PatternsHaveOnePointPerSampleInsideThePixel) {
+  SamplePatterns p;
+  p.prepare(4);
+  EXPECT_EQ(p.spp(), 4U);
+  for (std::uint32_t seed : {0U, 1U, 255U, 0xdeadbeefU}) {
+    const glm::vec2* px = p.pixel(seed);
+    for (std::uint32_t k = 0; k < 4; ++k) {
+      EXPECT_GE(px[k].x, 0.0f);
+      EXPECT_LT(px[k].x, 1.0f);
+      EXPECT_GE(px[k].y, 0.0f);
+      EXPECT_LT(px[k].y, 1.0f);
+      const glm::vec2 d = p.lightDisc(seed, 5U, 2U, k);
+      EXPECT_LE(glm::dot(d, d), 1.0001f);
+    }
+  }
+  // Rotations are unit and wrap around.
+  EXPECT_NEAR(glm::length(p.rotation(17U)), 1.0f, 1e-6f);
+  EXPECT_EQ(p.rotation(3U), p.rotation(3U + SamplePatterns::kRotations));
+  EXPECT_LT(SamplePatterns::pixelRotation(12, 34), SamplePatterns::kRotations);
 }
 
 }  // namespace

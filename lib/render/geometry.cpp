@@ -1,0 +1,246 @@
+#include "render/geometry.h"
+
+#include <fmt/format.h>
+
+#include <cstring>
+
+#include <glm/geometric.hpp>
+#include <glm/matrix.hpp>
+
+#include "core/error.h"
+#include "deform/normals.h"
+#include "render/device.h"
+#include "render/skin_zones.h"
+#include "render/terminator.h"
+
+namespace faceanim::render {
+
+namespace {
+
+/// A triangle geometry holding a copy of `mesh`'s triangles and positions.
+RTCGeometry newTriangles(RTCDevice device, const face::TriMesh& mesh, RTCBuildQuality quality,
+                         float** vertexBuffer) {
+  RTCGeometry g = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_TRIANGLE);
+  auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(
+      g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.positions.size()));
+  auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+      g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangles.size()));
+  if (v == nullptr || idx == nullptr) {
+    rtcReleaseGeometry(g);
+    Device::get().check("allocating geometry buffers");
+    throw core::InternalError("Embree returned no geometry buffer");
+  }
+  std::memcpy(v, mesh.positions.data(), mesh.positions.size() * sizeof(glm::vec3));
+  for (std::size_t i = 0; i < mesh.triangles.size(); ++i) {
+    const glm::uvec3& t = mesh.triangles[i];
+    if (t.x >= mesh.positions.size() || t.y >= mesh.positions.size() ||
+        t.z >= mesh.positions.size()) {
+      rtcReleaseGeometry(g);
+      throw core::InternalError(fmt::format("triangle {} indexes a vertex out of range", i));
+    }
+    idx[3 * i] = t.x;
+    idx[3 * i + 1] = t.y;
+    idx[3 * i + 2] = t.z;
+  }
+  rtcSetGeometryBuildQuality(g, quality);
+  rtcCommitGeometry(g);
+  if (vertexBuffer != nullptr) *vertexBuffer = v;
+  return g;
+}
+
+glm::mat3 normalMatrixOf(const glm::mat4& m) { return glm::transpose(glm::inverse(glm::mat3(m))); }
+
+}  // namespace
+
+FaceGeometry::FaceGeometry(const face::Face& face) : face_(face), device_(Device::get().handle()) {
+  top_ = rtcNewScene(device_);
+  rtcSetSceneFlags(top_, RTC_SCENE_FLAG_DYNAMIC);
+  rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);
+
+  if (!face.skin.triangles.empty()) {
+    // Refit beats a rebuild for a deforming mesh of fixed topology (docs/performance.md, "Renderer stages").
+    skinGeom_ = newTriangles(device_, face.skin, RTC_BUILD_QUALITY_REFIT, &skinVertices_);
+    geometries_.push_back(skinGeom_);
+    skinPart_ = addPart(face.skin, reinterpret_cast<const glm::vec3*>(skinVertices_), false);
+    // At rest, so that the zones move with the skin.
+    std::vector<glm::vec2>& zones = parts_[static_cast<std::size_t>(skinPart_)].zones;
+    zones.reserve(face.skin.positions.size());
+    for (const glm::vec3& p : face.skin.positions) zones.push_back(skinZones(face, p));
+    attachTop(skinGeom_, skinPart_);
+    parts_[static_cast<std::size_t>(skinPart_)].occludable = true;
+  }
+  if (!face.upperTeeth.triangles.empty()) {
+    RTCGeometry g = newTriangles(device_, face.upperTeeth, RTC_BUILD_QUALITY_HIGH, nullptr);
+    geometries_.push_back(g);
+    const int part = addPart(face.upperTeeth, face.upperTeeth.positions.data(), false);
+    parts_[static_cast<std::size_t>(part)].occludable = true;
+    attachTop(g, part);
+  }
+  if (!face.lowerTeeth.triangles.empty()) {
+    RTCScene child = nullptr;
+    lowerTeethInst_ = addInstance(face.lowerTeeth, child, lowerTeethPart_);
+    parts_[static_cast<std::size_t>(lowerTeethPart_)].occludable = true;
+  }
+  if (!face.eyeball.triangles.empty()) {
+    RTCScene child = nullptr;
+    for (std::size_t i = 0; i < 2; ++i) {
+      eyeInst_[i] = addInstance(face.eyeball, child, eyePart_[i]);
+      // The cornea's centre of curvature is ~5.5 mm in front of a 12 mm eyeball's.
+      parts_[static_cast<std::size_t>(eyePart_[i])].corneaOffsetMm = 0.45f * face.eyes[i].radiusMm;
+    }
+  }
+  Device::get().check("building the scene");
+}
+
+FaceGeometry::~FaceGeometry() {
+  for (RTCGeometry g : geometries_) rtcReleaseGeometry(g);
+  for (RTCScene s : childScenes_) rtcReleaseScene(s);
+  if (top_ != nullptr) rtcReleaseScene(top_);
+}
+
+void FaceGeometry::attachTop(RTCGeometry g, int part) {
+  const unsigned id = rtcAttachGeometry(top_, g);
+  if (partOfTopGeom_.size() <= id) partOfTopGeom_.resize(id + 1, -1);
+  partOfTopGeom_[id] = part;
+}
+
+int FaceGeometry::addPart(const face::TriMesh& mesh, const glm::vec3* positions, bool instanced) {
+  Part p;
+  p.mesh = &mesh;
+  p.positions = positions;
+  p.instanced = instanced;
+  deform::computeVertexNormals(mesh.positions, mesh.triangles, p.normals);
+  parts_.push_back(std::move(p));
+  return static_cast<int>(parts_.size()) - 1;
+}
+
+/// A rigid mesh in its own scene (made on first use), placed by an instance in the top
+/// scene.
+RTCGeometry FaceGeometry::addInstance(const face::TriMesh& mesh, RTCScene& child, int& part) {
+  if (child == nullptr) {
+    child = rtcNewScene(device_);
+    childScenes_.push_back(child);
+    RTCGeometry g = newTriangles(device_, mesh, RTC_BUILD_QUALITY_HIGH, nullptr);
+    rtcAttachGeometry(child, g);
+    geometries_.push_back(g);
+    rtcCommitScene(child);
+  }
+  part = addPart(mesh, mesh.positions.data(), true);
+  RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(inst, child);
+  rtcSetGeometryTimeStepCount(inst, 1);
+  const glm::mat4 identity(1.0f);
+  rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &identity[0][0]);
+  rtcCommitGeometry(inst);
+  geometries_.push_back(inst);
+  attachTop(inst, part);
+  return inst;
+}
+
+void FaceGeometry::setTransform(RTCGeometry inst, int part, const glm::mat4& m) {
+  rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &m[0][0]);
+  rtcCommitGeometry(inst);
+  parts_[static_cast<std::size_t>(part)].toWorld = m;
+  parts_[static_cast<std::size_t>(part)].normalToWorld = normalMatrixOf(m);
+}
+
+void FaceGeometry::setPose(const deform::Pose& pose) {
+  if (skinGeom_ != nullptr) {
+    if (pose.skinPositions.size() != face_.skin.positions.size() ||
+        pose.skinNormals.size() != face_.skin.positions.size()) {
+      throw core::InternalError(fmt::format(
+          "pose has {} positions and {} normals for a skin of {} vertices",
+          pose.skinPositions.size(), pose.skinNormals.size(), face_.skin.positions.size()));
+    }
+    std::memcpy(skinVertices_, pose.skinPositions.data(),
+                pose.skinPositions.size() * sizeof(glm::vec3));
+    parts_[static_cast<std::size_t>(skinPart_)].normals = pose.skinNormals;
+    rtcUpdateGeometryBuffer(skinGeom_, RTC_BUFFER_TYPE_VERTEX, 0);
+    rtcCommitGeometry(skinGeom_);
+  }
+  if (lowerTeethInst_ != nullptr) setTransform(lowerTeethInst_, lowerTeethPart_, pose.lowerTeeth);
+  for (std::size_t i = 0; i < 2; ++i) {
+    if (eyeInst_[i] != nullptr) setTransform(eyeInst_[i], eyePart_[i], pose.eyes[i]);
+  }
+}
+
+void FaceGeometry::commit() {
+  rtcCommitScene(top_);
+  Device::get().check("committing the scene");
+}
+
+glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary, face::Material material,
+                        glm::vec3 p) {
+  if (part.corneaOffsetMm > 0.0f &&
+      (material == face::Material::kIris || material == face::Material::kPupil)) {
+    // A flat or slightly domed iris seen through a curved cornea: shade it with the
+    // cornea's normal, which puts the key light's highlight near the pupil.
+    return p - glm::vec3(0.0f, 0.0f, part.corneaOffsetMm);
+  }
+  return bary.x * part.normals[tri.x] + bary.y * part.normals[tri.y] + bary.z * part.normals[tri.z];
+}
+
+Hit FaceGeometry::surface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
+  const Part& part = parts_[static_cast<std::size_t>(partIndex(rh))];
+  const glm::uvec3 tri = part.mesh->triangles[rh.hit.primID];
+  const float u = rh.hit.u;
+  const float v = rh.hit.v;
+  const float w = 1.0f - u - v;
+  const glm::vec3 p0 = part.positions[tri.x];
+  const glm::vec3 p1 = part.positions[tri.y];
+  const glm::vec3 p2 = part.positions[tri.z];
+  glm::vec3 p = w * p0 + u * p1 + v * p2;
+  glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
+  const face::Material material = rh.hit.primID < part.mesh->materials.size()
+                                      ? part.mesh->materials[rh.hit.primID]
+                                      : face::Material::kSkin;
+  glm::vec3 n = shadingNormal(part, tri, {w, u, v}, material, p);
+  if (part.instanced) {
+    p = glm::vec3(part.toWorld * glm::vec4(p, 1.0f));
+    ng = part.normalToWorld * ng;
+    n = part.normalToWorld * n;
+  }
+  const glm::vec3 dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+  const float ngLen = glm::length(ng);
+  ng = ngLen > 0.0f ? ng / ngLen : -dir;
+  if (glm::dot(ng, dir) > 0.0f) ng = -ng;
+  const float nLen = glm::length(n);
+  n = nLen > 0.0f ? n / nLen : ng;
+  const bool flipped = glm::dot(n, ng) < 0.0f;
+  if (flipped) n = -n;
+  if (shadowOrigin != nullptr) {
+    const float sign = flipped ? -1.0f : 1.0f;
+    glm::vec3 q = terminatorOrigin(
+        {p0, p1, p2},
+        {sign * part.normals[tri.x], sign * part.normals[tri.y], sign * part.normals[tri.z]},
+        {w, u, v});
+    if (part.instanced) q = glm::vec3(part.toWorld * glm::vec4(q, 1.0f));
+    *shadowOrigin = q + ng * kShadowOffsetMm;
+  }
+  Hit h;
+  h.distance = rh.ray.tfar;
+  h.position = p;
+  h.normal = n;
+  h.geometricNormal = ng;
+  h.material = material;
+  h.backFacing = flipped;
+  if (!part.ao.empty()) h.ao = w * part.ao[tri.x] + u * part.ao[tri.y] + v * part.ao[tri.z];
+  if (!part.zones.empty() && material == face::Material::kSkin) {
+    const glm::vec2 z = w * part.zones[tri.x] + u * part.zones[tri.y] + v * part.zones[tri.z];
+    h.oil = z.x;
+    h.flush = z.y;
+  }
+  return h;
+}
+
+glm::vec3 FaceGeometry::outwardFacetNormal(const RTCRayHit& rh) const {
+  const Part& part = parts_[static_cast<std::size_t>(partIndex(rh))];
+  const glm::uvec3 tri = part.mesh->triangles[rh.hit.primID];
+  const glm::vec3 p0 = part.positions[tri.x];
+  glm::vec3 ng = glm::cross(part.positions[tri.y] - p0, part.positions[tri.z] - p0);
+  const glm::vec3 ns = part.normals[tri.x] + part.normals[tri.y] + part.normals[tri.z];
+  if (glm::dot(ng, ns) < 0.0f) ng = -ng;
+  return part.instanced ? part.normalToWorld * ng : ng;
+}
+
+}  // namespace faceanim::render

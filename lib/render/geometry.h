@@ -1,0 +1,111 @@
+#pragma once
+
+// The face in Embree: the skin as one triangle geometry whose vertex buffer is replaced
+// every frame and refitted, the upper teeth static, the lower teeth and the two eyes
+// instances of their own scenes moved by the pose's transforms; and what a ray that
+// hits it has hit.
+
+#include <embree3/rtcore.h>
+
+#include <array>
+#include <vector>
+
+#include <glm/mat3x3.hpp>
+#include <glm/mat4x4.hpp>
+#include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
+
+#include "deform/pose.h"
+#include "face/face.h"
+#include "render/hit.h"
+
+namespace faceanim::render {
+
+/// How far rays start off the surface they leave (shadow rays, occlusion rays).
+constexpr float kShadowOffsetMm = 0.02f;
+
+/// One mesh of the scene and what shading needs of it per vertex.
+struct Part {
+  const face::TriMesh* mesh = nullptr;
+  const glm::vec3* positions = nullptr;  ///< object space (Embree's buffer for the skin)
+  std::vector<glm::vec3> normals;        ///< object space vertex normals
+  bool instanced = false;
+  /// An eyeball: iris and pupil are shaded with the normal of the cornea's bulge,
+  /// a sphere centred this far in front of the eyeball's centre (its own +z).
+  float corneaOffsetMm = 0.0f;
+  std::vector<glm::vec2> zones;  ///< the skin's per-vertex (oil, flush), see skinZones
+  bool occludable = false;       ///< gets per-vertex ambient occlusion (skin, teeth)
+  std::vector<float> ao;         ///< per vertex, 1 = open; empty = no occlusion
+  glm::mat4 toWorld{1.0f};
+  glm::mat3 normalToWorld{1.0f};
+};
+
+/// The Embree scene of one face. Build and commit it inside the task arena that will
+/// trace it (Embree builds with TBB).
+class FaceGeometry {
+ public:
+  /// Builds the scene of `face` (which must outlive it); core::InternalError if Embree
+  /// fails.
+  explicit FaceGeometry(const face::Face& face);
+  ~FaceGeometry();
+  FaceGeometry(const FaceGeometry&) = delete;
+  FaceGeometry& operator=(const FaceGeometry&) = delete;
+
+  /// Moves the skin, the lower teeth and the eyes to `pose` (sizes must match the face:
+  /// otherwise core::InternalError). commit() before tracing.
+  void setPose(const deform::Pose& pose);
+  /// Rebuilds the top-level scene after setPose.
+  void commit();
+
+  RTCScene scene() const { return top_; }
+  std::vector<Part>& parts() { return parts_; }
+  const std::vector<Part>& parts() const { return parts_; }
+
+  /// The part a ray hit.
+  int partIndex(const RTCRayHit& rh) const {
+    const unsigned topId = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
+    return partOfTopGeom_[topId];
+  }
+
+  /// The surface at a hit, in world space. `shadowOrigin`, when given, receives where
+  /// shadow rays that leave the facet's plane should start: the hit moved onto the
+  /// smooth surface that the vertex normals describe (terminatorOrigin, Hanika 2021), so
+  /// that coarse facets do not shadow their neighbours' smooth shading, and lifted off it
+  /// along the geometric normal.
+  Hit surface(const RTCRayHit& rh, glm::vec3* shadowOrigin = nullptr) const;
+
+  /// The outward (vertex normals' side) normal of the facet a ray hit, world space, not
+  /// unit.
+  glm::vec3 outwardFacetNormal(const RTCRayHit& rh) const;
+
+ private:
+  void attachTop(RTCGeometry g, int part);
+  int addPart(const face::TriMesh& mesh, const glm::vec3* positions, bool instanced);
+  RTCGeometry addInstance(const face::TriMesh& mesh, RTCScene& child, int& part);
+  void setTransform(RTCGeometry inst, int part, const glm::mat4& m);
+
+  const face::Face& face_;
+  RTCDevice device_ = nullptr;
+  RTCScene top_ = nullptr;
+  std::vector<RTCScene> childScenes_;
+  std::vector<RTCGeometry> geometries_;
+  std::vector<Part> parts_;
+  std::vector<int> partOfTopGeom_;  ///< top-level geometry id → part index (-1 none)
+  RTCGeometry skinGeom_ = nullptr;
+  float* skinVertices_ = nullptr;
+  int skinPart_ = -1;
+  int lowerTeethPart_ = -1;
+  std::array<int, 2> eyePart_{-1, -1};
+  std::array<RTCGeometry, 2> eyeInst_{nullptr, nullptr};
+  RTCGeometry lowerTeethInst_ = nullptr;
+};
+
+/// The shading normal at barycentrics `bary` = (b₀, b₁, b₂) of triangle `tri` of
+/// `part`, in object space and not unit: the vertex normals blended, or on an eyeball's
+/// iris and pupil the normal of the cornea's bulge at object-space point `p`. This is
+/// the one place that decides the shading normal; FaceGeometry::surface only carries it
+/// to world space, normalises it and turns it to the geometric normal's side.
+glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary, face::Material material,
+                        glm::vec3 p);
+
+}  // namespace faceanim::render

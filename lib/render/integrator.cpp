@@ -1,0 +1,266 @@
+#include "render/integrator.h"
+
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+#include "render/device.h"
+#include "render/terminator.h"
+
+namespace faceanim::render {
+
+namespace {
+
+/// The direction a shadow ray tests: the light's, raised to at least ~3° above the
+/// surface's tangent plane. Past the terminator, where only wrapped light arrives,
+/// the ray then skims the surface instead of entering it: other geometry (the nose
+/// over the lip) still shadows the wrapped light, the surface itself does not.
+glm::vec3 aboveHorizon(glm::vec3 toLight, glm::vec3 n) {
+  constexpr float kMinSin = 0.05f;
+  const float d = glm::dot(toLight, n);
+  if (d >= kMinSin) return toLight;
+  return glm::normalize(toLight + (kMinSin - d) * n);
+}
+
+bool isBlack(glm::vec3 c) { return c.x <= 0.0f && c.y <= 0.0f && c.z <= 0.0f; }
+
+}  // namespace
+
+void TileScratch::reset(std::size_t count) {
+  rays.resize(count);
+  colour.assign(count, glm::vec3(0.0f));
+  shadowRays.clear();
+  pending.clear();
+  pendingSample.clear();
+  exitRays.clear();
+  exitPending.clear();
+  exitSample.clear();
+  exitDist.clear();
+}
+
+Integrator::Integrator(const Scene& scene, const FaceGeometry& geometry, const SamplePatterns& patterns)
+    : scene_(scene),
+      geometry_(geometry),
+      patterns_(patterns),
+      spp_(static_cast<std::uint32_t>(scene.spp)),
+      lights_(prepareLights(scene.lights)) {
+  for (std::size_t mi = 0; mi < constants_.size(); ++mi) constants_[mi] = shadeConstants(scene.materials[mi]);
+}
+
+void Integrator::intersectCamera(TileScratch& s) const {
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  ctx.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  rtcIntersect1M(geometry_.scene(), &ctx, s.rays.data(), static_cast<unsigned>(s.rays.size()),
+                 sizeof(RTCRayHit));
+}
+
+/// Light sample k of light li seen from `origin`: on the light's extent by the pixel's
+/// pattern when `sampled`, else at its centre.
+bool Integrator::lightAt(std::uint32_t li, std::uint32_t k, bool sampled, std::uint32_t seed,
+                         std::uint32_t rot0, glm::vec3 origin, LightSample& out) const {
+  const PreparedLight& pl = lights_[li];
+  const bool soft = pl.soft && sampled;
+  const glm::vec2 disc = soft ? patterns_.lightDisc(seed, rot0, li, k) : glm::vec2(0.0f);
+  return sampleLight(pl, soft, disc, origin, out);
+}
+
+/// Sample k shaded on its own, at its own light sample.
+Integrator::ShadingPoint Integrator::samplePoint(const TileScratch& s, std::size_t first,
+                                                 std::uint32_t k) const {
+  const Hit& h = s.hits[k];
+  ShadingPoint sp;
+  sp.material = h.material;
+  sp.normal = h.normal;
+  sp.toEye = -rayDirection(s.rays[first + k].ray);
+  sp.origin = s.origins[k];
+  sp.look = lookAt(scene_.material(h.material), h.oil, h.flush);
+  sp.ao = h.ao;
+  sp.lightSample = k;
+  sp.sampled = true;
+  return sp;
+}
+
+/// The pixel's samples shaded once, at their mean point, normal and look, lit by each
+/// light's centre.
+Integrator::ShadingPoint Integrator::meanPoint(const TileScratch& s, std::size_t first) const {
+  glm::vec3 n(0.0f), origin(0.0f), eye(0.0f);
+  float oil = 0.0f, flush = 0.0f, ao = 0.0f;
+  for (std::uint32_t k = 0; k < spp_; ++k) {
+    n += s.hits[k].normal;
+    origin += s.origins[k];
+    eye -= rayDirection(s.rays[first + k].ray);
+  }
+  for (std::uint32_t k = 0; k < spp_; ++k) {
+    oil += s.hits[k].oil;
+    flush += s.hits[k].flush;
+    ao += s.hits[k].ao;
+  }
+  const float invSpp = 1.0f / static_cast<float>(spp_);
+  ShadingPoint sp;
+  sp.material = s.hits[0].material;
+  sp.normal = glm::normalize(n);
+  sp.toEye = glm::normalize(eye);
+  sp.origin = origin / static_cast<float>(spp_);
+  sp.look = lookAt(scene_.material(sp.material), oil * invSpp, flush * invSpp);
+  sp.ao = ao * invSpp;
+  sp.lightSample = 0;
+  sp.sampled = false;
+  return sp;
+}
+
+void Integrator::shadePixel(TileScratch& s, std::size_t first, std::uint32_t seed,
+                            std::uint32_t rot0) const {
+  // When every sample hits the same part and material with nearly the same normal
+  // (most pixels inside a surface), the lights are evaluated once at the samples' mean
+  // point and only the shadow rays stay per sample (as MSAA does); otherwise each
+  // sample is shaded on its own.
+  s.hits.resize(spp_);
+  s.origins.resize(spp_);
+  bool coherent = true;
+  int part0 = -1;
+  for (std::uint32_t k = 0; k < spp_; ++k) {
+    const RTCRayHit& rh = s.rays[first + k];
+    if (rh.hit.geomID == kInvalidId) {
+      coherent = false;
+      continue;
+    }
+    s.hits[k] = geometry_.surface(rh, &s.origins[k]);
+    const int part = geometry_.partIndex(rh);
+    if (k == 0) {
+      part0 = part;
+    } else if (coherent && (part != part0 || s.hits[k].material != s.hits[0].material ||
+                            glm::dot(s.hits[k].normal, s.hits[0].normal) < 0.995f)) {
+      coherent = false;
+    }
+  }
+  if (coherent && spp_ > 1) {
+    shadeSamples(s, first, 0, spp_, meanPoint(s, first), seed, rot0);
+    return;
+  }
+  for (std::uint32_t k = 0; k < spp_; ++k) {
+    if (s.rays[first + k].hit.geomID == kInvalidId) continue;
+    shadeSamples(s, first, k, 1, samplePoint(s, first, k), seed, rot0);
+  }
+}
+
+/// Samples k0 .. k0 + count − 1 of the pixel, shaded at `sp`: the ambient light and the
+/// unshadowed lights go straight into their colour; each shadowed light's contribution
+/// waits on a shadow ray per sample, from the sample's own surface towards its own
+/// light sample.
+void Integrator::shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k0,
+                              std::uint32_t count, const ShadingPoint& sp, std::uint32_t seed,
+                              std::uint32_t rot0) const {
+  const MaterialParams& m = scene_.material(sp.material);
+  const ShadeConstants& mk = constants_[static_cast<std::size_t>(sp.material)];
+  const Ambient& ambient = scene_.ambient;
+  const float up = 0.5f + 0.5f * sp.normal.y;
+  glm::vec3 base = sp.ao * sp.look.albedo * (ambient.ground + up * (ambient.sky - ambient.ground));
+  s.lit.clear();
+  for (std::uint32_t li = 0; li < lights_.size(); ++li) {
+    LightSample ls;
+    if (!lightAt(li, sp.lightSample, sp.sampled, seed, rot0, sp.origin, ls)) continue;
+    const glm::vec3 contribution = shade(m, mk, sp.look, sp.normal, ls.toLight, sp.toEye, ls.irradiance);
+    if (isBlack(contribution)) continue;
+    if (!lights_[li].light->shadows) {
+      base += sp.ao * contribution;
+    } else {
+      s.lit.push_back({li, contribution});
+    }
+  }
+  for (std::uint32_t k = k0; k < k0 + count; ++k) {
+    s.colour[first + k] = base;
+    for (const auto& [li, contribution] : s.lit) {
+      LightSample ls;
+      if (!lightAt(li, k, true, seed, rot0, s.origins[k], ls)) continue;
+      queueShadow(s, s.hits[k], s.origins[k], aboveHorizon(ls.toLight, sp.normal), ls.distanceMm,
+                  contribution, first + k);
+    }
+  }
+}
+
+/// Queues the shadow ray of one sample towards one light from the surface `h`.
+///
+/// The shadow terminator (smooth vertex normals on coarse facets): where the smooth
+/// normal faces the light but the facet's own plane does not (N_g·L < 0), the ray dives
+/// under the mesh and the neighbouring facets shadow a point that the smooth shading
+/// calls lit, in stair steps along the facets. Hanika's offset (terminatorOrigin) only
+/// helps the rays that leave the facet's plane, so those start there. A ray that enters
+/// its surface instead starts just under the facet and is first traced to its closest
+/// hit (traceShadows): if that hit is the mesh left again from inside (a back face, seen
+/// by the vertex normals) within kMaxTerminatorExitMm, the shadow test goes on from
+/// there; any other hit (a front face: the nose over the cheek) shadows it. On a convex
+/// patch the smooth surface's shadow line is then reproduced (the ray re-emerges a few
+/// millimetres on); concave creases keep their real shadows. This is the POV-Ray
+/// knowledge base's "ignore shadow hits through the reverse face" rule (The Shadow Line
+/// Artifact), made ordered and local so that nothing inside the head can shadow.
+void Integrator::queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigin, glm::vec3 toLight,
+                             float dist, glm::vec3 contribution, std::size_t sample) const {
+  if (!h.backFacing && glm::dot(h.geometricNormal, toLight) < 0.0f) {
+    const glm::vec3 o = h.position - h.geometricNormal * kShadowOffsetMm;
+    s.exitRays.push_back(makeRayHit(o, toLight, std::isinf(dist) ? dist : dist - kShadowOffsetMm,
+                                    static_cast<unsigned>(sample)));
+    s.exitPending.push_back(contribution);
+    s.exitSample.push_back(static_cast<std::uint32_t>(sample));
+    s.exitDist.push_back(dist);
+    return;
+  }
+  queueShadowRay(s, liftedOrigin, toLight, dist, contribution, sample);
+}
+
+void Integrator::queueShadowRay(TileScratch& s, glm::vec3 origin, glm::vec3 toLight, float dist,
+                                glm::vec3 contribution, std::size_t sample) const {
+  s.shadowRays.push_back(makeRay(origin, toLight, std::isinf(dist) ? dist : dist - kShadowOffsetMm,
+                                 static_cast<unsigned>(sample)));
+  s.pending.push_back(contribution);
+  s.pendingSample.push_back(static_cast<std::uint32_t>(sample));
+}
+
+void Integrator::traceShadows(TileScratch& s) const {
+  if (!s.exitRays.empty()) {
+    RTCIntersectContext ectx;
+    rtcInitIntersectContext(&ectx);
+    rtcIntersect1M(geometry_.scene(), &ectx, s.exitRays.data(), static_cast<unsigned>(s.exitRays.size()),
+                   sizeof(RTCRayHit));
+    for (std::size_t r = 0; r < s.exitRays.size(); ++r) {
+      const RTCRayHit& rh = s.exitRays[r];
+      const bool hit = rh.hit.geomID != kInvalidId;
+      const glm::vec3 dir = rayDirection(rh.ray);
+      const glm::vec3 outward = hit ? geometry_.outwardFacetNormal(rh) : glm::vec3(0.0f);
+      switch (classifyTerminatorHit(hit, rh.ray.tfar, outward, dir, kMaxTerminatorExitMm)) {
+        case TerminatorHit::kLit:
+          s.colour[s.exitSample[r]] += s.exitPending[r];
+          break;
+        case TerminatorHit::kExit: {
+          const glm::vec3 o(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z);
+          const float outLen = glm::length(outward);
+          const glm::vec3 from = o + rh.ray.tfar * dir + (kShadowOffsetMm / outLen) * outward;
+          // The rest of the way to a point light.
+          const float rest = s.exitDist[r] - rh.ray.tfar;
+          if (rest > kShadowOffsetMm) {
+            queueShadowRay(s, from, dir, rest, s.exitPending[r], s.exitSample[r]);
+          } else {
+            s.colour[s.exitSample[r]] += s.exitPending[r];
+          }
+          break;
+        }
+        case TerminatorHit::kShadowed:
+          break;
+      }
+    }
+  }
+  if (!s.shadowRays.empty()) {
+    // Not flagged coherent: Embree 3.13.5's coherent stream path never returned on
+    // some tiles' mix of shadow rays (rays that each trace fine alone; seen on the
+    // mouth close-up once terminator rays re-start where they leave the mesh).
+    RTCIntersectContext sctx;
+    rtcInitIntersectContext(&sctx);
+    rtcOccluded1M(geometry_.scene(), &sctx, s.shadowRays.data(), static_cast<unsigned>(s.shadowRays.size()),
+                  sizeof(RTCRay));
+    for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
+      if (s.shadowRays[r].tfar >= 0.0f) s.colour[s.pendingSample[r]] += s.pending[r];
+    }
+  }
+}
+
+}  // namespace faceanim::render

@@ -1,0 +1,99 @@
+#pragma once
+
+// Direct lighting of the camera's samples: the ambient light, each light's shading, and
+// the shadow rays that decide whether it arrives, with the shadow-terminator handling
+// for smooth normals on coarse facets.
+
+#include <embree3/rtcore.h>
+
+#include <array>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+#include "render/brdf.h"
+#include "render/geometry.h"
+#include "render/lights.h"
+#include "render/sampling.h"
+#include "render/scene.h"
+
+namespace faceanim::render {
+
+/// A shadow ray that starts into its own surface (see Integrator::queueShadow) may
+/// leave it again within this distance and still count as lit.
+constexpr float kMaxTerminatorExitMm = 12.0f;
+
+/// One thread's buffers for one tile: its camera samples, their colours, and the shadow
+/// rays queued while shading them.
+struct TileScratch {
+  std::vector<RTCRayHit> rays;     ///< camera rays, spp per pixel, pixel by pixel
+  std::vector<glm::vec3> colour;   ///< per camera sample, linear RGB
+  std::vector<RTCRay> shadowRays;
+  std::vector<glm::vec3> pending;  ///< contribution of each shadow ray if unoccluded
+  std::vector<std::uint32_t> pendingSample;
+  std::vector<RTCRayHit> exitRays;  ///< shadow rays that start into their surface
+  std::vector<glm::vec3> exitPending;
+  std::vector<std::uint32_t> exitSample;
+  std::vector<float> exitDist;  ///< distance to the light sample (infinite: directional)
+  std::vector<Hit> hits;           ///< one pixel's surfaces
+  std::vector<glm::vec3> origins;  ///< one pixel's shadow-ray origins
+  std::vector<std::pair<std::uint32_t, glm::vec3>> lit;  ///< shadowed lights to test
+
+  /// `count` camera samples, black, and no shadow rays.
+  void reset(std::size_t count);
+};
+
+/// Shades camera samples by direct light. Made per frame: it holds the scene's lights
+/// and material constants prepared, and refers to `scene`, `geometry` and `patterns`
+/// (prepared for scene.spp), which must outlive it.
+class Integrator {
+ public:
+  Integrator(const Scene& scene, const FaceGeometry& geometry, const SamplePatterns& patterns);
+
+  /// Traces the camera rays of `s` to their closest hits.
+  void intersectCamera(TileScratch& s) const;
+
+  /// Shades the spp samples of one pixel, which start at sample `first` of the tile:
+  /// its colour without the shadowed lights, whose shadow rays it queues. `seed` and
+  /// `rot0` are the pixel's seed and dither rotation (pixelSeed, pixelRotation).
+  void shadePixel(TileScratch& s, std::size_t first, std::uint32_t seed, std::uint32_t rot0) const;
+
+  /// Traces the queued shadow rays and adds the light of those that reach it.
+  void traceShadows(TileScratch& s) const;
+
+ private:
+  /// Where and how a group of samples is shaded: one sample's surface, or the mean of a
+  /// pixel's samples that hit the same surface.
+  struct ShadingPoint {
+    face::Material material = face::Material::kSkin;
+    glm::vec3 normal{0.0f};  ///< unit
+    glm::vec3 toEye{0.0f};   ///< unit
+    glm::vec3 origin{0.0f};  ///< where the light is seen from
+    SurfaceLook look;
+    float ao = 1.0f;
+    std::uint32_t lightSample = 0;  ///< which of the pixel's light samples shades it,
+    bool sampled = false;           ///< or (false) each light's centre
+  };
+
+  ShadingPoint samplePoint(const TileScratch& s, std::size_t first, std::uint32_t k) const;
+  ShadingPoint meanPoint(const TileScratch& s, std::size_t first) const;
+  void shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k0, std::uint32_t count,
+                    const ShadingPoint& sp, std::uint32_t seed, std::uint32_t rot0) const;
+  bool lightAt(std::uint32_t li, std::uint32_t k, bool sampled, std::uint32_t seed,
+               std::uint32_t rot0, glm::vec3 origin, LightSample& out) const;
+  void queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigin, glm::vec3 toLight,
+                   float dist, glm::vec3 contribution, std::size_t sample) const;
+  void queueShadowRay(TileScratch& s, glm::vec3 origin, glm::vec3 toLight, float dist,
+                      glm::vec3 contribution, std::size_t sample) const;
+
+  const Scene& scene_;
+  const FaceGeometry& geometry_;
+  const SamplePatterns& patterns_;
+  std::uint32_t spp_;
+  std::vector<PreparedLight> lights_;
+  std::array<ShadeConstants, static_cast<std::size_t>(face::Material::kCount)> constants_{};
+};
+
+}  // namespace faceanim::render

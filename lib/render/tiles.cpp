@@ -1,0 +1,85 @@
+#include "render/tiles.h"
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <limits>
+
+#include "render/device.h"
+
+namespace faceanim::render {
+
+void TileRenderer::render(const Scene& scene, const SamplePatterns& patterns,
+                          const Integrator& integrator, core::Image& out) {
+  const CameraRays cam(scene.camera, scene.width, scene.height);
+  const int tilesX = (scene.width + kTileSize - 1) / kTileSize;
+  const int tilesY = (scene.height + kTileSize - 1) / kTileSize;
+  tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& r) {
+    for (int t = r.begin(); t != r.end(); ++t) renderTile(scene, cam, patterns, integrator, t, tilesX, out);
+  });
+}
+
+void TileRenderer::renderTile(const Scene& scene, const CameraRays& cam, const SamplePatterns& patterns,
+                              const Integrator& integrator, int tile, int tilesX, core::Image& out) {
+  TileScratch& s = scratch_.local();
+  const int x0 = (tile % tilesX) * kTileSize;
+  const int y0 = (tile / tilesX) * kTileSize;
+  const int x1 = std::min(x0 + kTileSize, scene.width);
+  const int y1 = std::min(y0 + kTileSize, scene.height);
+  const auto spp = static_cast<std::uint32_t>(scene.spp);
+  const std::size_t count = static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(y1 - y0) * spp;
+  s.reset(count);
+
+  // Camera samples: each pixel's pattern of sub-pixel positions, chosen by its seed.
+  std::size_t i = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      const glm::vec2* pattern = patterns.pixel(pixelSeed(x, y, kSceneSeed));
+      for (std::uint32_t k = 0; k < spp; ++k, ++i) {
+        const Ray r = cam.ray(static_cast<float>(x) + pattern[k].x, static_cast<float>(y) + pattern[k].y);
+        s.rays[i] = makeRayHit(r.origin, r.direction, std::numeric_limits<float>::infinity(),
+                               static_cast<unsigned>(i));
+      }
+    }
+  }
+  integrator.intersectCamera(s);
+
+  // Shade every hit; lights with shadows queue a shadow ray instead of adding directly.
+  i = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      integrator.shadePixel(s, i, pixelSeed(x, y, kSceneSeed), SamplePatterns::pixelRotation(x, y));
+      i += spp;
+    }
+  }
+  integrator.traceShadows(s);
+
+  // Box-filter the samples into pixels; alpha is coverage.
+  const float inv = 1.0f / static_cast<float>(spp);
+  i = 0;
+  for (int y = y0; y < y1; ++y) {
+    for (int x = x0; x < x1; ++x) {
+      glm::vec3 sum(0.0f);
+      std::uint32_t hits = 0;
+      for (std::uint32_t k = 0; k < spp; ++k, ++i) {
+        if (s.rays[i].hit.geomID == kInvalidId) continue;
+        sum += s.colour[i];
+        ++hits;
+      }
+      float alpha = static_cast<float>(hits) * inv;
+      glm::vec3 rgb = sum * inv;
+      if (!scene.background.transparent) {
+        rgb += scene.background.colour * (1.0f - alpha);
+        alpha = 1.0f;
+      }
+      float* px = out.at(x, y);
+      px[0] = rgb.x;
+      px[1] = rgb.y;
+      px[2] = rgb.z;
+      px[3] = alpha;
+    }
+  }
+}
+
+}  // namespace faceanim::render

@@ -1,0 +1,34 @@
+#pragma once
+
+// The image plane: 16×16-pixel tiles rendered in parallel, each tile's camera samples
+// drawn from the sample patterns, and the box filter that turns them into pixels.
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include "render/camera.h"
+#include "core/image.h"
+#include "render/integrator.h"
+#include "render/sampling.h"
+#include "render/scene.h"
+
+namespace faceanim::render {
+
+constexpr int kTileSize = 16;
+
+/// Renders frames tile by tile; keeps each thread's scratch buffers between frames.
+class TileRenderer {
+ public:
+  /// Renders every tile of `out` (scene.width × scene.height, already sized) with
+  /// `integrator`, in parallel in the caller's task arena. Each pixel's samples depend
+  /// only on the pixel, so the bits do not depend on the threads.
+  void render(const Scene& scene, const SamplePatterns& patterns, const Integrator& integrator,
+              core::Image& out);
+
+ private:
+  void renderTile(const Scene& scene, const CameraRays& cam, const SamplePatterns& patterns,
+                  const Integrator& integrator, int tile, int tilesX, core::Image& out);
+
+  tbb::enumerable_thread_specific<TileScratch> scratch_;
+};
+
+}  // namespace faceanim::render
