@@ -178,7 +178,7 @@ void runPose(const PoseOptions& o) {
   const deform::Pose pose = deform::deform(face, state);
   if (!o.exportObj.empty()) output::writeObj(o.exportObj, face, pose);
   if (!o.image.empty()) {
-    render::Scene scene = o.scene.empty() ? render::defaultScene() : render::loadScene(o.scene);
+    render::Scene scene = loadSceneOrDefault(o.scene, "portrait");  // as say films
     render::Overrides ov;
     if (!o.size.empty()) {
       const render::Size s = render::parseSize(o.size);
@@ -219,7 +219,7 @@ void addPoseCommand(CLI::App& app, int& status) {
       ->type_name("X,Y");
   cmd->add_option("--export-obj", o->exportObj, "Write the deformed face as OBJ (and a .mtl beside it)");
   cmd->add_option("-o,--output", o->image, "Render the pose to this image (.png or .exr)");
-  cmd->add_option("--scene", o->scene, "Scene file for -o (default: the built-in portrait)");
+  cmd->add_option("--scene", o->scene, "Scene file for -o (default: scenes/portrait.toml)");
   cmd->add_option("--size", o->size, "Image size WxH, overriding the scene")->type_name("WxH");
   cmd->add_option("--spp", o->spp, "Samples per pixel, overriding the scene");
   cmd->add_option("--threads", o->threads, "Render threads (0: all cores)");

@@ -1,5 +1,5 @@
 #pragma once
-// What `say`, `sheet` and `pose --letter` share: loading the face and the two databases
+// What `say`, `sheet` and `pose` share: loading the face and the two databases
 // checked against it, the scene, and file fingerprints for --resume.
 
 #include <fmt/format.h>
@@ -114,7 +114,8 @@ inline const anim::MouthShape& letterShapeFor(const anim::LetterDatabase& letter
 }
 
 /// The scene file `path`, or scenes/<fallback>.toml when `path` is empty, or the
-/// built-in default scene when that file does not exist either.
+/// default scene (scenes/portrait.toml, render::defaultScene()) when that file does not
+/// exist either.
 inline render::Scene loadSceneOrDefault(const std::string& path, const std::string& fallback) {
   if (!path.empty()) return render::loadScene(path);
   const std::filesystem::path p = core::scenesDir() / (fallback + ".toml");

@@ -11,6 +11,7 @@
 #include "core/diagnostics.h"
 #include "core/error.h"
 #include "core/file_io.h"
+#include "core/paths.h"
 #include "core/toml_reader.h"
 
 namespace faceanim::render {
@@ -101,76 +102,12 @@ void checkInt(const char* what, int value, int lo, int hi) {
   }
 }
 
-}  // namespace
-
-Scene defaultScene() {
-  Scene s;
-  s.camera = Camera{};
-  s.background.colour = {0.045f, 0.05f, 0.06f};
-  s.ambient.sky = {0.09f, 0.095f, 0.105f};
-  s.ambient.ground = {0.045f, 0.035f, 0.03f};
-  s.ambient.occlusionMm = 25.0f;
-
-  // Key : fill about 4 : 1 (key + fill over fill on a face turned to both), the key 24°
-  // up so the brow does not fill the eye sockets with shadow, a soft 9° source.
-  Light key;
-  key.direction = glm::normalize(glm::vec3(-0.55f, 0.4f, 0.73f));
-  key.colour = {1.0f, 0.95f, 0.88f};
-  key.intensity = 1.55f;
-  key.angleDeg = 9.0f;
-  key.shadows = true;
-  Light fill;
-  fill.direction = glm::normalize(glm::vec3(0.7f, 0.0f, 0.71f));
-  fill.colour = {0.85f, 0.9f, 1.0f};
-  fill.intensity = 0.5f;
-  fill.shadows = false;
-  Light rim;
-  rim.direction = glm::normalize(glm::vec3(0.45f, 0.55f, -0.7f));
-  rim.colour = {1.0f, 0.97f, 0.92f};
-  rim.intensity = 1.0f;
-  rim.shadows = false;
-  s.lights = {key, fill, rim};
-
-  using face::Material;
-  auto set = [&s](Material m, glm::vec3 colour, float specular, float roughness, float wrap,
-                  glm::vec3 wrapColour, float gloss = 0.0f, float glossRoughness = 0.2f) {
-    MaterialParams p;
-    p.colour = colour;
-    p.specular = specular;
-    p.roughness = roughness;
-    p.wrap = wrap;
-    p.wrapColour = wrapColour;
-    p.gloss = gloss;
-    p.glossRoughness = glossRoughness;
-    s.materials[static_cast<std::size_t>(m)] = p;
-  };
-  const glm::vec3 warm{1.0f, 0.42f, 0.3f};
-  const glm::vec3 blood{1.0f, 0.35f, 0.25f};
-  // Skin: a broad sheen everywhere, a sharper oily film on the forehead and the nose.
-  set(Material::kSkin, {0.62f, 0.40f, 0.31f}, 0.028f, 0.6f, 0.4f, blood, 0.012f, 0.28f);
-  s.materials[static_cast<std::size_t>(Material::kSkin)].oilyGloss = 0.045f;
-  s.materials[static_cast<std::size_t>(Material::kSkin)].flushColour = {1.08f, 0.86f, 0.84f};
-  set(Material::kLips, {0.5f, 0.19f, 0.18f}, 0.03f, 0.45f, 0.35f, blood, 0.06f, 0.17f);
-  set(Material::kBrow, {0.07f, 0.045f, 0.03f}, 0.02f, 0.7f, 0.1f, warm);
-  set(Material::kHair, {0.055f, 0.035f, 0.025f}, 0.04f, 0.45f, 0.0f, glm::vec3(1.0f));
-  set(Material::kCavity, {0.14f, 0.045f, 0.04f}, 0.0f, 0.5f, 0.4f, {1.0f, 0.4f, 0.35f});
-  set(Material::kTongue, {0.45f, 0.14f, 0.13f}, 0.02f, 0.4f, 0.3f, warm, 0.04f, 0.15f);
-  set(Material::kGums, {0.5f, 0.16f, 0.16f}, 0.02f, 0.4f, 0.3f, warm, 0.04f, 0.15f);
-  // Teeth a little darker than the sclera; both wet (the gloss lobe).
-  set(Material::kTeeth, {0.52f, 0.49f, 0.42f}, 0.04f, 0.35f, 0.2f, {1.0f, 0.9f, 0.8f}, 0.03f, 0.12f);
-  set(Material::kSclera, {0.62f, 0.6f, 0.56f}, 0.02f, 0.35f, 0.25f, {1.0f, 0.7f, 0.65f}, 0.03f, 0.05f);
-  // Iris and pupil carry the cornea's catchlight (shaded with its normal, see renderer).
-  set(Material::kIris, {0.1f, 0.2f, 0.3f}, 0.02f, 0.4f, 0.0f, glm::vec3(1.0f), 0.1f, 0.06f);
-  set(Material::kPupil, {0.01f, 0.01f, 0.012f}, 0.02f, 0.4f, 0.0f, glm::vec3(1.0f), 0.1f, 0.06f);
-  return s;
-}
-
-Scene parseScene(std::string_view text, const std::string& sourceName) {
+/// Reads a scene's text over `scene`: what the text leaves out keeps its value there.
+Scene parseSceneOver(Scene scene, std::string_view text, const std::string& sourceName) {
   core::Diagnostics diagnostics;
   core::TomlDocument doc(text, sourceName, diagnostics);
   if (!doc.ok()) throw core::InputError(std::move(diagnostics));
 
-  Scene scene = defaultScene();
   scene.source = sourceName;
   core::TomlTable r = doc.root();
 
@@ -231,7 +168,23 @@ Scene parseScene(std::string_view text, const std::string& sourceName) {
   return scene;
 }
 
-Scene loadScene(const std::filesystem::path& path) { return parseScene(core::readFile(path), path.string()); }
+}  // namespace
+
+std::filesystem::path defaultScenePath() { return core::scenesDir() / "portrait.toml"; }
+
+Scene defaultScene() {
+  const std::filesystem::path path = defaultScenePath();
+  return parseSceneOver(Scene{}, core::readFile(path), path.string());
+}
+
+Scene parseScene(std::string_view text, const std::string& sourceName) {
+  return parseSceneOver(defaultScene(), text, sourceName);
+}
+
+Scene loadScene(const std::filesystem::path& path) {
+  const std::string text = core::readFile(path);
+  return parseScene(text, path.string());
+}
 
 Size parseSize(std::string_view text, std::string_view what) {
   const std::size_t x = text.find_first_of("xX");

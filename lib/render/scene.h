@@ -82,7 +82,9 @@ struct OutputSettings {
   int pngCompression = 1;  ///< zlib level 0..9 (1 by default; docs/performance.md, "Image writing")
 };
 
-/// Everything a scene file describes (see scenes/README.md for the file format).
+/// Everything a scene file describes (see scenes/README.md for the file format). The
+/// member initializers here and in the types above are only what scenes/portrait.toml
+/// is read over; the default scene's values are that file's (defaultScene()).
 struct Scene {
   std::string source;  ///< the file it was loaded from, for messages
   Camera camera;
@@ -101,13 +103,19 @@ struct Scene {
   }
 };
 
-/// The built-in defaults: a frontal portrait with key, fill and rim lights and the
-/// default material of every face::Material. Scene files start from these.
+/// core::scenesDir()/portrait.toml: the default scene's file.
+std::filesystem::path defaultScenePath();
+
+/// The default scene, read from defaultScenePath() (a frontal portrait with key, fill and
+/// rim lights and a material for every face::Material) over the values a Scene starts
+/// with. Every command films with it when given no scene, and every scene file is read
+/// over it. Errors as loadScene.
 Scene defaultScene();
 
-/// Reads a scene file (TOML). Every problem (syntax, unknown key, wrong type, value out
-/// of range) is reported as "file:line:column: error: ..." in one core::InputError that
-/// carries all of them; a file that cannot be read is a core::IoError.
+/// Reads a scene file (TOML) over defaultScene(): what it leaves out keeps the default's
+/// value. Every problem (syntax, unknown key, wrong type, value out of range) is
+/// reported as "file:line:column: error: ..." in one core::InputError that carries all of
+/// them; a file that cannot be read is a core::IoError.
 Scene loadScene(const std::filesystem::path& path);
 
 /// The same from text; `sourceName` names it in messages.

@@ -149,6 +149,32 @@ TEST(Scene, BundledScenesLoad) {
   }
 }
 
+TEST(Scene, TheDefaultIsThePortraitFile) {
+  const Scene d = defaultScene();
+  const Scene p = loadScene(core::scenesDir() / "portrait.toml");
+  EXPECT_EQ(d.source, defaultScenePath().string());
+  EXPECT_EQ(d.camera.position, p.camera.position);
+  EXPECT_EQ(d.camera.target, p.camera.target);
+  EXPECT_EQ(d.camera.fovDeg, p.camera.fovDeg);
+  EXPECT_EQ(d.width, p.width);
+  EXPECT_EQ(d.spp, p.spp);
+  ASSERT_EQ(d.lights.size(), p.lights.size());
+  for (size_t i = 0; i < d.lights.size(); ++i) {
+    EXPECT_EQ(d.lights[i].direction, p.lights[i].direction);
+    EXPECT_EQ(d.lights[i].intensity, p.lights[i].intensity);
+  }
+  EXPECT_EQ(d.ambient.sky, p.ambient.sky);
+  EXPECT_EQ(d.background.colour, p.background.colour);
+  for (std::size_t m = 0; m < d.materials.size(); ++m) {
+    EXPECT_EQ(d.materials[m].colour, p.materials[m].colour) << m;
+    EXPECT_EQ(d.materials[m].roughness, p.materials[m].roughness) << m;
+    EXPECT_EQ(d.materials[m].gloss, p.materials[m].gloss) << m;
+    // The file sets every material: none keeps the grey a MaterialParams starts with.
+    EXPECT_NE(d.materials[m].colour, MaterialParams{}.colour) << m;
+  }
+  EXPECT_NE(d.camera.position, Camera{}.position);
+}
+
 TEST(Scene, ReportsEveryError) {
   try {
     parseScene("[camera]\nfov = 1\n[image]\nwidht = 3\n", "s.toml");
