@@ -16,6 +16,7 @@
 #include "app/script_input.h"
 #include "audio/speech_audio.h"
 #include "core/error.h"
+#include "core/utf8.h"
 #include "text/script.h"
 
 namespace faceanim::app {
@@ -189,7 +190,7 @@ void runPlan(const PlanOptions& o, int& status) {
   timing.rate = o.rate;
   // --audio: the schedule `say --audio` renders, timed by espeak-ng's voice.
   const std::vector<anim::SoundSpan> alignment =
-      o.audio ? audio::synthesize(script, {o.voice, o.rate}).letters : std::vector<anim::SoundSpan>{};
+      o.audio ? audio::synthesize(script, timing, {o.voice, o.rate}).letters : std::vector<anim::SoundSpan>{};
   const anim::Timeline tl = anim::buildTimeline(script, timing, alignment);
   if (o.json) {
     printJson(tl, o);
@@ -197,6 +198,30 @@ void runPlan(const PlanOptions& o, int& status) {
     printTable(tl, o);
   }
   status = static_cast<int>(core::ExitCode::kOk);
+}
+
+/// What plan's help says of the durations: the bundled letter database's [timing].
+std::string durationsHelp() {
+  const std::filesystem::path path = anim::defaultLettersPath();
+  try {
+    const anim::TimingModel t = anim::LetterDatabase::load(path, anim::standardRig()).timing();
+    auto ms = [](double sec) { return fmt::format("{:g} ms", sec * 1000.0); };
+    std::string closures;
+    for (char32_t c : t.closureLetters) closures += (closures.empty() ? "" : " ") + core::toUtf8(c);
+    return fmt::format(
+        "Letters last {} (vowels)\n"
+        "or {} (consonants; {} {}, of which the first {:g} hold the closure:\n"
+        "a second \"(hold)\" keyframe), pauses {} (, ; :) or {} (. ? !), all divided\n"
+        "by --rate; with --audio the voice places them instead. The durations are the\n"
+        "[timing] table of {} (or of the --letters file).",
+        ms(t.vowelSec), ms(t.consonantSec), closures, ms(t.closureSec), t.closureHoldSec * 1000.0,
+        ms(t.shortPauseSec), ms(t.longPauseSec), path.string());
+  } catch (const core::Error& e) {
+    return fmt::format(
+        "Letters and pauses last what the\n[timing] table of {} (or of the --letters file) says,\n"
+        "divided by --rate ({}); with --audio the voice places them instead.",
+        path.string(), e.what());
+  }
 }
 
 }  // namespace
@@ -217,22 +242,19 @@ void addPlanCommand(CLI::App& app, int& status) {
   cmd->add_option("--expressions", opts->expressions,
                   "expression database (default: data/expressions.toml in the data folder)");
   cmd->add_option("--letters", opts->letters,
-                  "letter database, for its closure letters (default: data/letters.toml)");
+                  "letter database, for its durations and closure letters (default: data/letters.toml)");
   cmd->add_flag("--audio", opts->audio, "time the letters by espeak-ng's voice, as say --audio does");
   cmd->add_option("--voice", opts->voice, "espeak-ng voice for --audio (default tr)")->needs("--audio");
   // main() sets the exit-code table as the footer string; this text comes before it.
   cmd->footer([] {
-    return std::string(
-      "Parse an input text like 'faceanim check' and print its keyframe schedule: one\n"
-      "keyframe per letter and per pause (plus the rest face at the start and the end),\n"
-      "with its time, duration, source line:column and the expression degrees the tags\n"
-      "ask for, then the expression changes (smooth ramps). Letters last 95 ms (vowels)\n"
-      "or 65 ms (consonants; b m p f v 100 ms, of which the first 50 hold the closure:\n"
-      "a second \"(hold)\" keyframe), pauses 200 ms (, ; :) or 450 ms (. ? !), all divided\n"
-      "by --rate; with --audio the voice places them instead. Frames between keyframes\n"
-      "follow the paper's cosine scheme." "\n\n"
-      "Diagnostics go to stderr; the schedule to stdout. Exits 1 (and prints no plan)\n"
-      "when the text has errors, 2 when a file cannot be read.");
+    return "Parse an input text like 'faceanim check' and print its keyframe schedule: one\n"
+           "keyframe per letter and per pause (plus the rest face at the start and the end),\n"
+           "with its time, duration, source line:column and the expression degrees the tags\n"
+           "ask for, then the expression changes (smooth ramps). " +
+           durationsHelp() +
+           " Frames\nbetween keyframes follow the paper's cosine scheme.\n\n"
+           "Diagnostics go to stderr; the schedule to stdout. Exits 1 (and prints no plan)\n"
+           "when the text has errors, 2 when a file cannot be read.";
   });
   cmd->callback([opts, &status] { runPlan(*opts, status); });
 }

@@ -117,7 +117,7 @@ void runSay(const SayOptions& o) {
   std::optional<audio::Speech> speech;
   if (o.audio) {
     progress.stage(fmt::format("saying the text with espeak-ng (voice {})", o.voice));
-    speech = audio::synthesize(script, {o.voice, o.rate});
+    speech = audio::synthesize(script, timing, {o.voice, o.rate});
   }
   progress.stage("planning the timeline");
   const anim::SpeechTrack track =

@@ -65,6 +65,37 @@ MouthShape parseShape(core::TomlTable& t, const RigLimits& rig, const core::Toml
   return shape;
 }
 
+/// The [timing] table: how long the sounds last at rate 1, every key in milliseconds.
+void readTiming(core::TomlTable& t, TimingModel& timing) {
+  constexpr double kMaxMs = 60000.0;
+  struct Key {
+    const char* name;
+    double TimingModel::*sec;
+    bool sound;  ///< a letter's own duration: more than 0
+  };
+  static constexpr Key kKeys[] = {
+      {"vowel_ms", &TimingModel::vowelSec, true},
+      {"consonant_ms", &TimingModel::consonantSec, true},
+      {"closure_ms", &TimingModel::closureSec, true},
+      {"closure_hold_ms", &TimingModel::closureHoldSec, false},
+      {"soft_g_ms", &TimingModel::softGSec, true},
+      {"word_gap_ms", &TimingModel::wordGapSec, false},
+      {"short_pause_ms", &TimingModel::shortPauseSec, false},
+      {"long_pause_ms", &TimingModel::longPauseSec, false},
+      {"pause_release_ms", &TimingModel::pauseReleaseSec, false},
+      {"lead_in_ms", &TimingModel::leadInSec, false},
+      {"tail_ms", &TimingModel::tailSec, false},
+      {"expression_ramp_ms", &TimingModel::expressionRampSec, false},
+  };
+  for (const Key& k : kKeys) {
+    double ms = 0.0;
+    if (t.require(k.name, ms, k.sound ? core::Range::above(0.0, kMaxMs) : core::Range{0.0, kMaxMs})) {
+      timing.*k.sec = ms / 1000.0;
+    }
+  }
+  t.finish();
+}
+
 }  // namespace
 
 int RigLimits::find(std::string_view name) const {
@@ -163,6 +194,8 @@ LetterDatabase LetterDatabase::parse(std::string_view text, const std::string& s
     }
     pauses->finish();
   }
+
+  if (auto timing = root.table("timing", core::Need::kRequired)) readTiming(*timing, db.timing_);
 
   root.finish();
   if (diagnostics.hasErrors()) throw core::InputError(std::move(diagnostics));

@@ -72,9 +72,9 @@ struct LetterEntry {
 class LetterDatabase {
  public:
   /// Reads and validates a letter file against a rig. Every problem (unknown key,
-  /// unknown muscle, shape or letter, wrong type, value out of range, a missing letter)
-  /// is collected and thrown together as core::InputError with file:line:column;
-  /// a file that cannot be read is a core::IoError.
+  /// unknown muscle, shape or letter, wrong type, value out of range, a missing letter
+  /// or [timing] key) is collected and thrown together as core::InputError with
+  /// file:line:column; a file that cannot be read is a core::IoError.
   static LetterDatabase load(const std::filesystem::path& path, const RigLimits& rig);
   /// The same from text; `sourceName` names it in messages.
   static LetterDatabase parse(std::string_view text, const std::string& sourceName,
@@ -94,8 +94,8 @@ class LetterDatabase {
   /// The letters whose shape has closure = true, in code point order.
   std::u32string closureLetters() const;
 
-  /// How long this database's sounds last (rate 1): the timing model with
-  /// closureLetters() as its TimingModel::closureLetters. Callers set only the rate.
+  /// How long this database's sounds last at rate 1 (its [timing] table), with
+  /// closureLetters() as TimingModel::closureLetters. Callers set only the rate.
   const TimingModel& timing() const { return timing_; }
 
   int restShape() const { return rest_; }        ///< the neutral mouth before and after speech

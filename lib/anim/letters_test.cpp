@@ -32,9 +32,17 @@ std::string firstError(const std::string& text, const RigLimits& rig = standardR
   return {};
 }
 
+/// A [timing] table with every key.
+const char* kTiming =
+    "[timing]\nvowel_ms = 95\nconsonant_ms = 65\nclosure_ms = 100\nclosure_hold_ms = 50\n"
+    "soft_g_ms = 80\nword_gap_ms = 30\nshort_pause_ms = 200\nlong_pause_ms = 450\n"
+    "pause_release_ms = 100\nlead_in_ms = 200\ntail_ms = 400\nexpression_ramp_ms = 300\n";
+
 /// A minimal valid file with the letters all mapped to one shape, plus `extra`.
-std::string minimal(const std::string& shapeBody = "jaw_deg = 1.0", const std::string& extra = "") {
+std::string minimal(const std::string& shapeBody = "jaw_deg = 1.0", const std::string& extra = "",
+                    const std::string& timing = kTiming) {
   std::string s = "[shapes.x]\n" + shapeBody + "\n[pauses]\nrest = \"x\"\nshort = \"x\"\nlong = \"x\"\n";
+  s += timing;
   s += "[letters]\n";
   for (char32_t c : text::kTurkishLetters) {
     const std::string u8 = core::toUtf8(c);
@@ -165,6 +173,41 @@ TEST(Letters, MuscleLimitsComeFromTheRig) {
               HasSubstr("mentalis_l = 0.5 is out of range (0 to 0.4)"));
   rig.maxJawDeg = 1.0f;
   EXPECT_THAT(firstError(minimal("jaw_deg = 2"), rig), HasSubstr("jaw_deg = 2 is out of range (0 to 1)"));
+}
+
+TEST(Letters, TimingIsReadInMilliseconds) {
+  const TimingModel& t = bundled().timing();
+  EXPECT_EQ(t.vowelSec, 0.095);
+  EXPECT_EQ(t.consonantSec, 0.065);
+  EXPECT_EQ(t.closureSec, 0.100);
+  EXPECT_EQ(t.closureHoldSec, 0.050);
+  EXPECT_EQ(t.softGSec, 0.080);
+  EXPECT_EQ(t.wordGapSec, 0.030);
+  EXPECT_EQ(t.shortPauseSec, 0.200);
+  EXPECT_EQ(t.longPauseSec, 0.450);
+  EXPECT_EQ(t.pauseReleaseSec, 0.100);
+  EXPECT_EQ(t.leadInSec, 0.200);
+  EXPECT_EQ(t.tailSec, 0.400);
+  EXPECT_EQ(t.expressionRampSec, 0.300);
+  EXPECT_EQ(t.rate, 1.0);
+  EXPECT_EQ(t.closureLetters, U"bfmpv");
+  EXPECT_NO_THROW(t.validate());
+  EXPECT_THROW(TimingModel{}.validate(), core::InputError);  // nothing but the file says how long
+  const LetterDatabase db = LetterDatabase::parse(minimal("jaw_deg = 1.0\nclosure = true"), "t", standardRig());
+  EXPECT_EQ(db.timing().closureLetters.size(), 29u);  // every letter shows the closure shape
+}
+
+TEST(Letters, TimingErrors) {
+  std::string timing = kTiming;
+  timing.replace(timing.find("vowel_ms = 95"), 13, "vowel_ms = 0");
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1", "", timing)),
+              HasSubstr("[timing] vowel_ms = 0 is out of range (more than 0, at most 60000)"));
+  timing = kTiming;
+  timing.erase(timing.find("tail_ms = 400\n"), 14);
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1", "", timing)), HasSubstr("missing key \"tail_ms\" in [timing]"));
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1", "", std::string(kTiming) + "vowel_sec = 1\n")),
+              HasSubstr("unknown key \"vowel_sec\" in [timing] (did you mean \"vowel_ms\"?)"));
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1", "", "")), HasSubstr("missing key \"timing\""));
 }
 
 TEST(Letters, MissingFileIsAnIoError) {

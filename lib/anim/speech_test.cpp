@@ -213,7 +213,7 @@ TEST(SpeechTrack, ConsonantsTakeOnTheVowelsAroundThem) {
   core::Diagnostics diags;
   const text::Script script = text::parseScript("t.txt", "ana, nu", expressions.catalogue(), diags);
   ASSERT_FALSE(diags.hasErrors());
-  const Timeline timeline = buildTimeline(script);
+  const Timeline timeline = buildTimeline(script, letters.timing());
   const std::vector<MouthShape> shapes = keyframeShapes(timeline, letters);
   const MouthShape& a = letters.shape(letters.findShape("a"));
   const MouthShape& u = letters.shape(letters.findShape("u"));

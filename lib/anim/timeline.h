@@ -98,7 +98,8 @@ class Timeline {
   double durationSec_ = 0.0;
 };
 
-/// Schedules a script (docs/anim.md, "Timeline"). Throws core::InputError when the timing
+/// Schedules a script (docs/anim.md, "Timeline") with `timing` (a letter database's,
+/// LetterDatabase::timing(), at the run's rate). Throws core::InputError when the timing
 /// model is invalid.
 ///
 /// With an `alignment` (one span per letter of the script, in order) the letters are not
@@ -109,7 +110,7 @@ class Timeline {
 /// A closure letter's release key lies min(closureHoldSec, half its span) after its start.
 /// The expression ramps and the tail stay physical times. An alignment of the wrong
 /// length is a core::InternalError.
-Timeline buildTimeline(const text::Script& script, const TimingModel& timing = {},
+Timeline buildTimeline(const text::Script& script, const TimingModel& timing,
                        const std::vector<SoundSpan>& alignment = {});
 
 /// One frame at a fixed rate: where it lies between two keyframes and what it shows.

@@ -8,6 +8,7 @@
 
 #include "anim/expressions.h"
 #include "anim/interpolation.h"
+#include "anim/letters.h"
 #include "core/error.h"
 #include "core/paths.h"
 
@@ -29,9 +30,16 @@ const char* kPaper =
     "\\b{SMILE 3} merhaba, nasılsın? \\e{SMILE 1}\n"
     "\\b{EYEBROW 4} yeni araban nasıl? \\e{SMILE -1}\n";
 
+/// The bundled letter database's timing, with its closure letters (b f m p v).
 TimingModel withClosures() {
-  TimingModel tm;
-  tm.closureLetters = U"bfmpv";  // the default letter database's closure shapes
+  static const TimingModel tm = LetterDatabase::load(defaultLettersPath(), standardRig()).timing();
+  return tm;
+}
+
+/// The same durations without closure letters: nothing holds.
+TimingModel defaults() {
+  TimingModel tm = withClosures();
+  tm.closureLetters.clear();
   return tm;
 }
 
@@ -53,7 +61,7 @@ int findKey(const Timeline& tl, const std::string& label, int line, int column) 
 }
 
 TEST(Timeline, PaperExampleExpressionDegrees) {
-  const Timeline tl = buildTimeline(parse(kPaper));
+  const Timeline tl = buildTimeline(parse(kPaper), defaults());
   const auto& keys = tl.keyframes();
   // First sentence: SMILE 3.
   const int m = findKey(tl, "m", 1, 13);
@@ -85,7 +93,7 @@ TEST(Timeline, PaperExampleExpressionDegrees) {
 }
 
 TEST(Timeline, OneKeyframePerLetterAndPausePlusRest) {
-  const Timeline tl = buildTimeline(parse("ab, c."));
+  const Timeline tl = buildTimeline(parse("ab, c."), defaults());
   std::string labels;
   for (const Keyframe& k : tl.keyframes()) labels += k.label + (k.hold ? "*" : "") + " ";
   EXPECT_EQ(labels, "rest a b pause_short pause_short* c pause_long pause_long* rest ");
@@ -94,7 +102,7 @@ TEST(Timeline, OneKeyframePerLetterAndPausePlusRest) {
 }
 
 TEST(Timeline, AnAlignmentPlacesLettersWhereTheVoiceSaysThem) {
-  TimingModel tm;
+  TimingModel tm = defaults();
   const double l = tm.leadInSec;
   const std::vector<SoundSpan> spans{{0.0, 0.1}, {0.1, 0.25}, {0.6, 0.7}};
   const Timeline tl = buildTimeline(parse("ab, c."), tm, spans);
@@ -123,7 +131,7 @@ TEST(Timeline, AnAlignmentPlacesLettersWhereTheVoiceSaysThem) {
 }
 
 TEST(Timeline, DurationsFollowTheTimingModel) {
-  TimingModel tm;
+  TimingModel tm = defaults();
   const Timeline tl = buildTimeline(parse("ak ğ, b."), tm);
   const auto& k = tl.keyframes();
   EXPECT_NEAR(k[0].durationSec, tm.leadInSec, 1e-12);
@@ -141,15 +149,15 @@ TEST(Timeline, DurationsFollowTheTimingModel) {
 }
 
 TEST(Timeline, RateScalesSpeechButNotLeadInOrTail) {
-  TimingModel fast;
+  TimingModel fast = defaults();
   fast.rate = 2.0;
-  const Timeline a = buildTimeline(parse("merhaba dünya."));
+  const Timeline a = buildTimeline(parse("merhaba dünya."), defaults());
   const Timeline b = buildTimeline(parse("merhaba dünya."), fast);
   const double speechA = a.keyframes().back().timeSec - a.timing().leadInSec;
   const double speechB = b.keyframes().back().timeSec - b.timing().leadInSec;
   EXPECT_NEAR(speechB, speechA / 2, 1e-9);
   EXPECT_NEAR(b.keyframes()[1].timeSec, a.timing().leadInSec, 1e-12);
-  TimingModel bad;
+  TimingModel bad = defaults();
   bad.rate = 0.0;
   EXPECT_THROW(buildTimeline(parse("a"), bad), core::InputError);
 }
@@ -196,8 +204,8 @@ TEST(Timeline, ClosureLettersHoldTheirShape) {
   const Timeline f = buildTimeline(parse("aba"), fast);
   EXPECT_NEAR(f.keyframes()[2].durationSec, 0.5 * tm.closureSec / 2.0, 1e-12);
   EXPECT_TRUE(f.keyframes()[3].hold);
-  // Without closure letters (TimingModel's default) nothing holds.
-  EXPECT_EQ(buildTimeline(parse("aba")).keyframes().size(), 5u);
+  // Without closure letters nothing holds.
+  EXPECT_EQ(buildTimeline(parse("aba"), defaults()).keyframes().size(), 5u);
 }
 
 TEST(Timeline, EveryFrameRateFrom24SeesEveryClosure) {
@@ -252,7 +260,7 @@ TEST(Timeline, AnAlignmentHoldsClosuresAroundTheirStart) {
 }
 
 TEST(Timeline, ExpressionsTakeEffectAtTheNextLetterAndRampSmoothly) {
-  const Timeline tl = buildTimeline(parse("ab \\b{ANGER 4} cd"));
+  const Timeline tl = buildTimeline(parse("ab \\b{ANGER 4} cd"), defaults());
   const auto& k = tl.keyframes();
   ASSERT_EQ(tl.ramps().size(), 1u);
   const ExpressionRamp& r = tl.ramps()[0];
@@ -275,7 +283,7 @@ TEST(Timeline, ExpressionsTakeEffectAtTheNextLetterAndRampSmoothly) {
 
 TEST(Timeline, OverlappingRampsStayContinuous) {
   // SMILE up, then down again before the first ramp has finished.
-  const Timeline tl = buildTimeline(parse("\\b{SMILE 4}a\\e{SMILE 2}b"));
+  const Timeline tl = buildTimeline(parse("\\b{SMILE 4}a\\e{SMILE 2}b"), defaults());
   ASSERT_EQ(tl.ramps().size(), 2u);
   const ExpressionRamp& second = tl.ramps()[1];
   EXPECT_LT(second.startSec, tl.ramps()[0].endSec);
@@ -284,7 +292,7 @@ TEST(Timeline, OverlappingRampsStayContinuous) {
 }
 
 TEST(Timeline, TagsAfterTheLastLetterActAtTheFinalRest) {
-  const Timeline tl = buildTimeline(parse("\\b{SURPRISE 2}ah! \\e{SURPRISE -1}"));
+  const Timeline tl = buildTimeline(parse("\\b{SURPRISE 2}ah! \\e{SURPRISE -1}"), defaults());
   ASSERT_EQ(tl.ramps().size(), 2u);
   EXPECT_EQ(tl.ramps()[0].keyframe, 0);
   EXPECT_EQ(tl.ramps()[0].startSec, 0.0);
@@ -294,7 +302,7 @@ TEST(Timeline, TagsAfterTheLastLetterActAtTheFinalRest) {
 }
 
 TEST(Sampling, FramesAtAFixedRate) {
-  const Timeline tl = buildTimeline(parse(kPaper));
+  const Timeline tl = buildTimeline(parse(kPaper), defaults());
   const double fps = 25.0;
   const int n = frameCount(tl, fps);
   EXPECT_EQ(n, static_cast<int>(std::floor(tl.durationSec() * fps)) + 1);
@@ -331,7 +339,7 @@ TEST(Sampling, FramesAtAFixedRate) {
 }
 
 TEST(Sampling, OtherFrameRates) {
-  const Timeline tl = buildTimeline(parse("merhaba"));
+  const Timeline tl = buildTimeline(parse("merhaba"), defaults());
   EXPECT_EQ(frameCount(tl, 50.0), static_cast<int>(std::floor(tl.durationSec() * 50.0 + 1e-9)) + 1);
   EXPECT_THROW(frameCount(tl, 0.0), core::InputError);
   const FrameSample f = sampleFrame(tl, 7, 30.0);
@@ -353,7 +361,7 @@ TEST(Examples, EveryExampleParsesAndSchedules) {
     const text::Script script = text::loadScript(entry.path(), db.catalogue(), diags);
     EXPECT_FALSE(diags.hasErrors()) << entry.path() << "\n"
                                     << (diags.all().empty() ? "" : core::format(diags.all()[0]));
-    const Timeline tl = buildTimeline(script);
+    const Timeline tl = buildTimeline(script, defaults());
     EXPECT_GT(tl.durationSec(), 1.0) << entry.path();
     ++checked;
   }

@@ -56,7 +56,7 @@ SpokenText spokenText(const text::Script& script) {
 }
 
 std::vector<anim::SoundSpan> alignLetters(const SpokenText& text, const std::vector<VoiceEvent>& events,
-                                          double durationSec) {
+                                          double durationSec, const anim::TimingModel& timing) {
   const std::size_t nWords = text.words.size();
   // Each word's phoneme start times and where its last phoneme ends.
   std::vector<std::vector<anim::SoundSpan>> phonemes(nWords);
@@ -83,7 +83,10 @@ std::vector<anim::SoundSpan> alignLetters(const SpokenText& text, const std::vec
     }
   }
 
-  const anim::TimingModel model;
+  // A letter's share of a word said in another number of phonemes: its letterSec, a
+  // closure letter weighed as a consonant.
+  anim::TimingModel weights = timing;
+  weights.closureLetters.clear();
   std::vector<anim::SoundSpan> spans(text.letters.size());
   double previousEnd = 0.0;
   for (std::size_t w = 0; w < nWords; ++w) {
@@ -97,12 +100,12 @@ std::vector<anim::SoundSpan> alignLetters(const SpokenText& text, const std::vec
       for (std::size_t i = 0; i < wd.letterCount; ++i) spans[wd.firstLetter + i] = ph[i];
     } else {
       double total = 0.0;
-      for (std::size_t i = 0; i < wd.letterCount; ++i) total += model.letterSec(text.letters[wd.firstLetter + i]);
+      for (std::size_t i = 0; i < wd.letterCount; ++i) total += weights.letterSec(text.letters[wd.firstLetter + i]);
       const double start = ph.front().startSec;
       const double length = wordEnd[w] - start;
       double t = start;
       for (std::size_t i = 0; i < wd.letterCount; ++i) {
-        const double d = length * model.letterSec(text.letters[wd.firstLetter + i]) / total;
+        const double d = length * weights.letterSec(text.letters[wd.firstLetter + i]) / total;
         spans[wd.firstLetter + i] = {t, t + d};
         t += d;
       }
@@ -141,7 +144,8 @@ std::mutex espeakMutex;
 
 }  // namespace
 
-Speech synthesize(const text::Script& script, const VoiceOptions& options) {
+Speech synthesize(const text::Script& script, const anim::TimingModel& timing,
+                  const VoiceOptions& options) {
   const SpokenText text = spokenText(script);
   const std::lock_guard lock(espeakMutex);
   // espeak-ng starts once per process and stays (it is global; restarting it after
@@ -175,7 +179,7 @@ Speech synthesize(const text::Script& script, const VoiceOptions& options) {
   s.samples = std::move(c.samples);
   s.voice = options.voice;
   s.engine = fmt::format("espeak-ng {}", espeak_Info(nullptr));
-  s.letters = alignLetters(text, c.events, s.durationSec());
+  s.letters = alignLetters(text, c.events, s.durationSec(), timing);
   return s;
 }
 

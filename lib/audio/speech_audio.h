@@ -40,10 +40,11 @@ struct VoiceEvent {
 /// synthesize()). A word's phonemes follow its word event; a phoneme lasts until the
 /// next event. When a word has exactly one phoneme per letter (Turkish spelling is
 /// phonemic, so most do), each letter gets its phoneme's span; otherwise its letters
-/// share the word's span in proportion to the timing model's letter durations. A word
-/// the voice skipped gets an empty span where the previous word ended.
+/// share the word's span in proportion to their durations in `timing`
+/// (TimingModel::letterSec, a closure letter counted as a consonant). A word the voice
+/// skipped gets an empty span where the previous word ended.
 std::vector<anim::SoundSpan> alignLetters(const SpokenText& text, const std::vector<VoiceEvent>& events,
-                                          double durationSec);
+                                          double durationSec, const anim::TimingModel& timing);
 
 /// Options of the voice (`say --audio --voice NAME`).
 struct VoiceOptions {
@@ -61,12 +62,14 @@ struct Speech {
   double durationSec() const { return sampleRate > 0 ? static_cast<double>(samples.size()) / sampleRate : 0.0; }
 };
 
-/// Says `script` with espeak-ng. core::InputError for an unknown voice (naming the
-/// Turkish ones), core::IoError when espeak-ng cannot start (its data missing).
+/// Says `script` with espeak-ng and times its letters (alignLetters with `timing`, the
+/// letter database's: LetterDatabase::timing()). core::InputError for an unknown voice
+/// (naming the Turkish ones), core::IoError when espeak-ng cannot start (its data missing).
 /// The same text gives the same samples in every run of a program (one espeak-ng
 /// version), but not in a second call within one process: espeak-ng's wave generator
 /// carries state from call to call, so `say` calls this once. Calls are serialised
 /// (espeak-ng is global).
-Speech synthesize(const text::Script& script, const VoiceOptions& options = {});
+Speech synthesize(const text::Script& script, const anim::TimingModel& timing,
+                  const VoiceOptions& options = {});
 
 }  // namespace faceanim::audio

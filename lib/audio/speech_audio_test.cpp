@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "anim/letters.h"
 #include "core/error.h"
 #include "text/test_catalogue.h"
 
@@ -9,6 +10,13 @@ namespace faceanim::audio {
 namespace {
 
 using Kind = VoiceEvent::Kind;
+
+/// The bundled letter database's timing (a vowel 95 ms, a consonant 65, ğ 80).
+const anim::TimingModel& timing() {
+  static const anim::TimingModel t =
+      anim::LetterDatabase::load(anim::defaultLettersPath(), anim::standardRig()).timing();
+  return t;
+}
 
 text::Script parse(const std::string& s) {
   core::Diagnostics diags;
@@ -35,7 +43,7 @@ TEST(AlignLetters, OnePhonemePerLetterGivesEachLetterItsPhoneme) {
                                    {Kind::kPhoneme, 0.1, 0},  {Kind::kPhoneme, 0.15, 0},
                                    {Kind::kSilence, 0.3, 0},  {Kind::kWord, 0.5, 6},
                                    {Kind::kPhoneme, 0.5, 0},  {Kind::kPhoneme, 0.55, 0}};
-  const auto spans = alignLetters(t, ev, 0.7);
+  const auto spans = alignLetters(t, ev, 0.7, timing());
   ASSERT_EQ(spans.size(), 5u);
   EXPECT_DOUBLE_EQ(spans[0].startSec, 0.0);
   EXPECT_DOUBLE_EQ(spans[0].endSec, 0.1);
@@ -55,7 +63,7 @@ TEST(AlignLetters, TheNextWordsEventDoesNotEndALastPhoneme) {
   ev.push_back({Kind::kWord, 0.32, 7});
   for (double at : {0.378, 0.45, 0.5, 0.6, 0.65, 0.72, 0.8}) ev.push_back({Kind::kPhoneme, at, 0});
   ev.push_back({Kind::kSilence, 0.9, 0});
-  const auto spans = alignLetters(t, ev, 1.0);
+  const auto spans = alignLetters(t, ev, 1.0, timing());
   ASSERT_EQ(spans.size(), 13u);
   EXPECT_DOUBLE_EQ(spans[4].startSec, 0.32);  // m
   EXPECT_DOUBLE_EQ(spans[4].endSec, 0.378);
@@ -69,7 +77,7 @@ TEST(AlignLetters, OtherWordsShareTheirSpanByLetterDurations) {
   // Two phonemes for three letters (ğ lengthens the vowel): 0.1–0.4 shared 65:95:80.
   const std::vector<VoiceEvent> ev{{Kind::kWord, 0.1, 1}, {Kind::kPhoneme, 0.1, 0}, {Kind::kPhoneme, 0.2, 0},
                                    {Kind::kSilence, 0.4, 0}};
-  const auto spans = alignLetters(t, ev, 0.5);
+  const auto spans = alignLetters(t, ev, 0.5, timing());
   ASSERT_EQ(spans.size(), 3u);
   const double total = 0.065 + 0.095 + 0.080;
   EXPECT_NEAR(spans[0].startSec, 0.1, 1e-12);
@@ -82,7 +90,7 @@ TEST(AlignLetters, AWordTheVoiceSkipsWaitsWhereThePreviousEnded) {
   const SpokenText t = spokenText(parse("ab cd"));
   const std::vector<VoiceEvent> ev{{Kind::kWord, 0.0, 1}, {Kind::kPhoneme, 0.0, 0}, {Kind::kPhoneme, 0.1, 0},
                                    {Kind::kSilence, 0.2, 0}};
-  const auto spans = alignLetters(t, ev, 0.3);
+  const auto spans = alignLetters(t, ev, 0.3, timing());
   ASSERT_EQ(spans.size(), 4u);
   EXPECT_DOUBLE_EQ(spans[2].startSec, 0.2);
   EXPECT_DOUBLE_EQ(spans[3].endSec, 0.2);
@@ -90,7 +98,7 @@ TEST(AlignLetters, AWordTheVoiceSkipsWaitsWhereThePreviousEnded) {
 
 TEST(Synthesize, SaysTurkishAndTimesEveryLetterInOrder) {
   const text::Script script = parse("merhaba, nasılsın?");
-  const Speech s = synthesize(script);
+  const Speech s = synthesize(script, timing());
   EXPECT_GT(s.sampleRate, 8000);
   EXPECT_GT(s.durationSec(), 0.8);
   EXPECT_LT(s.durationSec(), 4.0);
@@ -115,7 +123,7 @@ TEST(Synthesize, SaysTurkishAndTimesEveryLetterInOrder) {
 
 TEST(Synthesize, AnUnknownVoiceIsAnInputError) {
   try {
-    synthesize(parse("a"), {"no-such-voice"});
+    synthesize(parse("a"), timing(), {"no-such-voice"});
     FAIL();
   } catch (const core::InputError& e) {
     EXPECT_NE(std::string(e.what()).find("\"no-such-voice\""), std::string::npos) << e.what();
