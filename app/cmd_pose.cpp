@@ -11,7 +11,8 @@
 //      beyond a muscle's clamp is reported with a warning;
 //   2. --muscle NAME=VALUE...: explicit contractions, which replace the value from
 //      step 1 for that muscle; a value outside the muscle's clamp is an error;
-//   3. --jaw DEGREES (0..jaw.maxOpenDeg, else an error) and --gaze X,Y (degrees, within
+//   3. --lids UPPER,LOWER (both eyes, -1..1 each, else an error), replacing the lids of
+//      steps 1-2; --jaw DEGREES (0..jaw.maxOpenDeg, else an error) and --gaze X,Y (degrees, within
 //      deform::kMaxGazeYawDeg / kMaxGazePitchDeg, else an error).
 // A new source of muscle values slots in as another step in buildState() below.
 
@@ -52,6 +53,7 @@ struct PoseOptions {
   std::string letter;                    ///< --letter L (a Turkish letter or a shape name)
   std::optional<float> jawDeg;
   std::string gaze;                      ///< X,Y
+  std::string lids;                      ///< UPPER,LOWER
   std::string exportObj;
   std::string image;
   std::string scene;
@@ -165,6 +167,15 @@ core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
     }
     state.gazeDeg = {*x, *y};
   }
+  if (!o.lids.empty()) {
+    const size_t comma = o.lids.find(',');
+    const auto u = comma == std::string::npos ? std::nullopt : parseFloat(std::string_view(o.lids).substr(0, comma));
+    const auto l = comma == std::string::npos ? std::nullopt : parseFloat(std::string_view(o.lids).substr(comma + 1));
+    if (!u || !l) throw core::InputError(fmt::format("--lids: error: expected UPPER,LOWER, got '{}'", o.lids));
+    if (std::abs(*u) > 1.0f || std::abs(*l) > 1.0f)
+      throw core::InputError(fmt::format("--lids: error: {},{} is outside -1..1", *u, *l));
+    for (core::FaceState::Lids& lid : state.lids) lid = {*u, *l};
+  }
   return state;
 }
 
@@ -215,6 +226,10 @@ void addPoseCommand(CLI::App& app, int& status) {
   cmd->add_option("--letter", o->letter,
                   "L: the mouth shape of a Turkish letter (or a shape name) of data/letters.toml, "
                   "combined with --expression as in `say`");
+  cmd->add_option("--lids", o->lids,
+                  "UPPER,LOWER: both eyes' lids, -1..1 each (upper -1 shut, +1 raised; lower +1 "
+                  "raised and tightened, -1 dropped), replacing the expressions' and the letter's")
+      ->type_name("UPPER,LOWER");
   cmd->add_option("--gaze", o->gaze, "X,Y: where both eyes look, degrees right and up")
       ->type_name("X,Y");
   cmd->add_option("--export-obj", o->exportObj, "Write the deformed face as OBJ (and a .mtl beside it)");

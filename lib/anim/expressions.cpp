@@ -53,9 +53,10 @@ void readMuscles(core::TomlTable& t, std::vector<MuscleValue>& out) {
                                              name, t.where()));
       continue;
     }
-    const core::Range range = name == kExpressionJawKey
-                                  ? core::Range{0.0, kMaxExpressionJawDeg}
-                                  : core::Range{kMinContraction, kMaxContraction};
+    const bool lid = name == kExpressionUpperLidKey || name == kExpressionLowerLidKey;
+    const core::Range range = name == kExpressionJawKey ? core::Range{0.0, kMaxExpressionJawDeg}
+                              : lid                     ? core::Range{-1.0, 1.0}
+                                                        : core::Range{kMinContraction, kMaxContraction};
     float v = 0.0f;
     if (doc.read(*e.node, t.label(name), v, range)) out.push_back({name, v, doc.loc(e.node->source())});
   }
@@ -90,11 +91,15 @@ float Expression::contraction(std::string_view muscle, double degree) const {
   return static_cast<float>(lo + t * (hi - lo));
 }
 
+bool isRigParameterKey(std::string_view key) {
+  return key == kExpressionJawKey || key == kExpressionUpperLidKey || key == kExpressionLowerLidKey;
+}
+
 std::map<std::string, float> Expression::musclesAt(double degree) const {
   std::map<std::string, float> out;
   for (const MuscleValue& m : atMin) out[m.muscle] = 0.0f;
   for (const MuscleValue& m : atMax) out[m.muscle] = 0.0f;
-  out.erase(std::string(kExpressionJawKey));
+  for (auto key : {kExpressionJawKey, kExpressionUpperLidKey, kExpressionLowerLidKey}) out.erase(std::string(key));
   for (auto& [muscle, value] : out) value = contraction(muscle, degree);
   return out;
 }
@@ -174,7 +179,7 @@ void ExpressionDatabase::validateMuscles(const std::vector<std::string>& faceMus
   for (const Expression& e : expressions_) {
     for (const auto* table : {&e.atMin, &e.atMax}) {
       for (const MuscleValue& m : *table) {
-        if (m.muscle == kExpressionJawKey ||
+        if (isRigParameterKey(m.muscle) ||
             std::find(faceMuscleNames.begin(), faceMuscleNames.end(), m.muscle) !=
                 faceMuscleNames.end()) {
           continue;

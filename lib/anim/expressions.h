@@ -19,6 +19,17 @@ namespace faceanim::anim {
 inline constexpr std::string_view kExpressionJawKey = "jaw_deg";
 /// The largest jaw opening an expression table may ask for, degrees.
 inline constexpr float kMaxExpressionJawDeg = 30.0f;
+/// The keys of an expression table that set the eyelids of both eyes instead of a
+/// muscle, −1..1 as core::FaceState::Lids ("upper_lid = 0.8": the raised lids of
+/// SURPRISE, AU5; "lower_lid = 0.6": the narrowed eyes of HAPPINESS, AU6/AU7;
+/// upper_lid −1 shuts the eyes, AU43). Interpolated over the degrees like a
+/// contraction; the frame rule adds them to the letter's and clamps.
+inline constexpr std::string_view kExpressionUpperLidKey = "upper_lid";
+inline constexpr std::string_view kExpressionLowerLidKey = "lower_lid";
+
+/// Whether a key of an expression table names a rig parameter (jaw, lids) rather than
+/// a muscle.
+bool isRigParameterKey(std::string_view key);
 
 /// One muscle's contraction in an expression table, with where the file sets it.
 struct MuscleValue {
@@ -48,12 +59,16 @@ struct Expression {
   float contraction(std::string_view muscle, double degree) const;
 
   /// Every muscle the expression moves, with its contraction at `degree` (without the
-  /// jaw_deg entry).
+  /// jaw_deg and lid entries).
   std::map<std::string, float> musclesAt(double degree) const;
 
   /// The jaw opening the expression asks for at `degree` (its jaw_deg entries
   /// interpolated like a contraction), 0 when it sets none.
   float jawDegAt(double degree) const { return contraction(kExpressionJawKey, degree); }
+  /// The upper / lower lid values the expression asks for at `degree` (−1..1), 0 when
+  /// it sets none.
+  float upperLidAt(double degree) const { return contraction(kExpressionUpperLidKey, degree); }
+  float lowerLidAt(double degree) const { return contraction(kExpressionLowerLidKey, degree); }
 };
 
 /// The expression database, `data/expressions.toml` (documented in that file).

@@ -60,6 +60,8 @@ MouthShape parseShape(core::TomlTable& t, const RigLimits& rig, const core::Toml
   t.read("coarticulation", shape.coarticulation, {0.0, 1.0});
   t.read("expression_jaw", shape.expressionJawShare, {0.0, 1.0});
   t.read("closure", shape.closure);
+  t.read("upper_lid", shape.upperLid, {-1.0, 1.0});
+  t.read("lower_lid", shape.lowerLid, {-1.0, 1.0});
   t.read("note", shape.note);
   t.finish();
   return shape;

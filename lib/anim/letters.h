@@ -57,6 +57,10 @@ struct MouthShape {
   /// upper teeth (f v). The timeline holds such a letter's shape for
   /// TimingModel::closureHoldSec, so that at 24 fps and up a frame always shows it.
   bool closure = false;
+  /// Keys upper_lid / lower_lid (default 0): the eyelids the shape asks for, −1..1 as
+  /// core::FaceState::Lids; the frame rule adds the expressions' and clamps.
+  float upperLid = 0.0f;
+  float lowerLid = 0.0f;
   core::SourceLoc loc;              ///< where the shape is defined
 };
 

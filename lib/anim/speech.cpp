@@ -20,6 +20,8 @@ ExpressionSum sumExpressions(const ExpressionDatabase& expressions,
       if (m >= 0) sum.contractions[static_cast<size_t>(m)] += value;
     }
     sum.jawDeg += e->jawDegAt(degree);
+    sum.upperLid += e->upperLidAt(degree);
+    sum.lowerLid += e->lowerLidAt(degree);
   }
   return sum;
 }
@@ -50,6 +52,9 @@ core::FaceState combineKey(const MouthShape& shape, const ExpressionSum& express
   core::FaceState key;
   key.contractions = combineShape(shape, expressions.contractions, rig);
   key.jawDeg = combineJaw(shape, expressions.jawDeg, rig);
+  // The lids add like an ordinary muscle, the same for both eyes.
+  auto lid = [](float shapeValue, float e) { return std::clamp(shapeValue + (std::isfinite(e) ? e : 0.0f), -1.0f, 1.0f); };
+  for (core::FaceState::Lids& l : key.lids) l = {lid(shape.upperLid, expressions.upperLid), lid(shape.lowerLid, expressions.lowerLid)};
   return key;
 }
 
@@ -63,6 +68,10 @@ core::FaceState composeFrame(const MouthShape& from, const MouthShape& to, float
   for (size_t m = 0; m < a.contractions.size(); ++m)
     state.contractions[m] = (1.0f - s) * a.contractions[m] + s * b.contractions[m];
   state.jawDeg = (1.0f - s) * a.jawDeg + s * b.jawDeg;
+  for (size_t e = 0; e < state.lids.size(); ++e) {
+    state.lids[e].upper = (1.0f - s) * a.lids[e].upper + s * b.lids[e].upper;
+    state.lids[e].lower = (1.0f - s) * a.lids[e].lower + s * b.lids[e].lower;
+  }
   return state;
 }
 

@@ -42,6 +42,11 @@ namespace faceanim::anim {
 /// full drop. Shapes that hold muscles keep their own jaw so that a surprised face still
 /// closes its lips on b/m/p.
 ///
+/// The lids: like an ordinary muscle, the shape's value plus the expressions' (upper_lid,
+/// lower_lid in their tables), the same for both eyes, clamped to −1..1:
+///
+///     upper = clamp(S_upper + E_upper),   lower = clamp(S_lower + E_lower).
+///
 /// A frame between keyframes A and B at cosine shape fraction s (the timeline's, paper
 /// section 5.2) is the linear blend of the two combined keyframes:
 ///
@@ -61,6 +66,8 @@ namespace faceanim::anim {
 struct ExpressionSum {
   std::vector<float> contractions;  ///< one per rig muscle; missing trailing entries are 0
   float jawDeg = 0.0f;              ///< the expressions' jaw_deg, summed
+  float upperLid = 0.0f;            ///< the expressions' upper_lid, summed
+  float lowerLid = 0.0f;            ///< the expressions' lower_lid, summed
 };
 
 /// The sum of the expressions at `degrees` (canonical name → degree), one contraction

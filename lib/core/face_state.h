@@ -1,5 +1,6 @@
 #pragma once
 
+#include <array>
 #include <glm/vec2.hpp>
 #include <vector>
 
@@ -18,6 +19,17 @@ struct FaceState {
   /// Where both eyes look, in degrees: x turns about the vertical axis (positive to the
   /// viewer's right, i.e. +x), y about the horizontal axis (positive up). Never about z.
   glm::vec2 gazeDeg{0.0f, 0.0f};
+  /// The eyelids of each eye, [0] the face's right (x < 0), [1] its left, as rig
+  /// parameters in −1..1 (face::Lids gives their angles):
+  ///   upper: −1 shut (AU43/45, down onto the lower lid), 0 rest, +1 fully raised (AU5);
+  ///   lower: +1 raised and tightened (AU6/AU7), 0 rest, −1 dropped.
+  /// The lids also follow the eyes' pitch (a downward gaze lowers the upper lid); that
+  /// is added by the deformation, not here.
+  struct Lids {
+    float upper = 0.0f;
+    float lower = 0.0f;
+  };
+  std::array<Lids, 2> lids{};
 };
 
 }  // namespace faceanim::core

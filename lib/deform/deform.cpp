@@ -1,6 +1,7 @@
 #include "deform/deform.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <fmt/format.h>
 #include <glm/geometric.hpp>
@@ -15,6 +16,10 @@ namespace faceanim::deform {
 namespace {
 
 constexpr float kDegToRad = std::numbers::pi_v<float> / 180.0f;
+
+/// How far the lids stay off the eyeball's surface, mm (the default face's margin sits
+/// 0.35 mm off it).
+constexpr float kLidClearanceMm = 0.25f;
 
 float finiteOr0(float v) { return std::isfinite(v) ? v : 0.0f; }
 
@@ -68,7 +73,30 @@ core::FaceState clampState(const face::Face& face, const core::FaceState& state)
   out.jawDeg = std::clamp(finiteOr0(state.jawDeg), 0.0f, std::max(face.jaw.maxOpenDeg, 0.0f));
   out.gazeDeg.x = std::clamp(finiteOr0(state.gazeDeg.x), -kMaxGazeYawDeg, kMaxGazeYawDeg);
   out.gazeDeg.y = std::clamp(finiteOr0(state.gazeDeg.y), -kMaxGazePitchDeg, kMaxGazePitchDeg);
+  for (size_t e = 0; e < 2; ++e) {
+    out.lids[e].upper = std::clamp(finiteOr0(state.lids[e].upper), -1.0f, 1.0f);
+    out.lids[e].lower = std::clamp(finiteOr0(state.lids[e].lower), -1.0f, 1.0f);
+  }
   return out;
+}
+
+LidAngles lidAngles(const face::Face& face, const core::FaceState& clamped, int eye) {
+  const face::Lids& rig = face.lids;
+  if (!rig.present()) return {};
+  const core::FaceState::Lids& lid = clamped.lids[static_cast<size_t>(eye)];
+  const float pitch = clamped.gazeDeg.y;
+  LidAngles a;
+  // The lower lid, then where the upper lid rests for this gaze; the lower lid never
+  // rises past that.
+  a.lowerDeg = (lid.lower < 0.0f ? lid.lower * rig.lowerDropDeg : lid.lower * rig.lowerRaiseDeg) +
+               rig.followGazeLower * pitch;
+  const float upperRest = rig.followGazeUpper * pitch;
+  a.lowerDeg = std::min(a.lowerDeg, upperRest + rig.closeDeg);
+  // The opening left between the two in the middle of the eye; the upper lid shuts
+  // onto the lower one from there whatever the gaze, or rises.
+  const float opening = rig.closeDeg + upperRest - a.lowerDeg;
+  a.upperDeg = lid.upper < 0.0f ? upperRest + lid.upper * opening : upperRest + lid.upper * rig.upperRaiseDeg;
+  return a;
 }
 
 Deformer::Deformer(const face::Face& rest, const DeformOptions& opts) : rest_(rest) {
@@ -88,6 +116,13 @@ Deformer::Deformer(const face::Face& rest, const DeformOptions& opts) : rest_(re
       inf.unitDisplacements.push_back(d);
     }
   }
+  addFolds(rest);
+  for (const face::Wrinkle& w : rest.wrinkles) {
+    std::vector<DriverIndex> drivers;
+    for (const face::Driver& d : w.drivers)
+      if (const int m = rest.findMuscle(d.muscle); m >= 0) drivers.push_back({static_cast<std::uint32_t>(m), d.weight});
+    wrinkleDrivers_.push_back(std::move(drivers));
+  }
   for (size_t v = 0; v < n; ++v) {
     const face::VertexTag tag =
         v < rest.vertexTags.size() ? rest.vertexTags[v] : face::VertexTag::kNone;
@@ -95,6 +130,42 @@ Deformer::Deformer(const face::Face& rest, const DeformOptions& opts) : rest_(re
     const float w = v < rest.jawWeights.size() ? finiteOr0(rest.jawWeights[v]) : 0.0f;
     if (w <= 0.0f) continue;
     jawVertices_.push_back({static_cast<std::uint32_t>(v), std::min(w, 1.0f)});
+  }
+  if (rest.lids.present()) {
+    for (size_t v = 0; v < n; ++v) {
+      const float wu = v < rest.upperLidWeights.size() ? std::clamp(finiteOr0(rest.upperLidWeights[v]), 0.0f, 1.0f) : 0.0f;
+      const float wl = v < rest.lowerLidWeights.size() ? std::clamp(finiteOr0(rest.lowerLidWeights[v]), 0.0f, 1.0f) : 0.0f;
+      if (wu == 0.0f && wl == 0.0f) continue;
+      lidVertices_.push_back({static_cast<std::uint32_t>(v), static_cast<std::uint8_t>(positions[v].x < 0.0f ? 0 : 1), wu, wl});
+    }
+  }
+}
+
+void Deformer::addFolds(const face::Face& rest) {
+  if (rest.folds.empty()) return;
+  const auto& positions = rest.skin.positions;
+  std::vector<glm::vec3> normals;
+  computeVertexNormals(positions, rest.skin.triangles, normals);
+  for (const face::Fold& fold : rest.folds) {
+    const glm::vec3 seg = fold.to - fold.from;
+    const float segLen2 = glm::dot(seg, seg);
+    for (const face::Driver& d : fold.drivers) {
+      const int m = rest.findMuscle(d.muscle);
+      if (m < 0) continue;  // the loader refuses unknown drivers
+      const face::Muscle& muscle = rest.muscles[static_cast<size_t>(m)];
+      MuscleInfluence& inf = muscles_[static_cast<size_t>(m)];
+      for (size_t v = 0; v < positions.size(); ++v) {
+        const face::VertexTag tag = v < rest.vertexTags.size() ? rest.vertexTags[v] : face::VertexTag::kNone;
+        if (!face::moves(muscle.tag, tag)) continue;  // Table 1, as for the muscle itself
+        const float t = segLen2 > 0.0f ? std::clamp(glm::dot(positions[v] - fold.from, seg) / segLen2, 0.0f, 1.0f) : 0.0f;
+        const float dist = glm::length(positions[v] - (fold.from + t * seg));
+        if (dist >= fold.radiusMm) continue;
+        const float u = dist / fold.radiusMm;
+        const float bump = (1.0f - u * u) * (1.0f - u * u);  // b(t) = (1 − t²)²
+        inf.vertices.push_back(static_cast<std::uint32_t>(v));
+        inf.unitDisplacements.push_back(d.weight * fold.depthMm * bump * normals[v]);
+      }
+    }
   }
 }
 
@@ -117,7 +188,28 @@ void Deformer::deform(const core::FaceState& rawState, Pose& out) const {
       out.skinPositions[inf.vertices[i]] += c * inf.unitDisplacements[i];
   }
 
-  // 2. Jaw: each vertex turns by its weight's share of the angle (paper section 4.3).
+  // 2. Lids: about their axis through the eye centre (face::Lids); a positive angle
+  //    lifts the lid, which is a turn about the axis by minus that angle.
+  if (!lidVertices_.empty()) {
+    const std::array<LidAngles, 2> lids{lidAngles(rest_, state, 0), lidAngles(rest_, state, 1)};
+    const glm::vec3 ar = glm::normalize(rest_.lids.axisRight);
+    const std::array<glm::vec3, 2> axes{ar, glm::vec3(ar.x, -ar.y, -ar.z)};
+    for (const LidVertex& lv : lidVertices_) {
+      const LidAngles& a = lids[lv.eye];
+      const face::Eye& eye = rest_.eyes[lv.eye];
+      const float deg = lv.upperWeight * a.upperDeg + lv.lowerWeight * a.lowerDeg;
+      glm::vec3& p = out.skinPositions[lv.vertex];
+      if (deg != 0.0f) p = rotateAbout(p, eye.centre, axes[lv.eye], -deg * kDegToRad);
+      // A muscle that moves the lid region (orbicularis oculi lifting the cheek and the
+      // lower lid) could push it into the eye: the lid stays outside the eyeball.
+      const glm::vec3 d = p - eye.centre;
+      const float r = glm::length(d);
+      const float minR = eye.radiusMm + kLidClearanceMm;
+      if (r < minR && r > 0.0f) p = eye.centre + d * (minR / r);
+    }
+  }
+
+  // 3. Jaw: each vertex turns by its weight's share of the angle (paper section 4.3).
   const face::Jaw& jaw = rest_.jaw;
   const float jawRad = state.jawDeg * kDegToRad;
   if (jawRad != 0.0f) {
@@ -129,11 +221,17 @@ void Deformer::deform(const core::FaceState& rawState, Pose& out) const {
   }
   out.lowerTeeth = jawTransform(jaw, state.jawDeg);
 
-  // 3. Eyes turn together; the upper teeth never move.
+  // 4. Eyes turn together; the upper teeth never move.
   for (size_t e = 0; e < 2; ++e) out.eyes[e] = eyeTransform(rest_.eyes[e], state.gazeDeg);
 
-  // 4. Normals of the deformed skin.
+  // 5. Normals of the deformed skin; the wrinkles' strengths.
   computeVertexNormals(out.skinPositions, rest_.skin.triangles, out.skinNormals);
+  out.wrinkles.assign(wrinkleDrivers_.size(), 0.0f);
+  for (size_t w = 0; w < wrinkleDrivers_.size(); ++w) {
+    float drive = 0.0f;
+    for (const DriverIndex& d : wrinkleDrivers_[w]) drive += d.weight * state.contractions[d.muscle];
+    out.wrinkles[w] = std::clamp(drive, 0.0f, 1.0f);
+  }
 }
 
 Pose deform(const face::Face& rest, const core::FaceState& state, const DeformOptions& opts) {

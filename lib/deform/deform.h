@@ -29,9 +29,27 @@ glm::mat4 jawTransform(const face::Jaw& jaw, float jawDeg);
 /// of sight, so its horizontal axis stays horizontal (no roll). Used as given (no clamp).
 glm::mat4 eyeTransform(const face::Eye& eye, glm::vec2 gazeDeg);
 
+/// The turn of each lid about its eye's horizontal axis, degrees, positive up: what
+/// deform() applies to a vertex with lid weight 1.
+struct LidAngles {
+  float upperDeg = 0.0f;
+  float lowerDeg = 0.0f;
+};
+
+/// The lid angles of eye `eye` (0 right, 1 left) for a clamped state (face::Lids):
+///   lower = L·lowerRaiseDeg (L ≥ 0) or L·lowerDropDeg (L < 0) + followGazeLower·pitch,
+///           at most rest + closeDeg (never above the upper lid's rest margin),
+///   rest  = followGazeUpper·pitch (where the upper lid sits for this gaze),
+///   upper = rest + U·upperRaiseDeg (U ≥ 0), or rest + U·(closeDeg + rest − lower) (U < 0),
+/// so U = −1 puts the upper margin on the lower one (upper − lower = −closeDeg; the
+/// weights are proportional to the opening, so the whole fissure shuts at once) whatever
+/// the gaze and the lower lid, and U > −1 never crosses it.
+/// Zero for a face without lids.
+LidAngles lidAngles(const face::Face& face, const core::FaceState& clamped, int eye);
+
 /// The state deform() really applies: contractions clamped to each muscle's
 /// [clampMin, clampMax] (one per muscle, missing ones 0), jaw clamped to
-/// [0, jaw.maxOpenDeg], gaze to ±kMaxGazeYawDeg / ±kMaxGazePitchDeg; any non-finite
+/// [0, jaw.maxOpenDeg], gaze to ±kMaxGazeYawDeg / ±kMaxGazePitchDeg, lids to −1..1; any non-finite
 /// number counts as 0. Throws core::InternalError when the state has more
 /// contractions than the face has muscles (a state made for another face).
 core::FaceState clampState(const face::Face& face, const core::FaceState& state);
@@ -64,9 +82,24 @@ class Deformer {
     std::uint32_t vertex;
     float weight;
   };
+  struct DriverIndex {
+    std::uint32_t muscle;
+    float weight;
+  };
+  struct LidVertex {
+    std::uint32_t vertex;
+    std::uint8_t eye;     ///< 0 right, 1 left
+    float upperWeight;
+    float lowerWeight;
+  };
+  /// Adds the folds' displacements to their drivers' influences.
+  void addFolds(const face::Face& rest);
+
   const face::Face& rest_;
   std::vector<MuscleInfluence> muscles_;
   std::vector<JawVertex> jawVertices_;
+  std::vector<LidVertex> lidVertices_;
+  std::vector<std::vector<DriverIndex>> wrinkleDrivers_;  ///< per face.wrinkles entry
 };
 
 /// The deformed face (paper section 4): a pure function of the rest face and the
@@ -74,12 +107,18 @@ class Deformer {
 ///  1. Muscles (Waters 1987, unitMuscleDisplacement): every muscle's displacement is
 ///     computed on the rest pose with its clamped contraction and the displacements
 ///     are summed, so the order of the muscles does not matter. A muscle moves a
-///     vertex only when Table 1 says so (face::moves(muscle.tag, vertex tag)).
-///  2. Jaw (section 4.3): each vertex that the jaw motion moves (Table 1: LOWER, BOTH,
+///     vertex only when Table 1 says so (face::moves(muscle.tag, vertex tag)). The
+///     folds (face::Fold) add to their drivers' displacements: along the rest normal,
+///     linear in the contraction like the muscle itself.
+///  2. Lids (face::Lids): each lid vertex turns about its eye's horizontal axis by its
+///     weights' share of lidAngles(); on the sphere it lies on, so a lid never enters
+///     the eyeball.
+///  3. Jaw (section 4.3): each vertex that the jaw motion moves (Table 1: LOWER, BOTH,
 ///     JAWROT) turns about the jaw axis by jawWeights[v]·jawDeg, so the intermediate
 ///     band stretches smoothly; the lower teeth turn rigidly by the full angle.
-///  3. Eyes (section 4.4): both turn by gazeDeg; the upper teeth never move.
-///  4. Skin normals are recomputed (computeVertexNormals).
+///  4. Eyes (section 4.4): both turn by gazeDeg; the upper teeth never move.
+///  5. Skin normals are recomputed (computeVertexNormals); each wrinkle's strength is
+///     clamp(Σ weight·contraction, 0, 1) over its drivers.
 /// The state is clamped first (clampState). Never produces NaN for a valid face.
 /// Builds a Deformer each call; per frame, keep a Deformer instead.
 Pose deform(const face::Face& rest, const core::FaceState& state, const DeformOptions& opts = {});

@@ -14,6 +14,9 @@ struct Pose {
   std::vector<glm::vec3> skinNormals;    ///< unit length, one per face.skin vertex
   glm::mat4 lowerTeeth{1.0f};            ///< rigid transform of face.lowerTeeth
   std::array<glm::mat4, 2> eyes{glm::mat4{1.0f}, glm::mat4{1.0f}};  ///< eyeball → world, per face.eyes
+  /// Strength of each of face.wrinkles, 0..1 (clamp of its drivers' weighted
+  /// contractions): how deep the renderer shades its grooves.
+  std::vector<float> wrinkles;
 };
 
 }  // namespace faceanim::deform

@@ -19,6 +19,15 @@ Material materialFromName(std::string_view name) {
   return Material::kCount;
 }
 
+std::string_view linesName(Wrinkle::Lines l) {
+  switch (l) {
+    case Wrinkle::Lines::kHorizontal: return "horizontal";
+    case Wrinkle::Lines::kVertical: return "vertical";
+    case Wrinkle::Lines::kRadial: return "radial";
+  }
+  return "horizontal";
+}
+
 std::string_view tagName(VertexTag t) {
   switch (t) {
     case VertexTag::kUpper: return "UPPER";

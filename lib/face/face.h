@@ -2,6 +2,7 @@
 
 #include <array>
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <string>
 #include <string_view>
@@ -82,6 +83,77 @@ struct Eye {
   float radiusMm = 12;
 };
 
+/// The eyelids' rig: each lid turns about an axis through its eyeball's centre,
+/// parallel to the line between the eye's corners, so it slides over the eye on a
+/// sphere concentric with it and never enters it, and the corners stay put. A skin vertex follows its lid by its lid weight (Face::upperLidWeights,
+/// lowerLidWeights), 1 along the lid margin at the middle of the eye and less towards
+/// the corners and up into the brow, so the lid margin keeps its shape as it moves.
+/// The weights are the margin's angular opening at the vertex's place relative to the
+/// middle's: turning both margins by `closeDeg` (together) shuts the whole fissure at
+/// once, corners to middle.
+struct Lids {
+  /// The angular opening of the fissure in the middle of the eye at rest (degrees
+  /// about the eye centre, upper margin to lower): an upper lid at −1 comes down by
+  /// this much and meets the lower lid's rest margin.
+  float closeDeg = 0.0f;
+  /// The turning axis of the right eye's lids (eyes[0]), unit length, about +x: from the
+  /// outer corner towards the inner one; the left eye's is its mirror image (x, −y, −z),
+  /// so a positive lift turns both the same way. A turn by −θ about it lifts a lid by θ.
+  glm::vec3 axisRight{1.0f, 0.0f, 0.0f};
+  float upperRaiseDeg = 0.0f;  ///< how far an upper lid at +1 goes up (AU5)
+  float lowerRaiseDeg = 0.0f;  ///< how far a lower lid at +1 goes up (AU6/AU7)
+  float lowerDropDeg = 0.0f;   ///< how far a lower lid at −1 goes down
+  /// Share of the eyes' pitch the upper and lower lids follow (a downward gaze lowers
+  /// the upper lid; Evinger 1991 measures ~0.9 for the upper lid, less for the lower).
+  float followGazeUpper = 0.0f;
+  float followGazeLower = 0.0f;
+
+  /// Whether the face has lids at all (a Waters import has none: every weight 0).
+  bool present() const { return closeDeg > 0.0f; }
+};
+
+/// A muscle that drives a fold or a wrinkle, and how much (the fold's or wrinkle's drive
+/// is Σ weight·contraction over its drivers).
+struct Driver {
+  std::string muscle;  ///< a Face::muscles name
+  float weight = 1.0f;
+};
+
+/// A fold of the skin that a contraction deepens or a bulge it pushes up (the
+/// nasolabial fold of a smile, the cheek a smile pushes up under the eye): every skin
+/// vertex within `radiusMm` of the segment from → to (rest pose) moves along its rest
+/// normal by depthMm·b(d/radiusMm) per unit of drive, b(t) = (1 − t²)² (a smooth bump,
+/// 1 on the segment, 0 at the radius). depthMm < 0 is a groove, > 0 a bulge. Linear in
+/// the contractions, like the muscles, so it adds to their displacements.
+struct Fold {
+  std::string name;
+  std::vector<Driver> drivers;
+  glm::vec3 from{}, to{};
+  float radiusMm = 5.0f;
+  float depthMm = 0.0f;
+};
+
+/// Fine wrinkles that a contraction brings out (forehead lines, the frown's vertical
+/// lines, crow's feet, the nose bridge's lines): too fine for the mesh, they shade as
+/// grooves that tilt the normal (a wrinkle map), strength clamp(drive, 0, 1). They lie
+/// within the ellipsoid of radii (radiiMm.x, radiiMm.y, max of the two) round `centre`
+/// (rest pose; x, y as seen from the front), fading to its edge, and run horizontally,
+/// vertically, or fan out from `origin` (radial), `spacingMm` apart; `depth` is the
+/// grooves' greatest slope at full strength.
+struct Wrinkle {
+  enum class Lines : std::uint8_t { kHorizontal, kVertical, kRadial };
+  std::string name;
+  std::vector<Driver> drivers;
+  glm::vec3 centre{};
+  glm::vec2 radiiMm{10.0f, 10.0f};
+  Lines lines = Lines::kHorizontal;
+  glm::vec3 origin{};  ///< where radial lines fan out from
+  float spacingMm = 5.0f;
+  float depth = 0.3f;
+};
+
+std::string_view linesName(Wrinkle::Lines l);  ///< "horizontal", "vertical", "radial"
+
 /// A face ready to deform: the rest pose and its rig.
 struct Face {
   std::string name;    ///< shown by `faceanim info`
@@ -95,6 +167,11 @@ struct Face {
   /// Share of the jaw rotation a vertex follows, 0..1: 1 on the chin, 0 on the upper
   /// face, smooth across the intermediate region so the cheeks stretch, never tear.
   std::vector<float> jawWeights;
+  /// Share of its eye's upper / lower lid rotation a vertex follows, 0..1 (Lids); 0
+  /// away from the eyes. A vertex belongs to the eye on its side (x < 0: eyes[0]).
+  /// Empty when the face has no lids.
+  std::vector<float> upperLidWeights;
+  std::vector<float> lowerLidWeights;
   /// The mirror partner of each vertex (x → −x); a midline vertex is its own partner.
   std::vector<std::uint32_t> mirrorOf;
 
@@ -107,6 +184,9 @@ struct Face {
 
   std::vector<Muscle> muscles;
   Jaw jaw;
+  Lids lids;  ///< closeDeg 0 when the face has none
+  std::vector<Fold> folds;        ///< none in a Waters import
+  std::vector<Wrinkle> wrinkles;  ///< none in a Waters import
 
   /// Index of a muscle by name, or -1.
   int findMuscle(std::string_view name) const;

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cmath>
+#include <glm/geometric.hpp>
 #include <toml++/toml.h>
 
 #include "core/error.h"
@@ -81,6 +82,14 @@ void readSkin(core::TomlTable& skin, Face& face) {
   if (weights != nullptr) {
     for (std::size_t i = 0; i < n; ++i) skin.element(*weights, "jaw_weights", i, face.jawWeights[i], {0.0, 1.0});
   }
+  // The lids' weights: optional (a face without lids has none), both or neither.
+  for (auto [key, out] : {std::pair{"upper_lid_weights", &face.upperLidWeights},
+                          std::pair{"lower_lid_weights", &face.lowerLidWeights}}) {
+    if (const toml::array* a = skin.array(key, n, "numbers (one per skin vertex)")) {
+      out->assign(n, 0.0f);
+      for (std::size_t i = 0; i < n; ++i) skin.element(*a, key, i, (*out)[i], {0.0, 1.0});
+    }
+  }
   if (const toml::array* a = skin.array("mirror", n, "vertex indices (one per skin vertex)", core::Need::kRequired)) {
     std::vector<bool> ok(n, false);
     for (std::size_t i = 0; i < n; ++i) {
@@ -120,6 +129,80 @@ void readSkin(core::TomlTable& skin, Face& face) {
                                i, face.jawWeights[i], tagName(face.vertexTags[i])));
   }
   skin.finish();
+}
+
+/// [lids]: the eyelids' rig (face::Lids).
+void readLids(core::TomlTable& t, Face& face) {
+  Lids& l = face.lids;
+  bool ok = t.require("axis_right", l.axisRight, {-1.0, 1.0});
+  if (ok && !(glm::length(l.axisRight) > 0.5f && l.axisRight.x > 0.0f))
+    t.error(*t.peek("axis_right"), "[lids] axis_right must point along +x (from the right eye's outer corner to its inner one)");
+  else if (ok)
+    l.axisRight = glm::normalize(l.axisRight);
+  t.require("close_deg", l.closeDeg, core::Range::above(0.0, 90.0));
+  t.require("upper_raise_deg", l.upperRaiseDeg, {0.0, 90.0});
+  t.require("lower_raise_deg", l.lowerRaiseDeg, {0.0, 90.0});
+  t.require("lower_drop_deg", l.lowerDropDeg, {0.0, 90.0});
+  t.require("follow_gaze_upper", l.followGazeUpper, {0.0, 1.0});
+  t.require("follow_gaze_lower", l.followGazeLower, {0.0, 1.0});
+  t.finish();
+}
+
+/// `drivers = { muscle = weight, ... }` of a fold or wrinkle: muscles of the face.
+std::vector<Driver> readDrivers(core::TomlTable& t, const Face& face) {
+  std::vector<Driver> out;
+  auto drivers = t.table("drivers", core::Need::kRequired);
+  if (!drivers) return out;
+  const std::vector<std::string> names = face.muscleNames();
+  for (const core::TomlEntry& e : drivers->entries()) {
+    Driver d;
+    d.muscle = std::string(e.name());
+    if (face.findMuscle(d.muscle) < 0) {
+      t.document().unknownName(e.key->source(), "muscle", d.muscle, drivers->where(), names);
+      continue;
+    }
+    if (t.document().read(*e.node, drivers->label(d.muscle), d.weight, {-10.0, 10.0})) out.push_back(d);
+  }
+  drivers->finish();
+  if (out.empty() && !t.document().diagnostics().hasErrors()) t.error("drivers must name at least one muscle");
+  return out;
+}
+
+void readFolds(std::vector<core::TomlTable>& tables, Face& face) {
+  for (core::TomlTable& t : tables) {
+    Fold f;
+    t.require("name", f.name);
+    f.drivers = readDrivers(t, face);
+    t.require("from", f.from);
+    t.require("to", f.to);
+    t.require("radius_mm", f.radiusMm, core::Range::above(0.0, 50.0));
+    t.require("depth_mm", f.depthMm, {-10.0, 10.0});
+    t.finish();
+    face.folds.push_back(std::move(f));
+  }
+}
+
+void readWrinkles(std::vector<core::TomlTable>& tables, Face& face) {
+  for (core::TomlTable& t : tables) {
+    Wrinkle w;
+    t.require("name", w.name);
+    w.drivers = readDrivers(t, face);
+    t.require("centre", w.centre);
+    if (const toml::array* r = t.array("radii_mm", 2, "numbers (x, y)", core::Need::kRequired)) {
+      t.element(*r, "radii_mm", 0, w.radiiMm.x, core::Range::above(0.0));
+      t.element(*r, "radii_mm", 1, w.radiiMm.y, core::Range::above(0.0));
+    }
+    t.choice("lines", w.lines,
+             {{linesName(Wrinkle::Lines::kHorizontal), Wrinkle::Lines::kHorizontal},
+              {linesName(Wrinkle::Lines::kVertical), Wrinkle::Lines::kVertical},
+              {linesName(Wrinkle::Lines::kRadial), Wrinkle::Lines::kRadial}},
+             core::Need::kRequired);
+    if (w.lines == Wrinkle::Lines::kRadial) t.require("origin", w.origin);
+    t.require("spacing_mm", w.spacingMm, {0.5, 50.0});
+    t.require("depth", w.depth, {0.0, 2.0});
+    t.finish();
+    face.wrinkles.push_back(std::move(w));
+  }
 }
 
 void readMuscles(std::vector<core::TomlTable>& tables, Face& face) {
@@ -307,8 +390,17 @@ Face parseFace(std::string_view rigText, const std::string& rigName, std::string
     }
     eyes->finish();
   }
+  if (auto lids = root.table("lids")) readLids(*lids, face);
   if (auto skin = root.table("skin", core::Need::kRequired)) readSkin(*skin, face);
   if (auto muscles = root.tables("muscles", core::Need::kRequired)) readMuscles(*muscles, face);
+  if (auto folds = root.tables("folds")) readFolds(*folds, face);
+  if (auto wrinkles = root.tables("wrinkles")) readWrinkles(*wrinkles, face);
+  // Lids need their weights and weights their lids.
+  const bool weights = !face.upperLidWeights.empty() && !face.lowerLidWeights.empty();
+  if (face.lids.present() && !weights)
+    root.error(*root.peek("lids"), "[lids] needs both upper_lid_weights and lower_lid_weights in [skin]");
+  if (!face.lids.present() && (!face.upperLidWeights.empty() || !face.lowerLidWeights.empty()))
+    root.error(*root.peek("skin"), "upper_lid_weights / lower_lid_weights in [skin] need a [lids] table");
   root.finish();
   if (d.hasErrors()) throw core::InputError(std::move(d));
   return face;
@@ -378,6 +470,15 @@ std::string rigText(const Face& face, const std::string& geometryFile) {
                    face.eyes[0].radiusMm);
   o += fmt::format("[eyes.left]\ncentre = {}\nradius_mm = {}\n\n", v3(face.eyes[1].centre),
                    face.eyes[1].radiusMm);
+  if (face.lids.present()) {
+    const Lids& l = face.lids;
+    o += "# The eyelids turn about an axis through each eye centre; a skin vertex follows its\n"
+         "# lid by its upper_lid_weights / lower_lid_weights entry (data/face/README.md).\n";
+    o += fmt::format("[lids]\naxis_right = {}\nclose_deg = {}\nupper_raise_deg = {}\nlower_raise_deg = {}\n"
+                     "lower_drop_deg = {}\nfollow_gaze_upper = {}\nfollow_gaze_lower = {}\n\n",
+                     v3(l.axisRight), l.closeDeg, l.upperRaiseDeg, l.lowerRaiseDeg, l.lowerDropDeg,
+                     l.followGazeUpper, l.followGazeLower);
+  }
   const std::size_t n = face.skin.positions.size();
   o += "# One entry per vertex of the skin object, in its order (the comment at the end of\n"
        "# each line is the index of the line's first vertex).\n";
@@ -394,6 +495,10 @@ std::string rigText(const Face& face, const std::string& geometryFile) {
   perVertex("tags", 10, [&](std::size_t i) { return fmt::format("\"{}\"", tagName(face.vertexTags[i])); });
   perVertex("regions", 8, [&](std::size_t i) { return fmt::format("\"{}\"", regionName(face.regions[i])); });
   perVertex("jaw_weights", 12, [&](std::size_t i) { return fmt::format("{}", face.jawWeights[i]); });
+  if (face.lids.present()) {
+    perVertex("upper_lid_weights", 12, [&](std::size_t i) { return fmt::format("{}", face.upperLidWeights[i]); });
+    perVertex("lower_lid_weights", 12, [&](std::size_t i) { return fmt::format("{}", face.lowerLidWeights[i]); });
+  }
   perVertex("mirror", 16, [&](std::size_t i) { return fmt::format("{}", face.mirrorOf[i]); });
   o += "\n# The linear muscles (Waters 1987; paper section 4.2). The muscle pulls a skin point P\n"
        "# inside the cone of half-angle zone_deg around V1->V2 and within fall_finish_mm of V1\n"
@@ -407,6 +512,28 @@ std::string rigText(const Face& face, const std::string& geometryFile) {
     o += fmt::format("clamp = [{}, {}]\ntag = \"{}\"\n", m.clampMin, m.clampMax, tagName(m.tag));
     o += fmt::format("mirror = \"{}\"\n",
                      m.mirror >= 0 ? face.muscles[static_cast<std::size_t>(m.mirror)].name : "none");
+  }
+  auto drivers = [](const std::vector<Driver>& ds) {
+    std::string s = "{ ";
+    for (std::size_t i = 0; i < ds.size(); ++i) s += fmt::format("{}{} = {}", i ? ", " : "", ds[i].muscle, ds[i].weight);
+    return s + " }";
+  };
+  if (!face.folds.empty())
+    o += "\n# Folds and bulges that contractions deepen: skin within radius_mm of the segment\n"
+         "# from -> to moves along its normal by depth_mm * (sum of weight * contraction)\n"
+         "# (data/face/README.md).\n";
+  for (const Fold& f : face.folds) {
+    o += fmt::format("\n[[folds]]\nname = \"{}\"\ndrivers = {}\nfrom = {}\nto = {}\nradius_mm = {}\ndepth_mm = {}\n",
+                     f.name, drivers(f.drivers), v3(f.from), v3(f.to), f.radiusMm, f.depthMm);
+  }
+  if (!face.wrinkles.empty())
+    o += "\n# Fine wrinkles the renderer shades as grooves, as deep as their drivers contract\n"
+         "# (data/face/README.md).\n";
+  for (const Wrinkle& w : face.wrinkles) {
+    o += fmt::format("\n[[wrinkles]]\nname = \"{}\"\ndrivers = {}\ncentre = {}\nradii_mm = [{}, {}]\nlines = \"{}\"\n",
+                     w.name, drivers(w.drivers), v3(w.centre), w.radiiMm.x, w.radiiMm.y, linesName(w.lines));
+    if (w.lines == Wrinkle::Lines::kRadial) o += fmt::format("origin = {}\n", v3(w.origin));
+    o += fmt::format("spacing_mm = {}\ndepth = {}\n", w.spacingMm, w.depth);
   }
   return o;
 }

@@ -30,3 +30,6 @@ target_link_libraries(faceanim_render_test PRIVATE faceanim_render)
 set_source_files_properties(brdf.cpp geometry.cpp integrator.cpp lights.cpp occlusion.cpp
   renderer.cpp sampling.cpp skin_zones.cpp tiles.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")
+
+# The wrinkle map: fine wrinkles shaded as grooves (face::Wrinkle).
+target_sources(faceanim_render PRIVATE wrinkles.cpp)

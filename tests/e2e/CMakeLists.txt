@@ -23,3 +23,8 @@ target_link_libraries(faceanim_cli_test PRIVATE nlohmann_json::nlohmann_json)
 target_compile_definitions(faceanim_cli_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(faceanim_cli_test faceanim)
+
+# Every bundled expression measured on the deformed default face (FACS magnitudes), and
+# the eyelids: no flips, no lid inside an eye, shut lids close.
+faceanim_add_test(faceanim_expressions_face_test expressions_face_test.cpp)
+target_link_libraries(faceanim_expressions_face_test PRIVATE faceanim_anim faceanim_face faceanim_deform)

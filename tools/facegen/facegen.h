@@ -21,6 +21,12 @@ void buildSkin(face::Face& face);
 void buildParts(face::Face& face);
 /// The jaw, eyes and muscles (rig.cpp); needs the skin.
 void buildRig(face::Face& face);
+/// The folds and bulges that contractions deepen (face::Fold: nasolabial fold, cheek,
+/// infraorbital bulge, chin boss); after buildRig, which makes their driving muscles.
+void buildFolds(face::Face& face);
+/// The fine wrinkles the renderer shades (face::Wrinkle: forehead, glabella, nose
+/// bridge, crow's feet); after buildRig.
+void buildWrinkles(face::Face& face);
 
 /// Renders front, three-quarter and profile views of `face` at rest into `folder` as
 /// PNG files with a small z-buffer rasteriser (preview.cpp): a check of the geometry

@@ -171,6 +171,130 @@ void buildRig(face::Face& face) {
     face.muscles.push_back(l);
     face.muscles.push_back(r);
   }
+  // --- beyond the paper's 34 -------------------------------------------------------
+  // Procerus (AU4 with the corrugators): from the nasal bones up into the skin between
+  // the brows; it pulls the glabella and the brows' heads down, the frown's lower half
+  // (the corrugators draw them together). A midline muscle with a wide zone so that it
+  // reaches both brows' heads.
+  {
+    Muscle p;
+    p.name = "procerus";
+    p.v1 = {0.0f, -14.0f, 24.0f};
+    p.v2 = skinPoint(0.0f, 14.0f, 2.0f);
+    p.zoneDeg = 55.0f;
+    const float len = glm::length(p.v2 - p.v1);
+    p.fallStart = 0.9f * len;
+    p.fallFinish = len + 16.0f;
+    p.springK = 7.0f;
+    p.tag = MotionTag::kUpper;
+    face.muscles.push_back(p);
+  }
+}
+
+namespace {
+
+face::Driver drive(const std::string& muscle, float weight) { return {muscle, weight}; }
+
+/// A fold and its mirror image (the fold's points on the left side, x > 0).
+void addFoldPair(face::Face& face, const std::string& name, std::vector<std::pair<std::string, float>> drivers,
+                 vec3 from, vec3 to, float radiusMm, float depthMm) {
+  for (float side : {1.0f, -1.0f}) {
+    face::Fold f;
+    f.name = name + (side > 0.0f ? "_l" : "_r");
+    for (const auto& [m, w] : drivers) f.drivers.push_back(drive(m + (side > 0.0f ? "_l" : "_r"), w));
+    f.from = {side * from.x, from.y, from.z};
+    f.to = {side * to.x, to.y, to.z};
+    f.radiusMm = radiusMm;
+    f.depthMm = depthMm;
+    face.folds.push_back(f);
+  }
+}
+
+}  // namespace
+
+void buildFolds(face::Face& face) {
+  face.folds.clear();
+  // The nasolabial fold (AU12, AU10, AU13): from beside the ala down and out past the
+  // mouth corner; a smile deepens the groove while the cheek above and lateral of it
+  // bulges (the fold is the crease between the two).
+  const vec3 alaSide = projectFront(20.0f, -44.0f), besideCorner = projectFront(35.0f, -76.0f);
+  addFoldPair(face, "nasolabial_groove",
+              {{"zygomatic_major", 1.0f}, {"levator_labii_superioris", 0.6f}, {"zygomatic_minor", 0.5f},
+               {"levator_labii_superioris_alaeque_nasi", 0.4f}},
+              alaSide, besideCorner, 4.0f, -1.6f);
+  addFoldPair(face, "nasolabial_cheek",
+              {{"zygomatic_major", 1.0f}, {"levator_labii_superioris", 0.4f}, {"zygomatic_minor", 0.4f}},
+              projectFront(27.0f, -42.0f), projectFront(39.0f, -66.0f), 9.0f, 2.2f);
+  // The cheek a smile pushes up under the eye (AU6 with AU12): the infraorbital bulge.
+  addFoldPair(face, "infraorbital_bulge", {{"orbicularis_oculi", 1.0f}, {"zygomatic_major", 0.5f}},
+              projectFront(28.0f, -17.0f), projectFront(44.0f, -20.0f), 9.0f, 2.0f);
+  // The chin boss the mentalis pushes up (AU17): the chin puckers and bulges.
+  addFoldPair(face, "chin_boss", {{"mentalis", 1.0f}}, projectFront(4.0f, -98.0f), projectFront(14.0f, -100.0f),
+              9.0f, 1.6f);
+}
+
+void buildWrinkles(face::Face& face) {
+  face.wrinkles.clear();
+  auto add = [&](face::Wrinkle w) { face.wrinkles.push_back(std::move(w)); };
+  auto both = [](const std::string& m, float w) {
+    return std::vector<face::Driver>{drive(m + "_l", w), drive(m + "_r", w)};
+  };
+  auto join = [](std::vector<face::Driver> a, const std::vector<face::Driver>& b) {
+    a.insert(a.end(), b.begin(), b.end());
+    return a;
+  };
+  // Horizontal forehead lines (AU1 + AU2): frontalis lifting the brows folds the
+  // forehead's skin above them.
+  {
+    face::Wrinkle w;
+    w.name = "forehead";
+    w.drivers = join(both("frontalis_inner", 0.6f), both("frontalis_outer", 0.4f));
+    w.centre = projectFront(0.0f, 46.0f);
+    w.radiiMm = {52.0f, 20.0f};
+    w.lines = face::Wrinkle::Lines::kHorizontal;
+    w.spacingMm = 7.0f;
+    w.depth = 0.55f;
+    add(w);
+  }
+  // Vertical glabellar lines (AU4): the corrugators draw the brows together.
+  {
+    face::Wrinkle w;
+    w.name = "glabella";
+    w.drivers = join(both("corrugator_supercilii", 0.7f), {drive("procerus", 0.3f)});
+    w.centre = projectFront(0.0f, 15.0f);
+    w.radiiMm = {10.0f, 11.0f};
+    w.lines = face::Wrinkle::Lines::kVertical;
+    w.spacingMm = 5.0f;
+    w.depth = 0.6f;
+    add(w);
+  }
+  // The nose bridge's lines (AU9, with the procerus): the skin over the nasal bones
+  // bunches as the alae and the upper lip are pulled up.
+  {
+    face::Wrinkle w;
+    w.name = "nose_bridge";
+    w.drivers = join(both("levator_labii_superioris_alaeque_nasi", 0.6f), {drive("procerus", 0.6f)});
+    w.centre = projectFront(0.0f, -6.0f);
+    w.radiiMm = {12.0f, 9.0f};
+    w.lines = face::Wrinkle::Lines::kHorizontal;
+    w.spacingMm = 3.2f;
+    w.depth = 0.6f;
+    add(w);
+  }
+  // Crow's feet (AU6): orbicularis oculi gathers the skin at the outer corners into
+  // lines fanning out from them.
+  for (float side : {1.0f, -1.0f}) {
+    face::Wrinkle w;
+    w.name = side > 0.0f ? "crows_feet_l" : "crows_feet_r";
+    w.drivers = {drive(side > 0.0f ? "orbicularis_oculi_l" : "orbicularis_oculi_r", 1.0f)};
+    w.origin = projectFront(side * (kCanthusOuterX - 1.0f), 1.0f);
+    w.centre = projectFront(side * (kCanthusOuterX + 8.0f), 0.0f);
+    w.radiiMm = {10.0f, 12.0f};
+    w.lines = face::Wrinkle::Lines::kRadial;
+    w.spacingMm = 3.5f;
+    w.depth = 0.6f;
+    add(w);
+  }
 }
 
 face::Face buildFace() {
@@ -178,6 +302,8 @@ face::Face buildFace() {
   buildSkin(face);
   buildParts(face);
   buildRig(face);
+  buildFolds(face);
+  buildWrinkles(face);
   return face;
 }
 
