@@ -534,8 +534,8 @@ face::Lids lidWeights(HalfMesh& h, const std::vector<std::vector<std::uint32_t>>
                       const std::vector<std::vector<std::uint32_t>>& cup) {
   // Share of the margin's turn per eye ring, upper lid and lower lid: the upper lid
   // unfolds from under its crease (ring 3), the lower lid drags the skin below it less.
-  static constexpr float kUpperRing[] = {1.0f, 1.0f, 0.85f, 0.5f, 0.15f, 0.04f, 0.0f, 0.0f};
-  static constexpr float kLowerRing[] = {1.0f, 0.95f, 0.75f, 0.45f, 0.2f, 0.06f, 0.0f, 0.0f};
+  static constexpr float kUpperRing[] = {1.0f, 1.0f, 0.8f, 0.4f, 0.0f, 0.0f, 0.0f, 0.0f};
+  static constexpr float kLowerRing[] = {1.0f, 0.95f, 0.7f, 0.35f, 0.1f, 0.0f, 0.0f, 0.0f};
   static_assert(sizeof(kUpperRing) / sizeof(float) == kEyeRingCount);
   static constexpr float kCupRing[] = {1.0f, 0.7f};
   constexpr float kLowerRaiseDeg = 14.0f;

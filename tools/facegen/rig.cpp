@@ -150,12 +150,12 @@ void buildRig(face::Face& face) {
       // Platysma: the fascia low on the neck → the lower face beside the chin.
       {"platysma", {56.0f, -190.0f, -35.0f}, {31.0f, -93.0f, 0}, 2.0f, 25.0f, 0.88f, 14.0f, 6.0f, MotionTag::kLower},
       // Frontalis, inner and outer parts: the galea on the scalp → the brows.
-      {"frontalis_inner", {15.0f, 95.0f, -18.0f}, {17.0f, 16.0f, 0}, 2.0f, 18.0f, 0.9f, 12.0f, 8.0f, MotionTag::kUpper},
-      {"frontalis_outer", {40.0f, 92.0f, -28.0f}, {41.0f, 18.0f, 0}, 2.0f, 18.0f, 0.9f, 12.0f, 7.0f, MotionTag::kUpper},
+      {"frontalis_inner", {15.0f, 95.0f, -18.0f}, {17.0f, 16.0f, 0}, 2.0f, 18.0f, 0.9f, 12.0f, 13.0f, MotionTag::kUpper},
+      {"frontalis_outer", {40.0f, 92.0f, -28.0f}, {41.0f, 18.0f, 0}, 2.0f, 18.0f, 0.9f, 12.0f, 12.0f, MotionTag::kUpper},
       // Corrugator supercilii: medial supraorbital rim → the middle of the brow, pulling
       // it down and in (frowning). V1 low beside the nasal bridge and a wide zone, so
       // the inner brows go down as well as together (~6 mm at full pull).
-      {"corrugator_supercilii", {6.0f, 3.0f, 16.0f}, {27.0f, 17.0f, 0}, 2.0f, 40.0f, 0.85f, 14.0f, 6.0f, MotionTag::kUpper},
+      {"corrugator_supercilii", {6.0f, 3.0f, 16.0f}, {27.0f, 17.0f, 0}, 2.0f, 60.0f, 1.1f, 14.0f, 6.5f, MotionTag::kUpper},
       // Orbicularis oculi (its lower part as a linear muscle): the medial palpebral
       // ligament → the lower lid and cheek, raising them (squinting, the Duchenne smile).
       // V1 is set up and lateral of the ligament so the cheek moves up (~6 mm), not only
