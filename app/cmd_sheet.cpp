@@ -1,5 +1,6 @@
-// faceanim sheet: a labelled contact sheet of every letter shape and of every expression
-// at low, middle and full degree, so whoever edits data/letters.toml or
+// faceanim sheet: a labelled contact sheet of every letter shape, of every expression
+// at low, middle and full degree, and of expressions while speaking (SMILE, ANGER and
+// SURPRISE at full degree on a, o and b), so whoever edits data/letters.toml or
 // data/expressions.toml sees the result at a glance.
 
 #include <fmt/format.h>
@@ -7,6 +8,7 @@
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
+#include <array>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -26,10 +28,14 @@
 namespace faceanim::app {
 namespace {
 
-/// Expression tiles narrow the portrait's field of view to the face (brows to chin).
-constexpr float kExpressionZoom = 0.62f;
+/// Expression tiles narrow the portrait's field of view to the face, forehead to chin
+/// (~180 mm), so the lids, folds and wrinkles show.
+constexpr float kExpressionZoom = 0.52f;
 /// The height the expression tiles centre on: between the eyes (y = 0) and the mouth.
-constexpr float kFaceCentreYMm = -30.0f;
+constexpr float kFaceCentreYMm = -28.0f;
+/// Expressions while speaking: these at full degree on these letters.
+constexpr std::array<std::string_view, 3> kSpeakingExpressions{"SMILE", "ANGER", "SURPRISE"};
+constexpr std::array<std::string_view, 3> kSpeakingLetters{"a", "o", "b"};
 
 struct SheetOptions {
   std::string output;
@@ -93,6 +99,26 @@ std::vector<Tile> expressionTiles(const SpeechInputs& in) {
   return tiles;
 }
 
+/// kSpeakingExpressions at full degree on each of kSpeakingLetters (by say's frame rule).
+std::vector<Tile> speakingTiles(const SpeechInputs& in) {
+  std::vector<Tile> tiles;
+  for (std::string_view name : kSpeakingExpressions) {
+    const anim::Expression* e = in.expressions.find(name);
+    if (e == nullptr) continue;  // a database of the user's own
+    const anim::ExpressionSum sum = anim::sumExpressions(in.expressions, {{e->name, static_cast<double>(e->degrees)}}, in.rig);
+    for (std::string_view letter : kSpeakingLetters) {
+      const anim::MouthShape& shape = letterShapeFor(in.letters, std::string(letter));
+      Tile t;
+      t.state = anim::combineKey(shape, sum, in.rig);
+      t.title = fmt::format("{} {} on {}", e->name, e->degrees, letter);
+      t.subtitle = fmt::format("{}  jaw {:.1f}°", shape.name, t.state.jawDeg);
+      t.letters = false;
+      tiles.push_back(std::move(t));
+    }
+  }
+  return tiles;
+}
+
 void runSheet(const SheetOptions& o) {
   cli::Progress progress(cli::Progress::detect(stderr, o.quiet));
   if (o.columns < 1 || o.columns > 64)
@@ -117,25 +143,35 @@ void runSheet(const SheetOptions& o) {
     exprScene.camera.position.y = kFaceCentreYMm;
   }
 
-  std::vector<Tile> tiles = letterTiles(in);
-  const size_t letterCount = tiles.size();
-  for (Tile& t : expressionTiles(in)) tiles.push_back(std::move(t));
+  // Sections, each under a header: the letter shapes; the expressions (a row of three
+  // degrees each when the columns allow); the expressions while speaking (a row of three
+  // letters each).
+  struct Section {
+    std::string title;
+    std::vector<Tile> tiles;
+    int cols;
+  };
+  const int cols = o.columns;
+  const int tripleCols = cols >= 3 ? (cols / 3) * 3 : cols;
+  std::vector<Section> sections;
+  sections.push_back({"Letter shapes (data/letters.toml)", letterTiles(in), cols});
+  sections.push_back({"Expressions at low, middle and full degree (data/expressions.toml)", expressionTiles(in), tripleCols});
+  sections.push_back({"Expressions while speaking: full degree on a, o and b", speakingTiles(in), tripleCols});
+  const size_t letterCount = sections[0].tiles.size();
+  const size_t exprCount = sections[1].tiles.size() + sections[2].tiles.size();
 
-  // Layout: the letter shapes, then the expressions on new rows; a caption strip under
-  // each tile.
+  // Layout: each section's header, then its rows; a caption strip under each tile.
   const int w = tileSize.width;
   const int h = tileSize.height;
   const int captionH = std::max(24, h / 6);
   const int gap = 4;
-  const int cols = o.columns;
-  const int letterRows = static_cast<int>((letterCount + static_cast<size_t>(cols) - 1) / static_cast<size_t>(cols));
-  const int exprCount = static_cast<int>(tiles.size() - letterCount);
-  // Expressions: one row per expression (3 degrees) when the columns allow, else wrapped.
-  const int exprCols = std::min(cols, 3) >= 3 ? (cols / 3) * 3 : cols;
-  const int exprRows = (exprCount + exprCols - 1) / exprCols;
   const int headerH = captionH;
+  auto rowsOf = [](const Section& sec) {
+    return (static_cast<int>(sec.tiles.size()) + sec.cols - 1) / sec.cols;
+  };
+  int sheetH = gap * 2;
+  for (const Section& sec : sections) sheetH += headerH + rowsOf(sec) * (h + captionH + gap);
   const int sheetW = cols * (w + gap) + gap;
-  const int sheetH = headerH * 2 + (letterRows + exprRows) * (h + captionH + gap) + gap * 2;
 
   OIIO::ImageBuf sheet(OIIO::ImageSpec(sheetW, sheetH, 4, OIIO::TypeDesc::FLOAT));
   const float bg[4] = {0.012f, 0.013f, 0.016f, 1.0f};
@@ -150,42 +186,34 @@ void runSheet(const SheetOptions& o) {
   render::Renderer renderer(in.face, letterScene);
   bool rendererOnLetters = true;
   deform::Pose pose;
-  progress.stage(fmt::format("rendering {} tiles of {}x{}", tiles.size(), w, h));
-  progress.begin(static_cast<int>(tiles.size()));
+  progress.stage(fmt::format("rendering {} tiles of {}x{}", letterCount + exprCount, w, h));
+  progress.begin(static_cast<int>(letterCount + exprCount));
 
-  font.draw(sheet, gap + 2, headerH - headerH / 4, "Letter shapes (data/letters.toml)", titlePx, white);
-  const int exprHeaderY = headerH + letterRows * (h + captionH + gap) + gap;
-  font.draw(sheet, gap + 2, exprHeaderY + headerH - headerH / 4,
-            "Expressions at low, middle and full degree (data/expressions.toml)", titlePx, white);
-
-  for (size_t i = 0; i < tiles.size(); ++i) {
-    const Tile& t = tiles[i];
-    if (t.letters != rendererOnLetters) {
-      renderer.setScene(t.letters ? letterScene : exprScene);
-      rendererOnLetters = t.letters;
-    }
-    deformer.deform(t.state, pose);
-    const core::Image img = renderer.render(pose);
-    int x0 = 0;
-    int y0 = 0;
-    if (i < letterCount) {
+  int sectionY = 0;
+  for (const Section& sec : sections) {
+    font.draw(sheet, gap + 2, sectionY + headerH - headerH / 4, sec.title, titlePx, white);
+    for (size_t i = 0; i < sec.tiles.size(); ++i) {
+      const Tile& t = sec.tiles[i];
+      if (t.letters != rendererOnLetters) {
+        renderer.setScene(t.letters ? letterScene : exprScene);
+        rendererOnLetters = t.letters;
+      }
+      deformer.deform(t.state, pose);
+      const core::Image img = renderer.render(pose);
       const int k = static_cast<int>(i);
-      x0 = gap + (k % cols) * (w + gap);
-      y0 = headerH + (k / cols) * (h + captionH + gap);
-    } else {
-      const int k = static_cast<int>(i - letterCount);
-      x0 = gap + (k % exprCols) * (w + gap);
-      y0 = exprHeaderY + headerH + (k / exprCols) * (h + captionH + gap);
+      const int x0 = gap + (k % sec.cols) * (w + gap);
+      const int y0 = sectionY + headerH + (k / sec.cols) * (h + captionH + gap);
+      // The renderer's premultiplied RGBA, composited over the sheet.
+      OIIO::ImageBuf tile(OIIO::ImageSpec(img.width, img.height, 4, OIIO::TypeDesc::FLOAT),
+                          const_cast<float*>(img.pixels.data()));
+      if (!OIIO::ImageBufAlgo::paste(sheet, x0, y0, 0, 0, tile))
+        throw core::InternalError(fmt::format("sheet: cannot paste a tile: {}", sheet.geterror()));
+      font.draw(sheet, x0 + 4, y0 + h + titlePx, t.title, titlePx, white);
+      font.draw(sheet, x0 + 4 + font.width(t.title, titlePx) + titlePx / 2, y0 + h + titlePx, t.subtitle, subPx,
+                grey);
+      progress.frameDone();
     }
-    // The renderer's premultiplied RGBA, composited over the sheet.
-    OIIO::ImageBuf tile(OIIO::ImageSpec(img.width, img.height, 4, OIIO::TypeDesc::FLOAT),
-                        const_cast<float*>(img.pixels.data()));
-    if (!OIIO::ImageBufAlgo::paste(sheet, x0, y0, 0, 0, tile))
-      throw core::InternalError(fmt::format("sheet: cannot paste a tile: {}", sheet.geterror()));
-    font.draw(sheet, x0 + 4, y0 + h + titlePx, t.title, titlePx, white);
-    font.draw(sheet, x0 + 4 + font.width(t.title, titlePx) + titlePx / 2, y0 + h + titlePx, t.subtitle, subPx,
-              grey);
-    progress.frameDone();
+    sectionY += headerH + rowsOf(sec) * (h + captionH + gap);
   }
   progress.end();
 

@@ -7,10 +7,10 @@
 namespace faceanim::anim {
 namespace {
 
-/// The 34 muscles of the face (lib/face, design.md).
+/// The muscles of the bundled face: the paper's 34 and the procerus (docs/face.md).
 std::vector<std::string> faceMuscles() {
   std::vector<std::string> names = {"orbicularis_oris_upper", "orbicularis_oris_lower",
-                                    "orbicularis_oris_l", "orbicularis_oris_r"};
+                                    "orbicularis_oris_l", "orbicularis_oris_r", "procerus"};
   for (const char* pair :
        {"zygomatic_major", "zygomatic_minor", "risorius", "levator_labii_superioris",
         "levator_labii_superioris_alaeque_nasi", "levator_anguli_oris", "depressor_anguli_oris",
@@ -24,7 +24,7 @@ std::vector<std::string> faceMuscles() {
 
 TEST(ExpressionDatabase, BundledFileLoadsAndUsesOnlyFaceMuscles) {
   const ExpressionDatabase db = ExpressionDatabase::load(ExpressionDatabase::defaultPath());
-  ASSERT_EQ(faceMuscles().size(), 34u);
+  ASSERT_EQ(faceMuscles().size(), 35u);
   std::vector<std::string> names;
   for (const Expression& e : db.expressions()) {
     names.push_back(e.name);

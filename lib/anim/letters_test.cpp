@@ -132,7 +132,7 @@ TEST(Letters, ErrorsNameTheirPlace) {
             "letters.toml:3:1: unknown key \"jaw_degs\" in [shapes.x] (did you mean \"jaw_deg\"?)");
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\nopen = 2")),
             "letters.toml:3:1: unknown key \"open\" in [shapes.x]; "
-            "expected one of: jaw_deg, muscles, hold, coarticulation, expression_jaw, closure, note");
+            "expected one of: jaw_deg, muscles, hold, coarticulation, expression_jaw, closure, upper_lid, lower_lid, note");
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\nmuscles = { risorious_l = 0.2 }")),
             "letters.toml:3:13: unknown muscle \"risorious_l\" in [shapes.x.muscles] (did you mean \"risorius_l\"?)");
   EXPECT_EQ(firstError(minimal("jaw_deg = \"wide\"")),

@@ -40,7 +40,12 @@ TEST(DefaultFace, CountsAreInRange) {
   EXPECT_FALSE(f.upperTeeth.triangles.empty());
   EXPECT_FALSE(f.lowerTeeth.triangles.empty());
   EXPECT_FALSE(f.eyeball.triangles.empty());
-  EXPECT_EQ(f.muscles.size(), 34u);
+  // The paper's 34 and the procerus (docs/face.md, "The rig").
+  EXPECT_EQ(f.muscles.size(), 35u);
+  EXPECT_GE(f.findMuscle("procerus"), 0);
+  EXPECT_TRUE(f.lids.present());
+  EXPECT_FALSE(f.folds.empty());
+  EXPECT_FALSE(f.wrinkles.empty());
   std::set<Material> used(f.skin.materials.begin(), f.skin.materials.end());
   for (Material m : {Material::kSkin, Material::kLips, Material::kBrow, Material::kHair, Material::kCavity,
                      Material::kTongue})

@@ -340,5 +340,19 @@ TEST(ExpressionsFace, LidsFollowTheGaze) {
   EXPECT_LT(m.upperLidRise, -2.0f) << describe(m);
 }
 
+TEST(ExpressionsFace, ASmileStaysVisibleThroughSpeech) {
+  // The paper's example smiles at degree 3 of 5 while it speaks: on every letter that
+  // does not hold the lips, the corners stay raised against the same letter unsmiling.
+  const Fixture& fx = fixture();
+  for (const anim::MouthShape& shape : fx.letters.shapes()) {
+    const bool holds = std::find(shape.held.begin(), shape.held.end(), true) != shape.held.end();
+    if (holds) continue;
+    const Measures plain = measure(fx.deformer->deform(stateOf(shape, {})));
+    const Measures smiling = measure(fx.deformer->deform(stateOf(shape, {{"SMILE", 3.0}})));
+    EXPECT_GE(smiling.cornerLift - plain.cornerLift, 3.0f) << shape.name;
+    EXPECT_GE(smiling.mouthWidth - plain.mouthWidth, 5.0f) << shape.name;
+  }
+}
+
 }  // namespace
 }  // namespace faceanim

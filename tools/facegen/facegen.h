@@ -12,7 +12,8 @@ namespace faceanim::facegen {
 
 /// Builds the whole default face: skin (with lips, brows, hair, mouth cavity, tongue),
 /// teeth, the eyeball, per-vertex tags, regions, jaw weights and mirror pairs, the jaw,
-/// the eyes and the 34 muscles. Deterministic.
+/// the eyes and lids, the paper's 34 muscles and the procerus, the folds and wrinkles.
+/// Deterministic.
 face::Face buildFace();
 
 /// Skin part of the head (the zipper and ring code in mesher.cpp).

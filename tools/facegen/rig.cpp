@@ -217,14 +217,14 @@ void buildFolds(face::Face& face) {
   // The nasolabial fold (AU12, AU10, AU13): from beside the ala down and out past the
   // mouth corner; a smile deepens the groove while the cheek above and lateral of it
   // bulges (the fold is the crease between the two).
-  const vec3 alaSide = projectFront(20.0f, -44.0f), besideCorner = projectFront(35.0f, -76.0f);
+  const vec3 alaSide = projectFront(20.0f, -44.0f), besideCorner = projectFront(33.0f, -72.0f);
   addFoldPair(face, "nasolabial_groove",
               {{"zygomatic_major", 1.0f}, {"levator_labii_superioris", 0.6f}, {"zygomatic_minor", 0.5f},
                {"levator_labii_superioris_alaeque_nasi", 0.4f}},
-              alaSide, besideCorner, 4.0f, -1.6f);
+              alaSide, besideCorner, 7.0f, -0.8f);
   addFoldPair(face, "nasolabial_cheek",
               {{"zygomatic_major", 1.0f}, {"levator_labii_superioris", 0.4f}, {"zygomatic_minor", 0.4f}},
-              projectFront(27.0f, -42.0f), projectFront(39.0f, -66.0f), 9.0f, 2.2f);
+              projectFront(28.0f, -42.0f), projectFront(38.0f, -62.0f), 11.0f, 1.5f);
   // The cheek a smile pushes up under the eye (AU6 with AU12): the infraorbital bulge.
   addFoldPair(face, "infraorbital_bulge", {{"orbicularis_oculi", 1.0f}, {"zygomatic_major", 0.5f}},
               projectFront(28.0f, -17.0f), projectFront(44.0f, -20.0f), 9.0f, 2.0f);
