@@ -146,6 +146,11 @@ void Deformer::addFolds(const face::Face& rest) {
   const auto& positions = rest.skin.positions;
   std::vector<glm::vec3> normals;
   computeVertexNormals(positions, rest.skin.triangles, normals);
+  // Folds are the skin's: the lips (whose corners the same muscles pull) keep out of them.
+  std::vector<bool> lips(positions.size(), false);
+  for (size_t t = 0; t < rest.skin.triangles.size(); ++t)
+    if (t < rest.skin.materials.size() && rest.skin.materials[t] == face::Material::kLips)
+      for (int k = 0; k < 3; ++k) lips[rest.skin.triangles[t][k]] = true;
   for (const face::Fold& fold : rest.folds) {
     const glm::vec3 seg = fold.to - fold.from;
     const float segLen2 = glm::dot(seg, seg);
@@ -156,7 +161,7 @@ void Deformer::addFolds(const face::Face& rest) {
       MuscleInfluence& inf = muscles_[static_cast<size_t>(m)];
       for (size_t v = 0; v < positions.size(); ++v) {
         const face::VertexTag tag = v < rest.vertexTags.size() ? rest.vertexTags[v] : face::VertexTag::kNone;
-        if (!face::moves(muscle.tag, tag)) continue;  // Table 1, as for the muscle itself
+        if (!face::moves(muscle.tag, tag) || lips[v]) continue;  // Table 1, as for the muscle itself
         const float t = segLen2 > 0.0f ? std::clamp(glm::dot(positions[v] - fold.from, seg) / segLen2, 0.0f, 1.0f) : 0.0f;
         const float dist = glm::length(positions[v] - (fold.from + t * seg));
         if (dist >= fold.radiusMm) continue;

@@ -124,7 +124,8 @@ struct Driver {
 /// vertex within `radiusMm` of the segment from → to (rest pose) moves along its rest
 /// normal by depthMm·b(d/radiusMm) per unit of drive, b(t) = (1 − t²)² (a smooth bump,
 /// 1 on the segment, 0 at the radius). depthMm < 0 is a groove, > 0 a bulge. Linear in
-/// the contractions, like the muscles, so it adds to their displacements.
+/// the contractions, like the muscles, so it adds to their displacements. The lips
+/// (vertices of lips-material triangles) never fold.
 struct Fold {
   std::string name;
   std::vector<Driver> drivers;

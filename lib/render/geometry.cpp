@@ -52,7 +52,8 @@ glm::mat3 normalMatrixOf(const glm::mat4& m) { return glm::transpose(glm::invers
 
 }  // namespace
 
-FaceGeometry::FaceGeometry(const face::Face& face) : face_(face), device_(Device::get().handle()) {
+FaceGeometry::FaceGeometry(const face::Face& face)
+    : face_(face), wrinkles_(face), device_(Device::get().handle()) {
   top_ = rtcNewScene(device_);
   rtcSetSceneFlags(top_, RTC_SCENE_FLAG_DYNAMIC);
   rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);
@@ -155,6 +156,7 @@ void FaceGeometry::setPose(const deform::Pose& pose) {
     std::memcpy(skinVertices_, pose.skinPositions.data(),
                 pose.skinPositions.size() * sizeof(glm::vec3));
     parts_[static_cast<std::size_t>(skinPart_)].normals = pose.skinNormals;
+    wrinkleStrengths_ = pose.wrinkles;
     rtcUpdateGeometryBuffer(skinGeom_, RTC_BUFFER_TYPE_VERTEX, 0);
     rtcCommitGeometry(skinGeom_);
   }
@@ -218,13 +220,22 @@ Hit FaceGeometry::surface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
     *shadowOrigin = q + ng * kShadowOffsetMm;
   }
   Hit h;
+  // The wrinkle map tilts the skin's shading normal in the grooves and darkens their
+  // floors a little (face::Wrinkle); it lies on the rest pose, so it moves with the skin.
+  if (!wrinkles_.empty() && partIndex(rh) == skinPart_ &&
+      (material == face::Material::kSkin || material == face::Material::kBrow)) {
+    const auto& rest = face_.skin.positions;
+    const WrinkleShade ws = wrinkles_.shade(w * rest[tri.x] + u * rest[tri.y] + v * rest[tri.z], n, wrinkleStrengths_);
+    n = ws.normal;
+    h.ao *= 1.0f - kWrinkleCreaseOcclusion * ws.crease;
+  }
   h.distance = rh.ray.tfar;
   h.position = p;
   h.normal = n;
   h.geometricNormal = ng;
   h.material = material;
   h.backFacing = flipped;
-  if (!part.ao.empty()) h.ao = w * part.ao[tri.x] + u * part.ao[tri.y] + v * part.ao[tri.z];
+  if (!part.ao.empty()) h.ao *= w * part.ao[tri.x] + u * part.ao[tri.y] + v * part.ao[tri.z];
   if (!part.zones.empty() && material == face::Material::kSkin) {
     const glm::vec2 z = w * part.zones[tri.x] + u * part.zones[tri.y] + v * part.zones[tri.z];
     h.oil = z.x;

@@ -18,6 +18,7 @@
 #include "deform/pose.h"
 #include "face/face.h"
 #include "render/hit.h"
+#include "render/wrinkles.h"
 
 namespace faceanim::render {
 
@@ -85,6 +86,8 @@ class FaceGeometry {
   void setTransform(RTCGeometry inst, int part, const glm::mat4& m);
 
   const face::Face& face_;
+  WrinkleField wrinkles_;                ///< the face's wrinkle map
+  std::vector<float> wrinkleStrengths_;  ///< this pose's, one per face wrinkle
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
   std::vector<RTCScene> childScenes_;

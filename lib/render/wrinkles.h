@@ -8,6 +8,9 @@
 
 namespace faceanim::render {
 
+/// How much of the ambient light a groove's floor loses at full depth.
+inline constexpr float kWrinkleCreaseOcclusion = 0.35f;
+
 /// What the wrinkles (face::Wrinkle) do to one shading point.
 struct WrinkleShade {
   glm::vec3 normal;    ///< the shading normal tilted by the grooves (unit length)
