@@ -312,9 +312,11 @@ TEST_F(Say, PoseLetterExportsTheLetterShape) {
 
 TEST_F(Say, SheetShowsEveryShape) {
   const fs::path out = tmp("sheet.png");
-  const RunResult r = faceanim("sheet -o " + out.string() + " --size 48x36 --spp 1 --quiet");
+  const RunResult r = faceanim("sheet -o " + out.string() + " --size 48x36 --spp 1");
   ASSERT_EQ(r.code, 0) << r.err;
   EXPECT_GT(fs::file_size(out), 1000u);
+  // 19 shapes; 8 expressions at 3 degrees, and SMILE, ANGER, SURPRISE on a, o and b.
+  EXPECT_THAT(r.err, HasSubstr("19 letter shapes, 33 expression tiles"));
   fs::remove(out);
 }
 
