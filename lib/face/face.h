@@ -77,6 +77,15 @@ struct Jaw {
   float maxOpenDeg = 30;   ///< largest opening the rig allows
 };
 
+/// Where a skin vertex lies in the skin's zones, each 0..1 with smooth edges: `oil` the
+/// oily T-zone (forehead, nose), `flush` the flushed skin with more blood under it
+/// (cheeks, nose tip, ears). The renderer blends the skin material's oily gloss and
+/// flush colour in by them.
+struct SkinZone {
+  float oil = 0.0f;
+  float flush = 0.0f;
+};
+
 /// One eyeball, rigid; both turn together about x and y (paper section 4.4).
 struct Eye {
   glm::vec3 centre{};
@@ -175,6 +184,9 @@ struct Face {
   std::vector<float> lowerLidWeights;
   /// The mirror partner of each vertex (x → −x); a midline vertex is its own partner.
   std::vector<std::uint32_t> mirrorOf;
+  /// Each vertex's skin zones (rig.toml's [skin] zones; faces without them get
+  /// skinZonesFromLandmarks). Empty = plain skin everywhere.
+  std::vector<SkinZone> skinZones;
 
   TriMesh upperTeeth;  ///< rigid, never moves (tag NONE)
   TriMesh lowerTeeth;  ///< rigid, turns with the jaw (tag JAWROT)

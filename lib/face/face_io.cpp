@@ -12,6 +12,7 @@
 #include "core/paths.h"
 #include "core/toml_reader.h"
 #include "face/obj.h"
+#include "face/skin_zones.h"
 #include "face/waters.h"
 
 namespace faceanim::face {
@@ -56,6 +57,31 @@ void readName(core::TomlTable& t, const toml::array& a, std::string_view key, st
   if (!t.document().readChoice(*a.get(i), t.label(key, static_cast<std::ptrdiff_t>(i)), names, s)) return;
   for (std::size_t k = 0; k < N; ++k) {
     if (names[k] == s) out = values[k];
+  }
+}
+
+/// [skin] zones: one [oil, flush] pair per vertex, each 0..1 (SkinZone); without the
+/// key, the zones estimated from the eyes (skinZonesFromLandmarks).
+void readSkinZones(core::TomlTable& skin, Face& face) {
+  const std::size_t n = face.skin.positions.size();
+  const toml::array* a = skin.array("zones", n, "[oil, flush] pairs (one per skin vertex)");
+  if (a == nullptr) {
+    if (skin.peek("zones") == nullptr) face.skinZones = skinZonesFromLandmarks(face);
+    return;
+  }
+  face.skinZones.assign(n, SkinZone{});
+  for (std::size_t i = 0; i < n; ++i) {
+    const toml::node& e = *a->get(i);
+    const toml::array* pair = e.as_array();
+    const std::string key = fmt::format("zones[{}]", i);
+    if (pair == nullptr || pair->size() != 2) {
+      skin.error(e, fmt::format("{} must be an array of 2 numbers [oil, flush], not {}", skin.label(key).str(),
+                                pair != nullptr ? fmt::format("{} elements", pair->size())
+                                                : std::string(core::tomlTypeName(e))));
+      continue;
+    }
+    skin.document().read(*pair->get(0), skin.label(key, 0), face.skinZones[i].oil, {0.0, 1.0});
+    skin.document().read(*pair->get(1), skin.label(key, 1), face.skinZones[i].flush, {0.0, 1.0});
   }
 }
 
@@ -128,6 +154,7 @@ void readSkin(core::TomlTable& skin, Face& face) {
                    fmt::format("vertex {} has jaw weight {} but its tag {} is not moved by the jaw",
                                i, face.jawWeights[i], tagName(face.vertexTags[i])));
   }
+  readSkinZones(skin, face);
   skin.finish();
 }
 
@@ -500,6 +527,12 @@ std::string rigText(const Face& face, const std::string& geometryFile) {
     perVertex("lower_lid_weights", 12, [&](std::size_t i) { return fmt::format("{}", face.lowerLidWeights[i]); });
   }
   perVertex("mirror", 16, [&](std::size_t i) { return fmt::format("{}", face.mirrorOf[i]); });
+  if (face.skinZones.size() == n) {
+    o += "# [oil, flush] of each vertex: the oily T-zone and the flushed cheeks, nose tip, ears.\n";
+    perVertex("zones", 8, [&](std::size_t i) {
+      return fmt::format("[{}, {}]", face.skinZones[i].oil, face.skinZones[i].flush);
+    });
+  }
   o += "\n# The linear muscles (Waters 1987; paper section 4.2). The muscle pulls a skin point P\n"
        "# inside the cone of half-angle zone_deg around V1->V2 and within fall_finish_mm of V1\n"
        "# towards V1 by spring_k_mm * contraction * a * r (design.md).\n";

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "face/skin_zones.h"
 
 namespace faceanim::face {
 namespace {
@@ -252,6 +253,49 @@ TEST(FaceIo, WriteThenLoadRoundTripsExactly) {
   ASSERT_EQ(g.muscles.size(), f.muscles.size());
   EXPECT_EQ(g.muscles[1].v2, f.muscles[1].v2);
   std::filesystem::remove_all(dir);
+}
+
+TEST(FaceIo, SkinZonesAreReadOrEstimatedFromTheEyes) {
+  const std::string zones = "zones = [[0, 0], [0.25, 1], [1, 0.5], [0, 0.125]]\n";
+  const std::string withZones = replaced(rig(), "mirror = [1, 0, 2, 3]\n", "mirror = [1, 0, 2, 3]\n" + zones);
+  const Face f = parseFace(withZones, "rig.toml", kObj, "face.obj");
+  ASSERT_EQ(f.skinZones.size(), 4u);
+  EXPECT_EQ(f.skinZones[1].oil, 0.25f);
+  EXPECT_EQ(f.skinZones[1].flush, 1.0f);
+  EXPECT_EQ(f.skinZones[3].flush, 0.125f);
+  // Without the key: the landmarks' estimate, one per vertex.
+  const Face g = parseFace(rig(), "rig.toml", kObj, "face.obj");
+  const std::vector<SkinZone> estimated = skinZonesFromLandmarks(g);
+  ASSERT_EQ(g.skinZones.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(g.skinZones[i].oil, estimated[i].oil);
+    EXPECT_EQ(g.skinZones[i].flush, estimated[i].flush);
+  }
+  // Written and read back exactly.
+  const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_zones_test";
+  std::filesystem::remove_all(dir);
+  writeFace(f, dir);
+  const Face h = loadFace(dir);
+  ASSERT_EQ(h.skinZones.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_EQ(h.skinZones[i].oil, f.skinZones[i].oil);
+    EXPECT_EQ(h.skinZones[i].flush, f.skinZones[i].flush);
+  }
+  std::filesystem::remove_all(dir);
+  // Broken zones, each with its position.
+  const std::vector<std::pair<std::string, std::string>> broken = {
+      {"zones = [[0, 0], [0, 0], [0, 0]]",
+       "rig.toml:24:9: error: [skin] zones must be an array of 4 [oil, flush] pairs (one per skin vertex), not 3 elements"},
+      {"zones = [[0, 0], [0, 1.5], [0, 0], [0, 0]]", "rig.toml:24:22: error: [skin] zones[1][1] = 1.5 is out of range (0 to 1)"},
+      {"zones = [[0, 0], [0, 0], [0, 0], [0.5]]",
+       "rig.toml:24:34: error: [skin] zones[3] must be an array of 2 numbers [oil, flush], not 1 elements"},
+      {"zones = [[0, 0], [0, 0], \"oily\", [0, 0]]",
+       "rig.toml:24:26: error: [skin] zones[2] must be an array of 2 numbers [oil, flush], not a string"},
+  };
+  for (const auto& [line, expected] : broken) {
+    const std::string err = firstError(replaced(rig(), "mirror = [1, 0, 2, 3]\n", "mirror = [1, 0, 2, 3]\n" + line + "\n"));
+    EXPECT_NE(err.find(expected), std::string::npos) << line << ": expected \"" << expected << "\" in \"" << err << "\"";
+  }
 }
 
 TEST(FaceIo, MissingFilesAreIoErrors) {

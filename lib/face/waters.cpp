@@ -14,6 +14,7 @@
 
 #include "core/error.h"
 #include "core/file_io.h"
+#include "face/skin_zones.h"
 
 namespace faceanim::face {
 
@@ -441,6 +442,8 @@ Face loadWatersFace(const std::filesystem::path& folder, core::Diagnostics* warn
   face.jaw.jointRight = {-50.0f, eyeR.y - 20.0f, eyeR.z - 70.0f};
   face.jaw.jointLeft = {50.0f, eyeR.y - 20.0f, eyeR.z - 70.0f};
   face.jaw.maxOpenDeg = 30.0f;
+  // His data has no skin zones: estimate them from the eyes.
+  face.skinZones = skinZonesFromLandmarks(face);
 
   // Muscles: his tail is V1, his head V2 (see waters.h for the k and clamp mapping).
   for (const RawMuscle& r : raw) {

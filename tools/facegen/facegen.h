@@ -11,9 +11,9 @@
 namespace faceanim::facegen {
 
 /// Builds the whole default face: skin (with lips, brows, hair, mouth cavity, tongue),
-/// teeth, the eyeball, per-vertex tags, regions, jaw weights and mirror pairs, the jaw,
-/// the eyes and lids, the paper's 34 muscles and the procerus, the folds and wrinkles.
-/// Deterministic.
+/// teeth, the eyeball, per-vertex tags, regions, jaw weights, mirror pairs and skin
+/// zones, the jaw, the eyes and lids, the paper's 34 muscles and the procerus, the folds
+/// and wrinkles. Deterministic.
 face::Face buildFace();
 
 /// Skin part of the head (the zipper and ring code in mesher.cpp).

@@ -4,6 +4,7 @@
 #include <glm/geometric.hpp>
 #include <string>
 
+#include "face/skin_zones.h"
 #include "facegen.h"
 #include "sculpt.h"
 
@@ -304,6 +305,8 @@ face::Face buildFace() {
   buildRig(face);
   buildFolds(face);
   buildWrinkles(face);
+  // The skin's look: oily T-zone and flushed cheeks, from the eyes' landmarks.
+  face.skinZones = face::skinZonesFromLandmarks(face);
   return face;
 }
 
