@@ -9,9 +9,9 @@ add_library(faceanim_render STATIC
   renderer.cpp
   sampling.cpp
   scene.cpp
-  skin_zones.cpp
   test_face.cpp
-  tiles.cpp)
+  tiles.cpp
+  vertex_attributes.cpp)
 target_include_directories(faceanim_render PUBLIC ${PROJECT_SOURCE_DIR}/lib)
 target_link_libraries(faceanim_render
   PUBLIC faceanim_deform faceanim_face faceanim_core embree TBB::tbb glm::glm
@@ -28,7 +28,7 @@ target_link_libraries(faceanim_render_test PRIVATE faceanim_render)
 # sqrtss needs no branch to libm. Neither changes a bit of the output (no fast-math, no
 # FMA contraction on x86-64's SSE2 baseline); checked against a build without them.
 set_source_files_properties(brdf.cpp geometry.cpp integrator.cpp lights.cpp occlusion.cpp
-  renderer.cpp sampling.cpp skin_zones.cpp tiles.cpp PROPERTIES
+  renderer.cpp sampling.cpp tiles.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")
 
 # The wrinkle map: fine wrinkles shaded as grooves (face::Wrinkle).

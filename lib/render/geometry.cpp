@@ -10,7 +10,6 @@
 #include "core/error.h"
 #include "deform/normals.h"
 #include "render/device.h"
-#include "render/skin_zones.h"
 #include "render/terminator.h"
 
 namespace faceanim::render {
@@ -63,10 +62,7 @@ FaceGeometry::FaceGeometry(const face::Face& face)
     skinGeom_ = newTriangles(device_, face.skin, RTC_BUILD_QUALITY_REFIT, &skinVertices_);
     geometries_.push_back(skinGeom_);
     skinPart_ = addPart(face.skin, reinterpret_cast<const glm::vec3*>(skinVertices_), false);
-    // At rest, so that the zones move with the skin.
-    std::vector<glm::vec2>& zones = parts_[static_cast<std::size_t>(skinPart_)].zones;
-    zones.reserve(face.skin.positions.size());
-    for (const glm::vec3& p : face.skin.positions) zones.push_back(skinZones(face, p));
+    parts_[static_cast<std::size_t>(skinPart_)].attributes = skinAttributes(face);
     attachTop(skinGeom_, skinPart_);
     parts_[static_cast<std::size_t>(skinPart_)].occludable = true;
   }
@@ -196,6 +192,7 @@ Hit FaceGeometry::surface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
   const face::Material material = rh.hit.primID < part.mesh->materials.size()
                                       ? part.mesh->materials[rh.hit.primID]
                                       : face::Material::kSkin;
+  const SurfaceAttributes attributes = part.attributes.interpolate(tri, {w, u, v});
   glm::vec3 n = shadingNormal(part, tri, {w, u, v}, material, p);
   if (part.instanced) {
     p = glm::vec3(part.toWorld * glm::vec4(p, 1.0f));
@@ -236,11 +233,7 @@ Hit FaceGeometry::surface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
   h.material = material;
   h.backFacing = flipped;
   if (!part.ao.empty()) h.ao *= w * part.ao[tri.x] + u * part.ao[tri.y] + v * part.ao[tri.z];
-  if (!part.zones.empty() && material == face::Material::kSkin) {
-    const glm::vec2 z = w * part.zones[tri.x] + u * part.zones[tri.y] + v * part.zones[tri.z];
-    h.oil = z.x;
-    h.flush = z.y;
-  }
+  h.attributes = attributes;
   return h;
 }
 

@@ -12,12 +12,12 @@
 
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
-#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 
 #include "deform/pose.h"
 #include "face/face.h"
 #include "render/hit.h"
+#include "render/vertex_attributes.h"
 #include "render/wrinkles.h"
 
 namespace faceanim::render {
@@ -34,7 +34,7 @@ struct Part {
   /// An eyeball: iris and pupil are shaded with the normal of the cornea's bulge,
   /// a sphere centred this far in front of the eyeball's centre (its own +z).
   float corneaOffsetMm = 0.0f;
-  std::vector<glm::vec2> zones;  ///< the skin's per-vertex (oil, flush), see skinZones
+  VertexAttributes attributes;   ///< per vertex, for shading (the skin's zones)
   bool occludable = false;       ///< gets per-vertex ambient occlusion (skin, teeth)
   std::vector<float> ao;         ///< per vertex, 1 = open; empty = no occlusion
   glm::mat4 toWorld{1.0f};
@@ -105,9 +105,9 @@ class FaceGeometry {
 
 /// The shading normal at barycentrics `bary` = (b₀, b₁, b₂) of triangle `tri` of
 /// `part`, in object space and not unit: the vertex normals blended, or on an eyeball's
-/// iris and pupil the normal of the cornea's bulge at object-space point `p`. This is
-/// the one place that decides the shading normal; FaceGeometry::surface only carries it
-/// to world space, normalises it and turns it to the geometric normal's side.
+/// iris and pupil the normal of the cornea's bulge at object-space point `p`.
+/// FaceGeometry::surface then carries it to world space, normalises it, turns it to the
+/// geometric normal's side and, on the skin, tilts it in the wrinkle map's grooves.
 glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary, face::Material material,
                         glm::vec3 p);
 

@@ -3,6 +3,7 @@
 #include <glm/vec3.hpp>
 
 #include "face/face.h"
+#include "render/vertex_attributes.h"
 
 namespace faceanim::render {
 
@@ -14,9 +15,8 @@ struct Hit {
   glm::vec3 geometricNormal{0.0f};  ///< the triangle's normal, unit, facing the ray
   face::Material material = face::Material::kSkin;
   bool backFacing = false;  ///< the ray sees the side the vertex normals point away from
-  float oil = 0.0f;    ///< skin: how much of the T-zone's oily gloss applies, 0..1
-  float flush = 0.0f;  ///< skin: how much of the flush colour applies, 0..1
-  float ao = 1.0f;     ///< ambient occlusion (scene.ambient.occlusionMm), 1 = open
+  SurfaceAttributes attributes;  ///< the mesh's per-vertex attributes here (0: none)
+  float ao = 1.0f;  ///< ambient occlusion (scene.ambient.occlusionMm), 1 = open
 };
 
 }  // namespace faceanim::render

@@ -65,6 +65,15 @@ bool Integrator::lightAt(std::uint32_t li, std::uint32_t k, bool sampled, std::u
   return sampleLight(pl, soft, disc, origin, out);
 }
 
+/// The look of `material` where the mesh's attributes are `a`: the skin's zones apply to
+/// the skin material only (the lips, brows, hair and the rest of the skin mesh keep
+/// their own look).
+SurfaceLook Integrator::lookOf(face::Material material, const SurfaceAttributes& a) const {
+  const bool zoned = material == face::Material::kSkin;
+  return lookAt(scene_.material(material), zoned ? a[VertexAttribute::kOil] : 0.0f,
+                zoned ? a[VertexAttribute::kFlush] : 0.0f);
+}
+
 /// Sample k shaded on its own, at its own light sample.
 Integrator::ShadingPoint Integrator::samplePoint(const TileScratch& s, std::size_t first,
                                                  std::uint32_t k) const {
@@ -74,7 +83,7 @@ Integrator::ShadingPoint Integrator::samplePoint(const TileScratch& s, std::size
   sp.normal = h.normal;
   sp.toEye = -rayDirection(s.rays[first + k].ray);
   sp.origin = s.origins[k];
-  sp.look = lookAt(scene_.material(h.material), h.oil, h.flush);
+  sp.look = lookOf(h.material, h.attributes);
   sp.ao = h.ao;
   sp.lightSample = k;
   sp.sampled = true;
@@ -85,24 +94,25 @@ Integrator::ShadingPoint Integrator::samplePoint(const TileScratch& s, std::size
 /// light's centre.
 Integrator::ShadingPoint Integrator::meanPoint(const TileScratch& s, std::size_t first) const {
   glm::vec3 n(0.0f), origin(0.0f), eye(0.0f);
-  float oil = 0.0f, flush = 0.0f, ao = 0.0f;
   for (std::uint32_t k = 0; k < spp_; ++k) {
     n += s.hits[k].normal;
     origin += s.origins[k];
     eye -= rayDirection(s.rays[first + k].ray);
   }
+  SurfaceAttributes attributes;
+  float ao = 0.0f;
   for (std::uint32_t k = 0; k < spp_; ++k) {
-    oil += s.hits[k].oil;
-    flush += s.hits[k].flush;
+    for (std::size_t i = 0; i < kVertexAttributeCount; ++i) attributes.values[i] += s.hits[k].attributes.values[i];
     ao += s.hits[k].ao;
   }
   const float invSpp = 1.0f / static_cast<float>(spp_);
+  for (float& a : attributes.values) a *= invSpp;
   ShadingPoint sp;
   sp.material = s.hits[0].material;
   sp.normal = glm::normalize(n);
   sp.toEye = glm::normalize(eye);
   sp.origin = origin / static_cast<float>(spp_);
-  sp.look = lookAt(scene_.material(sp.material), oil * invSpp, flush * invSpp);
+  sp.look = lookOf(sp.material, attributes);
   sp.ao = ao * invSpp;
   sp.lightSample = 0;
   sp.sampled = false;

@@ -77,6 +77,7 @@ class Integrator {
     bool sampled = false;           ///< or (false) each light's centre
   };
 
+  SurfaceLook lookOf(face::Material material, const SurfaceAttributes& a) const;
   ShadingPoint samplePoint(const TileScratch& s, std::size_t first, std::uint32_t k) const;
   ShadingPoint meanPoint(const TileScratch& s, std::size_t first) const;
   void shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k0, std::uint32_t count,

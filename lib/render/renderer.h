@@ -25,10 +25,10 @@ using core::Image;  ///< the frame the renderer fills
 /// scene.threads is (per-pixel sample seeds; tiles are independent).
 ///
 /// The pieces, one file each: device.h (the Embree device), geometry.h (the face's
-/// Embree scene and its hits), skin_zones.h (where the skin is oily or flushed), occlusion.h (per-vertex ambient occlusion), sampling.h
-/// (sample patterns), lights.h (light sampling), brdf.h (the shading model),
-/// integrator.h (direct lighting and shadow rays), tiles.h (the tile loop and the box
-/// filter).
+/// Embree scene and its hits), vertex_attributes.h (what the face gives each vertex
+/// for shading), occlusion.h (per-vertex ambient occlusion), sampling.h (sample
+/// patterns), lights.h (light sampling), brdf.h (the shading model), integrator.h
+/// (direct lighting and shadow rays), tiles.h (the tile loop and the box filter).
 class Renderer {
  public:
   /// Builds the Embree scene for `face` at its rest pose. `face` must outlive the

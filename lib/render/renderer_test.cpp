@@ -11,7 +11,6 @@
 #include "core/error.h"
 #include "deform/normals.h"
 #include "render/brdf.h"
-#include "render/skin_zones.h"
 #include "render/terminator.h"
 #include "render/test_face.h"
 
@@ -246,16 +245,35 @@ TEST(ShadeLight, GlossLobeAndFlushFollowTheZones) {
   EXPECT_NEAR(flushed.y, 0.4f + 0.01f * norm, 1e-4f);
 }
 
-TEST(SkinZones, ForeheadAndNoseAreOilyCheeksFlushed) {
-  face::Face f;
-  f.eyes[0].centre = {-31.5f, 0.0f, 0.0f};
-  f.eyes[1].centre = {31.5f, 0.0f, 0.0f};
-  EXPECT_NEAR(skinZones(f, {0.0f, 50.0f, 12.0f}).x, 1.0f, 1e-6f);   // forehead
-  EXPECT_NEAR(skinZones(f, {0.0f, -25.0f, 30.0f}).x, 1.0f, 1e-6f);  // nose
-  EXPECT_NEAR(skinZones(f, {40.0f, -28.0f, 10.0f}).y, 1.0f, 1e-6f); // cheek
-  EXPECT_NEAR(skinZones(f, {0.0f, -110.0f, 5.0f}).x, 0.0f, 1e-6f);  // chin: neither
-  EXPECT_NEAR(skinZones(f, {0.0f, -110.0f, 5.0f}).y, 0.0f, 1e-6f);
-  EXPECT_NEAR(skinZones(f, {0.0f, 50.0f, -80.0f}).x, 0.0f, 1e-6f);  // back of the head
+TEST(Renderer, HitsAndPixelsFollowTheFacesSkinZones) {
+  face::Face f = sphereFace(32, 16);
+  Scene s = lambertScene({0.0f, 0.0f, 1.0f});
+  s.materials[static_cast<std::size_t>(face::Material::kSkin)].flushColour = {1.2f, 0.8f, 0.8f};
+  Renderer plain(f, s);
+  Image a;
+  plain.render(a);
+  const auto none = plain.intersect({0.0f, 0.0f, 200.0f}, {0.0f, 0.0f, -1.0f});
+  ASSERT_TRUE(none.has_value());
+  EXPECT_EQ(none->attributes[VertexAttribute::kFlush], 0.0f);  // a face without zones
+
+  f.skinZones.assign(f.skin.positions.size(), face::SkinZone{0.25f, 1.0f});
+  Renderer flushed(f, s);
+  const auto hit = flushed.intersect({0.0f, 0.0f, 200.0f}, {0.0f, 0.0f, -1.0f});
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_NEAR(hit->attributes[VertexAttribute::kOil], 0.25f, 1e-6f);
+  EXPECT_NEAR(hit->attributes[VertexAttribute::kFlush], 1.0f, 1e-6f);
+  Image b;
+  flushed.render(b);
+  EXPECT_NEAR(b.at(16, 16)[0], 1.2f * a.at(16, 16)[0], 1e-5f);
+  EXPECT_NEAR(b.at(16, 16)[1], 0.8f * a.at(16, 16)[1], 1e-5f);
+
+  // The zones are the skin material's: on lips they change nothing.
+  for (face::Material& m : f.skin.materials) m = face::Material::kLips;
+  s.materials[static_cast<std::size_t>(face::Material::kLips)] = s.material(face::Material::kSkin);
+  Renderer lips(f, s);
+  Image c;
+  lips.render(c);
+  EXPECT_EQ(c.at(16, 16)[0], a.at(16, 16)[0]);
 }
 
 TEST(Renderer, AmbientOcclusionDarkensACavity) {

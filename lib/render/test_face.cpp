@@ -4,6 +4,8 @@
 #include <functional>
 #include <glm/geometric.hpp>
 
+#include "face/skin_zones.h"
+
 namespace faceanim::render {
 
 namespace {
@@ -180,6 +182,7 @@ face::Face makeTestFace() {
 
   f.jaw.jointRight = {-50.0f, -35.0f, -85.0f};
   f.jaw.jointLeft = {50.0f, -35.0f, -85.0f};
+  f.skinZones = face::skinZonesFromLandmarks(f);
   return f;
 }
 
