@@ -10,7 +10,7 @@ target_compile_definitions(faceanim_say_test PRIVATE
 add_dependencies(faceanim_say_test faceanim)
 
 faceanim_add_test(faceanim_say_golden_test say_golden_test.cpp LABELS golden)
-target_link_libraries(faceanim_say_golden_test PRIVATE OpenImageIO::OpenImageIO)
+target_link_libraries(faceanim_say_golden_test PRIVATE faceanim_golden_compare)
 target_compile_definitions(faceanim_say_golden_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}"
   FACEANIM_GOLDEN_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")

@@ -5,8 +5,16 @@ target_include_directories(faceanim_golden_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(faceanim_golden_scenes PUBLIC faceanim_render faceanim_output
   PRIVATE faceanim_options faceanim_deform faceanim_anim)
 
+# The comparison with a reference, shared with tests/e2e's say goldens.
+add_library(faceanim_golden_compare STATIC golden_compare.cpp)
+target_include_directories(faceanim_golden_compare PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(faceanim_golden_compare PUBLIC GTest::gtest OpenImageIO::OpenImageIO
+  PRIVATE faceanim_options)
+faceanim_add_test(faceanim_golden_compare_test golden_compare_test.cpp)
+target_link_libraries(faceanim_golden_compare_test PRIVATE faceanim_golden_compare)
+
 faceanim_add_test(faceanim_golden_test golden_test.cpp LABELS golden)
-target_link_libraries(faceanim_golden_test PRIVATE faceanim_golden_scenes)
+target_link_libraries(faceanim_golden_test PRIVATE faceanim_golden_scenes faceanim_golden_compare)
 target_compile_definitions(faceanim_golden_test PRIVATE
   FACEANIM_GOLDEN_OUT_DIR="${CMAKE_CURRENT_BINARY_DIR}/out")
 
