@@ -1,7 +1,7 @@
 # Google Benchmark programs (built when FACEANIM_BENCHMARKS is ON). Figures in docs/performance.md.
 add_executable(faceanim_render_bench render_bench.cpp)
 target_link_libraries(faceanim_render_bench PRIVATE
-  faceanim_render faceanim_output faceanim_options embree benchmark::benchmark)
+  faceanim_render faceanim_output faceanim_test_face faceanim_options embree benchmark::benchmark)
 
 # The deformation per frame (helper "deform").
 add_executable(faceanim_deform_bench deform_bench.cpp)

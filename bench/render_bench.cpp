@@ -25,7 +25,7 @@
 #include "render/brdf.h"
 #include "render/camera.h"
 #include "render/renderer.h"
-#include "render/test_face.h"
+#include "tests/fixtures/test_face.h"
 
 namespace {
 
@@ -33,7 +33,7 @@ using namespace faceanim;
 namespace fs = std::filesystem;
 
 const face::Face& testFace() {
-  static const face::Face f = render::makeTestFace();
+  static const face::Face f = fixtures::makeTestFace();
   return f;
 }
 

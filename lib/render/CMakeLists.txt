@@ -9,7 +9,6 @@ add_library(faceanim_render STATIC
   renderer.cpp
   sampling.cpp
   scene.cpp
-  test_face.cpp
   tiles.cpp
   vertex_attributes.cpp)
 target_include_directories(faceanim_render PUBLIC ${PROJECT_SOURCE_DIR}/lib)
@@ -22,7 +21,7 @@ faceanim_add_test(faceanim_render_test
   renderer_test.cpp
   scene_test.cpp
   sampling_test.cpp)
-target_link_libraries(faceanim_render_test PRIVATE faceanim_render)
+target_link_libraries(faceanim_render_test PRIVATE faceanim_render faceanim_test_face)
 
 # The tracing loop: -O3 and no errno from sqrt (its result is IEEE-exact either way), so
 # sqrtss needs no branch to libm. Neither changes a bit of the output (no fast-math, no

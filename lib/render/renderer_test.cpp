@@ -12,7 +12,7 @@
 #include "deform/normals.h"
 #include "render/brdf.h"
 #include "render/terminator.h"
-#include "render/test_face.h"
+#include "tests/fixtures/test_face.h"
 
 namespace faceanim::render {
 namespace {
@@ -20,7 +20,7 @@ namespace {
 /// A face whose skin is one sphere of radius 50 at the origin, nothing else.
 face::Face sphereFace(int slices = 128, int stacks = 64) {
   face::Face f;
-  f.skin = makeSphere(glm::vec3(0.0f), glm::vec3(50.0f), slices, stacks, face::Material::kSkin);
+  f.skin = fixtures::makeSphere(glm::vec3(0.0f), glm::vec3(50.0f), slices, stacks, face::Material::kSkin);
   return f;
 }
 
@@ -299,7 +299,7 @@ TEST(Renderer, AmbientOcclusionDarkensACavity) {
 }
 
 TEST(Renderer, SameBitsWhateverTheThreadCount) {
-  const face::Face f = makeTestFace();
+  const face::Face f = fixtures::makeTestFace();
   Scene s = defaultScene();
   s.width = 48;
   s.height = 36;
@@ -328,7 +328,7 @@ TEST(Renderer, TransparentBackgroundHasZeroAlpha) {
 }
 
 TEST(Renderer, PoseMovesTheEyes) {
-  const face::Face f = makeTestFace();
+  const face::Face f = fixtures::makeTestFace();
   Scene s = defaultScene();
   Renderer r(f, s);
   deform::Pose pose = deform::restPose(f);

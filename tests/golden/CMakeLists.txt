@@ -3,7 +3,7 @@
 add_library(faceanim_golden_scenes STATIC golden_scenes.cpp)
 target_include_directories(faceanim_golden_scenes PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(faceanim_golden_scenes PUBLIC faceanim_render faceanim_output
-  PRIVATE faceanim_options faceanim_deform faceanim_anim)
+  PRIVATE faceanim_test_face faceanim_options faceanim_deform faceanim_anim)
 
 # The comparison with a reference, shared with tests/e2e's say goldens.
 add_library(faceanim_golden_compare STATIC golden_compare.cpp)
@@ -23,4 +23,5 @@ target_link_libraries(faceanim_golden_update PRIVATE faceanim_golden_scenes face
 
 # Development tool: render the test face with a scene file.
 add_executable(faceanim_render_preview render_preview.cpp)
-target_link_libraries(faceanim_render_preview PRIVATE faceanim_render faceanim_output faceanim_options)
+target_link_libraries(faceanim_render_preview PRIVATE faceanim_render faceanim_output faceanim_test_face
+  faceanim_options)

@@ -6,7 +6,7 @@
 #include "face/face_io.h"
 #include "deform/normals.h"
 #include "render/renderer.h"
-#include "render/test_face.h"
+#include "tests/fixtures/test_face.h"
 
 namespace faceanim::golden {
 
@@ -60,7 +60,7 @@ core::Image renderCase(const GoldenCase& c) {
     render::Renderer renderer(face, scene);
     return renderer.render(deform::deform(face, state));
   }
-  const face::Face face = render::makeTestFace();
+  const face::Face face = fixtures::makeTestFace();
   render::Renderer renderer(face, scene);
   return renderer.render(deform::restPose(face));
 }

@@ -11,7 +11,7 @@
 #include "face/face_io.h"
 #include "output/image_writer.h"
 #include "render/renderer.h"
-#include "render/test_face.h"
+#include "tests/fixtures/test_face.h"
 
 int main(int argc, char** argv) {
   using namespace faceanim;
@@ -36,7 +36,7 @@ int main(int argc, char** argv) {
       }
     }
     render::applyOverrides(scene, o);
-    const face::Face face = realFace ? face::loadFace(face::defaultFacePath()) : render::makeTestFace();
+    const face::Face face = realFace ? face::loadFace(face::defaultFacePath()) : fixtures::makeTestFace();
     render::Renderer renderer(face, scene);
     const core::Image img = renderer.render(deform::restPose(face));
     output::WriteOptions w;
