@@ -2,6 +2,7 @@
 
 #include <array>
 #include <glm/vec2.hpp>
+#include <glm/vec3.hpp>
 #include <vector>
 
 namespace faceanim::core {
@@ -30,6 +31,24 @@ struct FaceState {
     float lower = 0.0f;
   };
   std::array<Lids, 2> lids{};
+  /// The head's turn about the neck pivot (face::Head), degrees: x yaw (positive turns
+  /// the face towards +x, the viewer's right), y pitch (positive up: the chin rises),
+  /// z roll (positive tilts the top of the head towards +x). The skull, teeth, eyes and
+  /// tongue turn with it; the neck follows by its weights and the shoulders stay.
+  glm::vec3 headDeg{0.0f, 0.0f, 0.0f};
+  /// The tongue, as rig parameters 0..1 (face::Tongue): `tip` 1 puts the tip on the
+  /// alveolar ridge (t d n l r), `back` 1 raises its back against the palate (k g);
+  /// 0 and 0 let it lie low on the floor of the mouth (open vowels).
+  struct Tongue {
+    float tip = 0.0f;
+    float back = 0.0f;
+  };
+  Tongue tongue{};
+  /// The lips pressed together, 0..1 (FACS AU24, and every b m p): at 1 the lower lip
+  /// stays sealed against the upper one however far the jaw opens (within the few
+  /// millimetres speakers open it on a bilabial), the chin and not the lips taking the
+  /// jaw's turn.
+  float lipSeal = 0.0f;
 };
 
 }  // namespace faceanim::core
