@@ -189,8 +189,14 @@ void runPlan(const PlanOptions& o, int& status) {
           .timing();
   timing.rate = o.rate;
   // --audio: the schedule `say --audio` renders, timed by espeak-ng's voice.
-  const std::vector<anim::SoundSpan> alignment =
-      o.audio ? audio::synthesize(script, timing, {o.voice, o.rate}).letters : std::vector<anim::SoundSpan>{};
+  std::vector<anim::SoundSpan> alignment;
+  if (o.audio) {
+    audio::Speech speech = audio::synthesize(script, timing, {o.voice, o.rate});
+    core::Diagnostics warnings;  // words whose letters share their span
+    audio::warnUnmatched(speech, warnings);
+    warnings.print(std::cerr);
+    alignment = std::move(speech.letters);
+  }
   const anim::Timeline tl = anim::buildTimeline(script, timing, alignment);
   if (o.json) {
     printJson(tl, o);
