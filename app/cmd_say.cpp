@@ -118,6 +118,9 @@ void runSay(const SayOptions& o) {
   if (o.audio) {
     progress.stage(fmt::format("saying the text with espeak-ng (voice {})", o.voice));
     speech = audio::synthesize(script, timing, {o.voice, o.rate});
+    core::Diagnostics warnings;  // words whose letters share their span
+    audio::warnUnmatched(*speech, warnings);
+    if (!o.quiet) warnings.print(std::cerr);
   }
   progress.stage("planning the timeline");
   const anim::SpeechTrack track =
