@@ -211,14 +211,16 @@ void runSay(const SayOptions& o) {
   output::Sidecar sidecar;
   if (speech) {
     // The audio starts after the lead-in, as the timeline's letters do (anim::buildTimeline).
+    // It lasts exactly as long as the frames: frame_count / fps, padded with silence.
     const double offsetSec = timing.leadInSec;
-    output::writeWav(dir / output::kAudioName, speech->samples, speech->sampleRate, offsetSec);
+    const std::size_t lengthSamples = output::samplesForFrames(frameCount, o.fps, speech->sampleRate);
+    output::writeWav(dir / output::kAudioName, speech->samples, speech->sampleRate, offsetSec, lengthSamples);
     sidecar.audio = {{"file", std::string(output::kAudioName)},
                      {"voice", speech->voice},
                      {"engine", speech->engine},
                      {"sample_rate", speech->sampleRate},
                      {"offset_s", offsetSec},
-                     {"duration_s", offsetSec + speech->durationSec()}};
+                     {"duration_s", static_cast<double>(lengthSamples) / speech->sampleRate}};
   }
   sidecar.settings = settings;
   sidecar.format = format;

@@ -11,9 +11,10 @@
 namespace faceanim::output {
 
 void writeWav(const std::filesystem::path& path, const std::vector<std::int16_t>& samples, int sampleRate,
-              double leadInSec) {
+              double leadInSec, std::size_t lengthSamples) {
   std::vector<std::int16_t> all(static_cast<std::size_t>(std::lround(leadInSec * sampleRate)), 0);
   all.insert(all.end(), samples.begin(), samples.end());
+  if (lengthSamples > 0) all.resize(lengthSamples, 0);
   // To ".speech.wav.PID.tmp" (core::temporaryPathFor), then renamed.
   core::writeFileAtomically(path, [&](const std::filesystem::path& tmp) {
     SF_INFO info{};
@@ -32,6 +33,10 @@ void writeWav(const std::filesystem::path& path, const std::vector<std::int16_t>
                                       error.empty() ? "closing failed" : error));
     }
   });
+}
+
+std::size_t samplesForFrames(int frameCount, double fps, int sampleRate) {
+  return static_cast<std::size_t>(std::llround(frameCount / fps * sampleRate));
 }
 
 }  // namespace faceanim::output

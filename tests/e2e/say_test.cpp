@@ -342,9 +342,11 @@ TEST_F(Say, AudioIsSaidByEspeakAndTimesTheMouth) {
   const double seconds = audio["duration_s"];
   EXPECT_NEAR(seconds, static_cast<double>(wav.size() - 44) / 2.0 / rate, 0.01);
   EXPECT_NEAR(audio["offset_s"].get<double>(), 0.2, 1e-9);
-  // The frames cover the audio, and the voice (not the timing model) placed the letters:
-  // the timelines differ, and the mouth speaks while the voice does.
-  EXPECT_GE(t["duration_s"].get<double>(), seconds - 1e-6);
+  // The audio lasts exactly as long as the frames (frame_count / fps, the speech padded
+  // with silence), and the voice (not the timing model) placed the letters: the
+  // timelines differ, and the mouth speaks while the voice does.
+  EXPECT_NEAR(seconds, t["frame_count"].get<double>() / t["fps"].get<double>(), 1e-9);
+  EXPECT_GE(seconds, t["duration_s"].get<double>());
   EXPECT_NE(t["frames"], readJson(full() / "timing.json")["frames"]);
   double firstLetter = -1.0, lastLetter = 0.0;
   for (const auto& f : t["frames"]) {
