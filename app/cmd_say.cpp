@@ -226,8 +226,12 @@ void runSay(const SayOptions& o) {
   sidecar.format = format;
   output::writeSidecar(dir / output::kSidecarName, track, sidecar);
   output::removeRunRecord(dir);
-  progress.stage(fmt::format("wrote {} and {} frames ({})", (dir / output::kSidecarName).string(),
-                             frameCount, output::framePattern(frameCount, ext)));
+  // The frames this run rendered (a --frames or --resume run renders only some).
+  progress.stage(fmt::format("wrote {} and {} frames ({}{})", (dir / output::kSidecarName).string(),
+                             todo.size(), output::framePattern(frameCount, ext),
+                             static_cast<int>(todo.size()) == frameCount
+                                 ? std::string()
+                                 : fmt::format("; the text has {}", frameCount)));
 }
 
 }  // namespace

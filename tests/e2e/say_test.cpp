@@ -164,6 +164,12 @@ TEST_F(Say, FrameRangeGivesTheSameBytesAsTheFullRun) {
   EXPECT_EQ(readJson(d / "timing.json")["frames"], readJson(full() / "timing.json")["frames"]);
   EXPECT_THAT(faceanim("say " + paper() + " -o " + tmp("badrange").string() + kSmall + " --frames 9-5").err,
               HasSubstr("--frames 9-5"));
+  // The progress and final lines count the frames this run renders, not the text's.
+  const RunResult loud = faceanim("say " + paper() + " -o " + d.string() + " --size 64x48 --spp 1 --frames 1-3 --overwrite");
+  ASSERT_EQ(loud.code, 0) << loud.err;
+  EXPECT_THAT(loud.err, HasSubstr("rendering 3 of 106 frames"));
+  EXPECT_THAT(loud.err, HasSubstr("faceanim: 3 frames in "));
+  EXPECT_THAT(loud.err, HasSubstr("timing.json and 3 frames (frame_%05d.png; the text has 106)"));
   fs::remove_all(d);
 }
 
