@@ -28,3 +28,12 @@ add_dependencies(faceanim_cli_test faceanim)
 # the eyelids: no flips, no lid inside an eye, shut lids close.
 faceanim_add_test(faceanim_expressions_face_test expressions_face_test.cpp)
 target_link_libraries(faceanim_expressions_face_test PRIVATE faceanim_anim faceanim_face faceanim_deform)
+
+# Lip sync with the voice measured against an independent espeak-ng run (docs/audio.md,
+# "Measured sync"): keyframes within 20 ms of their phonemes, speech.wav as long as the frames.
+faceanim_add_test(faceanim_audio_sync_test audio_sync_test.cpp LABELS e2e)
+target_link_libraries(faceanim_audio_sync_test PRIVATE faceanim_core nlohmann_json::nlohmann_json
+  PkgConfig::ESPEAK_NG PkgConfig::SNDFILE)
+target_compile_definitions(faceanim_audio_sync_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(faceanim_audio_sync_test faceanim)
