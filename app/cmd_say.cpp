@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -13,6 +14,7 @@
 
 #include "anim/expressions.h"
 #include "anim/letters.h"
+#include "anim/life.h"
 #include "anim/speech_track.h"
 #include "app/commands.h"
 #include "audio/speech_audio.h"
@@ -57,6 +59,8 @@ struct SayOptions {
   bool audio = false;
   std::string voice = "tr";
   double rate = 1.0;
+  std::uint64_t seed = anim::kDefaultLifeSeed;
+  bool still = false;
 };
 
 /// "A-B" (1-based, inclusive) or "N", within 1..count.
@@ -125,7 +129,8 @@ void runSay(const SayOptions& o) {
   progress.stage("planning the timeline");
   const anim::SpeechTrack track =
       anim::buildSpeechTrack(script, in.letters, in.expressions, in.rig, o.fps, o.rate,
-                             speech ? speech->letters : std::vector<anim::SoundSpan>{});
+                             speech ? speech->letters : std::vector<anim::SoundSpan>{},
+                             anim::LifeOptions{!o.still, o.seed});
   const int frameCount = static_cast<int>(track.frames.size());
   if (frameCount == 0) throw core::InputError(fmt::format("{}: error: nothing to say", o.input));
   const auto [first, last] = o.frames.empty() ? std::pair{1, frameCount} : parseFrameRange(o.frames, frameCount);
@@ -150,6 +155,9 @@ void runSay(const SayOptions& o) {
   // The voice and espeak-ng's version: an upgrade times the letters differently.
   settings["audio"] = speech ? nlohmann::json(o.voice + " (" + speech->engine + ")") : nlohmann::json(false);
   settings["rate"] = o.rate;
+  // The blinks, gaze and head motion (anim/life.h): shards must agree on them.
+  settings["seed"] = o.seed;
+  settings["still"] = o.still;
 
   const fs::path dir = o.outDir;
   const output::ExistingOutput policy = o.resume      ? output::ExistingOutput::kResume
@@ -262,6 +270,9 @@ void addSayCommand(CLI::App& app, int& status) {
                 "also say the text with espeak-ng into DIR/speech.wav and time the mouth by that voice");
   cmd->add_option("--voice", opts->voice, "espeak-ng voice for --audio (default tr; e.g. tr+f3, tr+m3)")
       ->needs("--audio");
+  cmd->add_option("--seed", opts->seed,
+                  "seed of the blinks, gaze and head motion: the same seed gives the same motion (default 1)");
+  cmd->add_flag("--still", opts->still, "no blinks, gaze or head motion: only the text's own motion");
   cmd->add_flag("--quiet", opts->quiet, "no progress output");
   cmd->add_flag("--overwrite", opts->overwrite, "replace the frames of an earlier run in the folder");
   cmd->add_flag("--resume", opts->resume,

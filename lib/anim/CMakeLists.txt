@@ -20,3 +20,9 @@ target_sources(faceanim_anim PRIVATE letters.cpp speech.cpp speech_track.cpp)
 target_link_libraries(faceanim_anim PUBLIC fmt::fmt)
 faceanim_add_test(faceanim_letters_test letters_test.cpp speech_test.cpp)
 target_link_libraries(faceanim_letters_test PRIVATE faceanim_anim)
+
+# The idle and conversational motion of a speaking face: blinks, gaze, head (anim/life.h).
+target_sources(faceanim_anim PRIVATE life.cpp)
+target_link_libraries(faceanim_anim PUBLIC glm::glm)
+faceanim_add_test(faceanim_life_test life_test.cpp)
+target_link_libraries(faceanim_life_test PRIVATE faceanim_anim)

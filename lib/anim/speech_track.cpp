@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include "anim/life.h"
 #include "anim/speech.h"
 #include "anim/timeline.h"
 #include "core/error.h"
@@ -93,7 +94,7 @@ std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDat
 
 SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& letters,
                              const ExpressionDatabase& expressions, const RigLimits& rig, double fps,
-                             double rate, const std::vector<SoundSpan>& alignment) {
+                             double rate, const std::vector<SoundSpan>& alignment, const LifeOptions& life) {
   TimingModel timing = letters.timing();
   timing.rate = rate;
   const Timeline timeline = buildTimeline(script, timing, alignment);
@@ -119,6 +120,7 @@ SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& l
     f.fraction = s.s;
     track.frames.push_back(std::move(f));
   }
+  addLife(track, timeline, expressions, rig, life);
   return track;
 }
 

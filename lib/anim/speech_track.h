@@ -7,6 +7,7 @@
 
 #include "anim/expressions.h"
 #include "anim/letters.h"
+#include "anim/life.h"
 #include "anim/timeline.h"
 #include "core/face_state.h"
 #include "text/script.h"
@@ -24,6 +25,7 @@ struct SpeechFrame {
   std::string source;   ///< "line:column" of that letter in the input; "" for rest
   bool keyframe = false;   ///< the frame lands on its keyframe
   double fraction = 0.0;   ///< cosine shape fraction towards that keyframe (section 5.2)
+  float blink = 0.0f;      ///< how far a blink has shut the eyes, 0..1 (anim/life.h)
   /// The active expressions at this frame, canonical name → (ramped) degree.
   std::vector<std::pair<std::string, double>> expressions;
 };
@@ -49,10 +51,13 @@ std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDat
 /// rate `rate`, samples it at `fps` and applies the frame rule (speech.h) with the letter
 /// database to every frame. A letter whose entry is "previous" (ğ) shows the shape of the
 /// keyframe before it. With an `alignment` (one span per letter, e.g. from lib/audio) the
-/// letters are timed by the voice instead of the timing model (buildTimeline).
+/// letters are timed by the voice instead of the timing model (buildTimeline). With
+/// life.enabled the face also blinks, looks about and moves its head (anim::addLife,
+/// after the frame rule); by default it shows the text's motion only (`say --still`).
 SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& letters,
                              const ExpressionDatabase& expressions, const RigLimits& rig,
                              double fps, double rate = 1.0,
-                             const std::vector<SoundSpan>& alignment = {});
+                             const std::vector<SoundSpan>& alignment = {},
+                             const LifeOptions& life = {});
 
 }  // namespace faceanim::anim

@@ -183,5 +183,18 @@ TEST_F(TempDir, SidecarSchema) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
 }
 
+TEST_F(TempDir, SidecarHasTheBlinkGazeAndHead) {
+  anim::SpeechTrack track;
+  anim::SpeechFrame f;
+  f.blink = 0.4567f;
+  f.state.gazeDeg = {3.25f, -1.5f};
+  f.state.headDeg = {1.0f, -2.0f, 0.5f};
+  track.frames = {f};
+  const nlohmann::json j = toJson(track, Sidecar{})["frames"][0];
+  EXPECT_DOUBLE_EQ(j["blink"].get<double>(), 0.457);
+  EXPECT_EQ(j["gaze"], (nlohmann::json{{"yaw_deg", 3.25}, {"pitch_deg", -1.5}}));
+  EXPECT_EQ(j["head"], (nlohmann::json{{"yaw_deg", 1.0}, {"pitch_deg", -2.0}, {"roll_deg", 0.5}}));
+}
+
 }  // namespace
 }  // namespace faceanim::output

@@ -44,6 +44,12 @@ nlohmann::json toJson(const anim::SpeechTrack& track, const Sidecar& s) {
     for (const auto& [name, degree] : f.expressions) ex[name] = rounded(degree, 3);
     j["expressions"] = std::move(ex);
     j["jaw_deg"] = rounded(f.state.jawDeg, 3);
+    // The face's life (anim/life.h): 0 and straight ahead with `say --still`.
+    j["blink"] = rounded(f.blink, 3);
+    j["gaze"] = {{"yaw_deg", rounded(f.state.gazeDeg.x, 3)}, {"pitch_deg", rounded(f.state.gazeDeg.y, 3)}};
+    j["head"] = {{"yaw_deg", rounded(f.state.headDeg.x, 3)},
+                 {"pitch_deg", rounded(f.state.headDeg.y, 3)},
+                 {"roll_deg", rounded(f.state.headDeg.z, 3)}};
     frames.push_back(std::move(j));
   }
   doc["frames"] = std::move(frames);

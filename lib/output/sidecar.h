@@ -12,8 +12,9 @@
 
 namespace faceanim::output {
 
-/// The sidecar schema version written into timing.json ("version").
-inline constexpr int kSidecarVersion = 1;
+/// The sidecar schema version written into timing.json ("version"). 2: frames gain
+/// blink, gaze and head.
+inline constexpr int kSidecarVersion = 2;
 
 /// What timing.json holds besides the speech track's frames.
 struct Sidecar {
@@ -30,7 +31,8 @@ struct Sidecar {
 /// settings, audio (only when there is some), and one entry per anim::SpeechFrame in
 /// frames[]: index (1-based, the number in the file name), file (relative to the
 /// sidecar's folder), time_s, letter, kind, shape, source, keyframe, fraction,
-/// expressions (NAME → degree), jaw_deg.
+/// expressions (NAME → degree), jaw_deg, blink (0..1), gaze {yaw_deg, pitch_deg} (the eyes
+/// in the head), head {yaw_deg, pitch_deg, roll_deg}.
 nlohmann::json toJson(const anim::SpeechTrack& track, const Sidecar& sidecar);
 
 /// Writes a JSON document to `path` through a temporary file in the same folder and a

@@ -4,7 +4,7 @@
 // corner lift, brows, lids, lip red, nasal alae, jaw. Landmarks are found by material,
 // jaw and lid weights on the rest face, never by vertex number. Also: no triangle
 // turns over and no lid enters an eyeball at any degree, alone and with every letter
-// shape, and a blink (upper lid -1) shuts the eye.
+// shape, and a blink (upper lid -1, and every blink `say` adds) shuts the eye.
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -17,6 +17,7 @@
 #include "anim/letters.h"
 #include "anim/speech.h"
 #include "anim/speech_track.h"
+#include "core/paths.h"
 #include "deform/deform.h"
 #include "face/face_io.h"
 
@@ -330,6 +331,45 @@ TEST(ExpressionsFace, ShutLidsCloseTheEyeWithoutEnteringIt) {
           << fx.face.skin.positions[fx.face.skin.triangles[t].x].z;
     }
   }
+}
+
+/// How far the lids' vertices come inside their eyeball, the eyes where the pose puts them
+/// (mm; ≤ 0 is outside).
+float deepestLidVertexInPose(const face::Face& f, const deform::Pose& pose) {
+  float deepest = -1e9f;
+  for (size_t v = 0; v < pose.skinPositions.size(); ++v) {
+    if (f.upperLidWeights[v] <= 0.0f && f.lowerLidWeights[v] <= 0.0f) continue;
+    const int e = pose.skinPositions[v].x < 0.0f ? 0 : 1;
+    const vec3 centre(pose.eyes[static_cast<size_t>(e)][3]);
+    deepest = std::max(deepest, f.eyes[static_cast<size_t>(e)].radiusMm - glm::length(pose.skinPositions[v] - centre));
+  }
+  return deepest;
+}
+
+TEST(ExpressionsFace, SaysBlinksShutTheEyeWithoutEnteringIt) {
+  // The blinks `say` adds (anim/life.h) on tests/e2e/data/one_minute.txt at 25 fps: the most shut
+  // frame closes the fissure, and no frame of any blink brings a lid into its eyeball.
+  const Fixture& fx = fixture();
+  core::Diagnostics diags;
+  const text::Script script =
+      text::loadScript(core::sourceDir() / "tests/e2e/data/one_minute.txt", fx.expressions.catalogue(), diags);
+  ASSERT_FALSE(diags.hasErrors());
+  const anim::SpeechTrack track = anim::buildSpeechTrack(script, fx.letters, fx.expressions, fx.rig, 25.0, 1.0, {},
+                                                         anim::LifeOptions{true, anim::kDefaultLifeSeed});
+  const anim::SpeechFrame* shut = nullptr;
+  int frames = 0;
+  for (const anim::SpeechFrame& f : track.frames) {
+    if (f.blink <= 0.0f) continue;
+    ++frames;
+    if (!shut || f.blink > shut->blink) shut = &f;
+    ASSERT_LE(deepestLidVertexInPose(fx.face, fx.deformer->deform(f.state)), 0.0f) << "at " << f.timeSec << " s";
+  }
+  ASSERT_NE(shut, nullptr);
+  EXPECT_GT(frames, 40);
+  EXPECT_EQ(shut->blink, 1.0f);
+  const Measures m = measure(fx.deformer->deform(shut->state));
+  EXPECT_LT(m.aperture, 0.5f) << "at " << shut->timeSec << " s: " << describe(m);
+  EXPECT_GT(m.aperture, -0.05f) << describe(m);
 }
 
 TEST(ExpressionsFace, LidsFollowTheGaze) {

@@ -1,6 +1,7 @@
 // Golden images of `faceanim say`: a few frames of the paper's example (the default face
-// in the mouth close-up, 96x72, 4 spp) compared with tests/golden/say_frame_NNNNN.png by
-// the comparison tests/golden uses (golden_compare.h). scripts/update-goldens
+// in the mouth close-up, 96x72, 4 spp, `--still`: the text's motion only, without blinks,
+// gaze or head motion) compared with tests/golden/say_frame_NNNNN.png by the comparison
+// tests/golden uses (golden_compare.h). scripts/update-goldens
 // regenerates the references on purpose (FACEANIM_UPDATE_GOLDENS=1).
 
 #include <gtest/gtest.h>
@@ -28,7 +29,7 @@ TEST(SayGolden, FramesMatchTheReferences) {
   fs::remove_all(out);
   const std::string cmd = std::string(FACEANIM_BIN) + " say " + (source / "examples/paper.txt").string() +
                           " -o " + out.string() + " --scene " + (source / "scenes/mouth.toml").string() +
-                          " --size 96x72 --spp 4 --quiet --frames ";
+                          " --size 96x72 --spp 4 --still --quiet --frames ";
   const bool update = std::getenv("FACEANIM_UPDATE_GOLDENS") != nullptr;
   for (int frame : kFrames) {
     const int status = std::system((cmd + std::to_string(frame) + "-" + std::to_string(frame) + " --resume").c_str());

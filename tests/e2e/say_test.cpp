@@ -91,7 +91,7 @@ TEST_F(Say, FrameCountMatchesDurationTimesFps) {
   const nlohmann::json t = readJson(full() / "timing.json");
   const int count = t["frame_count"];
   const double duration = t["duration_s"];
-  EXPECT_EQ(t["version"], 1);
+  EXPECT_EQ(t["version"], 2);
   EXPECT_EQ(t["fps"], 25.0);
   EXPECT_EQ(count, static_cast<int>(std::floor(duration * 25.0 + 1e-9)) + 1);
   EXPECT_GT(duration, 2.0);
@@ -109,7 +109,10 @@ TEST_F(Say, FrameCountMatchesDurationTimesFps) {
     std::snprintf(name, sizeof name, "frame_%05d.png", i + 1);
     EXPECT_EQ(f["file"], name);
     EXPECT_NEAR(f["time_s"].get<double>(), i / 25.0, 1e-6);
-    for (const char* key : {"letter", "source", "keyframe", "expressions", "jaw_deg"}) EXPECT_TRUE(f.contains(key));
+    for (const char* key : {"letter", "source", "keyframe", "expressions", "jaw_deg", "blink", "gaze", "head"})
+      EXPECT_TRUE(f.contains(key)) << key;
+    for (const char* key : {"yaw_deg", "pitch_deg"}) EXPECT_TRUE(f["gaze"].contains(key)) << key;
+    for (const char* key : {"yaw_deg", "pitch_deg", "roll_deg"}) EXPECT_TRUE(f["head"].contains(key)) << key;
   }
 }
 
@@ -400,3 +403,77 @@ TEST_F(Say, RateSpeaksFasterAndIsARunSetting) {
   EXPECT_FALSE(fs::exists(tmp("badrate")));
   fs::remove_all(d);
 }
+
+namespace {
+
+/// The blinks of a sidecar: how many start (blink rises from 0) and the blink of every frame.
+struct Blinks {
+  int count = 0;
+  std::vector<double> values;
+};
+
+Blinks blinksOf(const nlohmann::json& timing) {
+  Blinks b;
+  double prev = 0.0;
+  for (const auto& f : timing["frames"]) {
+    const double v = f["blink"];
+    b.count += prev == 0.0 && v > 0.0;
+    b.values.push_back(v);
+    prev = v;
+  }
+  return b;
+}
+
+TEST_F(Say, TheFaceBlinksLooksAboutAndMovesItsHeadBySeed) {
+  // One rendered frame each: the sidecar holds every frame's motion.
+  const std::string minute = (kSource / "tests/e2e/data/one_minute.txt").string();
+  const fs::path a = tmp("seed1"), b = tmp("seed1again"), c = tmp("seed2"), still = tmp("still");
+  for (const fs::path& d : {a, b, c, still}) fs::remove_all(d);
+  ASSERT_EQ(faceanim("say " + minute + " -o " + a.string() + kSmall + " --frames 1-1").code, 0);
+  ASSERT_EQ(faceanim("say " + minute + " -o " + b.string() + kSmall + " --frames 1-1 --seed 1").code, 0);
+  ASSERT_EQ(faceanim("say " + minute + " -o " + c.string() + kSmall + " --frames 1-1 --seed 2").code, 0);
+  ASSERT_EQ(faceanim("say " + minute + " -o " + still.string() + kSmall + " --frames 1-1 --still").code, 0);
+  // The default seed is 1: the same bytes.
+  EXPECT_EQ(readBytes(a / "timing.json"), readBytes(b / "timing.json"));
+  EXPECT_EQ(readBytes(a / "frame_00001.png"), readBytes(b / "frame_00001.png"));
+  const nlohmann::json ta = readJson(a / "timing.json");
+  const nlohmann::json tc = readJson(c / "timing.json");
+  const nlohmann::json ts = readJson(still / "timing.json");
+  EXPECT_EQ(ta["settings"]["seed"], 1);
+  EXPECT_EQ(ta["settings"]["still"], false);
+  EXPECT_EQ(tc["settings"]["seed"], 2);
+  EXPECT_EQ(ts["settings"]["still"], true);
+  // About a minute at 15-35 blinks a minute; another seed blinks elsewhere.
+  const double minutes = ta["duration_s"].get<double>() / 60.0;
+  const Blinks ba = blinksOf(ta), bc = blinksOf(tc);
+  EXPECT_GE(ba.count / minutes, 15.0);
+  EXPECT_LE(ba.count / minutes, 35.0);
+  EXPECT_GE(bc.count / minutes, 15.0);
+  EXPECT_LE(bc.count / minutes, 35.0);
+  EXPECT_NE(ba.values, bc.values);
+  double maxBlink = 0.0, maxHead = 0.0, maxGaze = 0.0;
+  for (const auto& f : ta["frames"]) {
+    maxBlink = std::max(maxBlink, f["blink"].get<double>());
+    for (const char* k : {"yaw_deg", "pitch_deg", "roll_deg"}) maxHead = std::max(maxHead, std::abs(f["head"][k].get<double>()));
+    for (const char* k : {"yaw_deg", "pitch_deg"}) maxGaze = std::max(maxGaze, std::abs(f["gaze"][k].get<double>()));
+  }
+  EXPECT_EQ(maxBlink, 1.0);
+  EXPECT_GT(maxHead, 0.5);
+  EXPECT_LE(maxHead, 6.0);
+  EXPECT_GT(maxGaze, 3.0);
+  // --still: the text's motion only; the mouth is the same.
+  ASSERT_EQ(ts["frames"].size(), ta["frames"].size());
+  for (size_t i = 0; i < ts["frames"].size(); ++i) {
+    const auto& f = ts["frames"][i];
+    ASSERT_EQ(f["blink"], 0.0);
+    ASSERT_EQ(f["gaze"], (nlohmann::json{{"yaw_deg", 0.0}, {"pitch_deg", 0.0}}));
+    ASSERT_EQ(f["head"], (nlohmann::json{{"yaw_deg", 0.0}, {"pitch_deg", 0.0}, {"roll_deg", 0.0}}));
+    ASSERT_EQ(f["jaw_deg"], ta["frames"][i]["jaw_deg"]);
+  }
+  // The seed is a run setting: --resume with another one is refused.
+  EXPECT_THAT(faceanim("say " + minute + " -o " + a.string() + kSmall + " --frames 2-2 --resume --seed 3").err,
+              HasSubstr("seed"));
+  for (const fs::path& d : {a, b, c, still}) fs::remove_all(d);
+}
+
+}  // namespace
