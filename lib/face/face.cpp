@@ -1,5 +1,7 @@
 #include "face/face.h"
 
+#include <cmath>
+
 namespace faceanim::face {
 namespace {
 
@@ -26,6 +28,13 @@ std::string_view linesName(Wrinkle::Lines l) {
     case Wrinkle::Lines::kRadial: return "radial";
   }
   return "horizontal";
+}
+
+glm::vec3 estimatedHeadPivot(const Face& face) {
+  const glm::vec3 mid = 0.5f * (face.eyes[0].centre + face.eyes[1].centre);
+  float ipd = std::abs(face.eyes[1].centre.x - face.eyes[0].centre.x);
+  if (!(ipd > 0.0f)) ipd = 63.0f;  // no eyes placed: an adult's
+  return {0.0f, mid.y - 1.6f * ipd, mid.z - 1.4f * ipd};
 }
 
 std::string_view tagName(VertexTag t) {

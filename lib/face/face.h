@@ -121,6 +121,17 @@ struct Lids {
   bool present() const { return closeDeg > 0.0f; }
 };
 
+/// The head's turn (core::FaceState::headDeg) about a pivot in the neck. A skin vertex
+/// turns by its head weight's share of the rotation (Face::headWeights): 1 over the
+/// whole head, falling smoothly to 0 down the neck, 0 on the shoulders. The upper teeth,
+/// the lower teeth (after the jaw), the eyes and the tongue turn with the skull.
+struct Head {
+  /// The point the head turns about: inside the neck on the cervical spine at the level
+  /// of C3–C4 (about the height of the jaw's angle), behind the airway
+  /// (docs/face.md, "The head").
+  glm::vec3 pivot{};
+};
+
 /// A muscle that drives a fold or a wrinkle, and how much (the fold's or wrinkle's drive
 /// is Σ weight·contraction over its drivers).
 struct Driver {
@@ -187,9 +198,13 @@ struct Face {
   /// Each vertex's skin zones (rig.toml's [skin] zones; faces without them get
   /// skinZonesFromLandmarks). Empty = plain skin everywhere.
   std::vector<SkinZone> skinZones;
+  /// Share of the head's turn (Head) each vertex follows, 0..1: 1 over the whole head
+  /// (and inside the mouth), smoothly down to 0 across the neck, 0 on the shoulders.
+  /// Empty = 1 everywhere: the whole face turns rigidly (a face without a neck).
+  std::vector<float> headWeights;
 
-  TriMesh upperTeeth;  ///< rigid, never moves (tag NONE)
-  TriMesh lowerTeeth;  ///< rigid, turns with the jaw (tag JAWROT)
+  TriMesh upperTeeth;  ///< rigid, turns only with the head (tag NONE)
+  TriMesh lowerTeeth;  ///< rigid, turns with the jaw and the head (tag JAWROT)
   /// One eyeball centred at the origin looking down +z (sclera, iris, pupil), placed at
   /// each of `eyes` by an instance transform.
   TriMesh eyeball;
@@ -198,6 +213,7 @@ struct Face {
   std::vector<Muscle> muscles;
   Jaw jaw;
   Lids lids;  ///< closeDeg 0 when the face has none
+  Head head;  ///< rig.toml's [head], or estimatedHeadPivot() for a face without one
   std::vector<Fold> folds;        ///< none in a Waters import
   std::vector<Wrinkle> wrinkles;  ///< none in a Waters import
 
@@ -205,5 +221,10 @@ struct Face {
   int findMuscle(std::string_view name) const;
   std::vector<std::string> muscleNames() const;
 };
+
+/// Where the head of a face without a [head] rig turns (Waters' face, a hand-written
+/// rig): on the midline 1.6 interpupillary distances below the eyes' midpoint and 1.4
+/// behind it, which is the bundled head's pivot (C3–C4) for its 63 mm.
+glm::vec3 estimatedHeadPivot(const Face& face);
 
 }  // namespace faceanim::face

@@ -85,6 +85,24 @@ void readSkinZones(core::TomlTable& skin, Face& face) {
   }
 }
 
+/// [skin] head_weights: with [head], each vertex's share of the head's turn, 0..1, the
+/// same for a vertex and its mirror.
+void readHeadWeights(core::TomlTable& skin, Face& face) {
+  const std::size_t n = face.skin.positions.size();
+  const toml::array* a = skin.array("head_weights", n, "numbers (one per skin vertex)");
+  if (a == nullptr) return;
+  face.headWeights.assign(n, 0.0f);
+  std::vector<bool> ok(n, false);
+  for (std::size_t i = 0; i < n; ++i) ok[i] = skin.element(*a, "head_weights", i, face.headWeights[i], {0.0, 1.0});
+  if (face.mirrorOf.size() != n) return;
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::uint32_t m = face.mirrorOf[i];
+    if (ok[i] && m < n && ok[m] && std::abs(face.headWeights[i] - face.headWeights[m]) > 1e-4f)
+      skin.error(*a->get(i), fmt::format("vertex {} and its mirror {} have different head weights ({} and {})", i, m,
+                                         face.headWeights[i], face.headWeights[m]));
+  }
+}
+
 void readSkin(core::TomlTable& skin, Face& face) {
   const std::size_t n = face.skin.positions.size();
   int count = 0;
@@ -154,8 +172,16 @@ void readSkin(core::TomlTable& skin, Face& face) {
                    fmt::format("vertex {} has jaw weight {} but its tag {} is not moved by the jaw",
                                i, face.jawWeights[i], tagName(face.vertexTags[i])));
   }
+  readHeadWeights(skin, face);
   readSkinZones(skin, face);
   skin.finish();
+}
+
+/// [head]: the neck pivot the head turns about (face::Head), on the midline.
+void readHead(core::TomlTable& t, Face& face) {
+  if (t.require("pivot", face.head.pivot) && std::abs(face.head.pivot.x) > kMirrorToleranceMm)
+    t.error(*t.peek("pivot"), fmt::format("[head] pivot {} must lie on the midline (x = 0)", fmtVec(face.head.pivot)));
+  t.finish();
 }
 
 /// [lids]: the eyelids' rig (face::Lids).
@@ -418,6 +444,8 @@ Face parseFace(std::string_view rigText, const std::string& rigName, std::string
     eyes->finish();
   }
   if (auto lids = root.table("lids")) readLids(*lids, face);
+  const bool head = root.peek("head") != nullptr;
+  if (auto t = root.table("head")) readHead(*t, face);
   if (auto skin = root.table("skin", core::Need::kRequired)) readSkin(*skin, face);
   if (auto muscles = root.tables("muscles", core::Need::kRequired)) readMuscles(*muscles, face);
   if (auto folds = root.tables("folds")) readFolds(*folds, face);
@@ -428,6 +456,13 @@ Face parseFace(std::string_view rigText, const std::string& rigName, std::string
     root.error(*root.peek("lids"), "[lids] needs both upper_lid_weights and lower_lid_weights in [skin]");
   if (!face.lids.present() && (!face.upperLidWeights.empty() || !face.lowerLidWeights.empty()))
     root.error(*root.peek("skin"), "upper_lid_weights / lower_lid_weights in [skin] need a [lids] table");
+  // The head needs its weights and the weights their head; without both the whole
+  // face turns rigidly about an estimated pivot.
+  if (head && face.headWeights.empty())
+    root.error(*root.peek("head"), "[head] needs head_weights in [skin]");
+  if (!head && !face.headWeights.empty())
+    root.error(*root.peek("skin"), "head_weights in [skin] need a [head] table");
+  if (!head) face.head.pivot = estimatedHeadPivot(face);
   root.finish();
   if (d.hasErrors()) throw core::InputError(std::move(d));
   return face;
@@ -506,6 +541,11 @@ std::string rigText(const Face& face, const std::string& geometryFile) {
                      v3(l.axisRight), l.closeDeg, l.upperRaiseDeg, l.lowerRaiseDeg, l.lowerDropDeg,
                      l.followGazeUpper, l.followGazeLower);
   }
+  if (!face.headWeights.empty()) {
+    o += "# The head turns about this point in the neck; a skin vertex follows by its\n"
+         "# head_weights entry (data/face/README.md).\n";
+    o += fmt::format("[head]\npivot = {}\n\n", v3(face.head.pivot));
+  }
   const std::size_t n = face.skin.positions.size();
   o += "# One entry per vertex of the skin object, in its order (the comment at the end of\n"
        "# each line is the index of the line's first vertex).\n";
@@ -533,6 +573,8 @@ std::string rigText(const Face& face, const std::string& geometryFile) {
       return fmt::format("[{}, {}]", face.skinZones[i].oil, face.skinZones[i].flush);
     });
   }
+  if (!face.headWeights.empty())
+    perVertex("head_weights", 12, [&](std::size_t i) { return fmt::format("{}", face.headWeights[i]); });
   o += "\n# The linear muscles (Waters 1987; paper section 4.2). The muscle pulls a skin point P\n"
        "# inside the cone of half-angle zone_deg around V1->V2 and within fall_finish_mm of V1\n"
        "# towards V1 by spring_k_mm * contraction * a * r (design.md).\n";

@@ -1,5 +1,6 @@
 #include "face/face_io.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -295,6 +296,49 @@ TEST(FaceIo, SkinZonesAreReadOrEstimatedFromTheEyes) {
   for (const auto& [line, expected] : broken) {
     const std::string err = firstError(replaced(rig(), "mirror = [1, 0, 2, 3]\n", "mirror = [1, 0, 2, 3]\n" + line + "\n"));
     EXPECT_NE(err.find(expected), std::string::npos) << line << ": expected \"" << expected << "\" in \"" << err << "\"";
+  }
+}
+
+TEST(FaceIo, HeadIsReadOrEstimatedFromTheEyes) {
+  auto withHead = [](std::string_view pivot, std::string_view weights) {
+    std::string r = replaced(rig(), "[skin]\n", fmt::format("[head]\npivot = {}\n\n[skin]\n", pivot));
+    return replaced(r, "mirror = [1, 0, 2, 3]\n", fmt::format("mirror = [1, 0, 2, 3]\nhead_weights = {}\n", weights));
+  };
+  const Face f = parseFace(withHead("[0, -100, -88]", "[1, 1, 0.5, 0]"), "rig.toml", kObj, "face.obj");
+  EXPECT_EQ(f.head.pivot, glm::vec3(0.0f, -100.0f, -88.0f));
+  EXPECT_EQ(f.headWeights, (std::vector<float>{1.0f, 1.0f, 0.5f, 0.0f}));
+  // Without them: no weights (the whole face turns rigidly) about the eyes' estimate.
+  const Face g = parseFace(rig(), "rig.toml", kObj, "face.obj");
+  EXPECT_TRUE(g.headWeights.empty());
+  EXPECT_EQ(g.head.pivot, estimatedHeadPivot(g));
+  EXPECT_NEAR(g.head.pivot.y, -100.8f, 1e-3f);
+  EXPECT_NEAR(g.head.pivot.z, -88.2f, 1e-3f);
+  // Written and read back exactly.
+  const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_head_test";
+  std::filesystem::remove_all(dir);
+  writeFace(f, dir);
+  const Face h = loadFace(dir);
+  EXPECT_EQ(h.head.pivot, f.head.pivot);
+  EXPECT_EQ(h.headWeights, f.headWeights);
+  std::filesystem::remove_all(dir);
+  // Broken heads, each with its position.
+  const std::vector<std::pair<std::string, std::string>> broken = {
+      {withHead("[2, -100, -88]", "[1, 1, 0.5, 0]"),
+       "rig.toml:19:9: error: [head] pivot (2, -100, -88) must lie on the midline (x = 0)"},
+      {withHead("[0, -100, -88]", "[1, 0.5, 0.5, 0]"),
+       "error: vertex 0 and its mirror 1 have different head weights (1 and 0.5)"},
+      {withHead("[0, -100, -88]", "[1, 1, 1.5, 0]"), "[skin] head_weights[2] = 1.5 is out of range (0 to 1)"},
+      {withHead("[0, -100, -88]", "[1, 1, 0]"),
+       "[skin] head_weights must be an array of 4 numbers (one per skin vertex), not 3 elements"},
+      {replaced(rig(), "[skin]\n", "[head]\npivot = [0, -100, -88]\n\n[skin]\n"), "[head] needs head_weights in [skin]"},
+      {replaced(rig(), "mirror = [1, 0, 2, 3]\n", "mirror = [1, 0, 2, 3]\nhead_weights = [1, 1, 1, 1]\n"),
+       "head_weights in [skin] need a [head] table"},
+      {replaced(rig(), "[skin]\n", "[head]\npivot = [0, -100, -88]\nneck = 1\n\n[skin]\n"),
+       "unknown key \"neck\" in [head]"},
+  };
+  for (const auto& [text, expected] : broken) {
+    const std::string err = firstError(text);
+    EXPECT_NE(err.find(expected), std::string::npos) << "expected \"" << expected << "\" in \"" << err << "\"";
   }
 }
 

@@ -444,6 +444,7 @@ Face loadWatersFace(const std::filesystem::path& folder, core::Diagnostics* warn
   face.jaw.maxOpenDeg = 30.0f;
   // His data has no skin zones: estimate them from the eyes.
   face.skinZones = skinZonesFromLandmarks(face);
+  face.head.pivot = estimatedHeadPivot(face);  // no neck: the whole mask turns rigidly
 
   // Muscles: his tail is V1, his head V2 (see waters.h for the k and clamp mapping).
   for (const RawMuscle& r : raw) {
