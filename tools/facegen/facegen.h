@@ -13,7 +13,7 @@ namespace faceanim::facegen {
 /// Builds the whole default face: skin (with lips, brows, hair, mouth cavity, tongue),
 /// teeth, the eyeball, per-vertex tags, regions, jaw weights, mirror pairs and skin
 /// zones, the jaw, the eyes and lids, the paper's 34 muscles and the procerus, the folds
-/// and wrinkles. Deterministic.
+/// and wrinkles, the head's neck pivot and weights. Deterministic.
 face::Face buildFace();
 
 /// Skin part of the head (the zipper and ring code in mesher.cpp).

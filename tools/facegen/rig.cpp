@@ -1,7 +1,10 @@
 // The rig of the default face: jaw joints, eyes and the paper's 34 linear muscles
-// (section 4.2), placed where the anatomy puts them on this head.
+// (section 4.2), placed where the anatomy puts them on this head, and the head's turn
+// about the neck.
 
+#include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <string>
 
 #include "face/skin_zones.h"
@@ -298,11 +301,52 @@ void buildWrinkles(face::Face& face) {
   }
 }
 
+namespace {
+
+/// The head's pivot and weights (face::Head). The pivot is on the cervical spine at the
+/// level of C3–C4, 10 mm below the jaw's angle (gonion, y ≈ −90): on the neck's axis,
+/// ~50 mm behind the throat's skin and so behind the airway (which runs 15–35 mm behind
+/// it), ~50 mm in front of the nape.
+///
+/// The weight is 1 over the whole head and falls to 0 down the neck with the distance d
+/// below a plane that slopes up from the throat under the chin (y −125, z −40) to the
+/// skull's base at the nape (y −70, z −140), as the line between head and neck does:
+/// everything above it (the face, the chin and the under-chin, the mouth and tongue,
+/// the ears and the back of the skull) turns rigidly. Below it
+///
+///     w = (1 − s(d / 140)) · (1 − s(d / 30) · s((ρ − 60) / 30)),   s = smoothstep,
+///
+/// ρ the distance from the neck's axis: the first factor spreads the turn over the
+/// neck's length (its rows are ~28 mm apart, so a shorter band folds the slivers where
+/// they meet the jaw's rows), the second stops it on the shoulders, the trapezius and
+/// the chest, more than 90 mm from the axis. It depends on x only through x², so mirror
+/// partners have equal weights.
+void buildHead(face::Face& face) {
+  constexpr float kPivotY = -100.0f;
+  face.head.pivot = {0.0f, kPivotY, neckAxisZ(kPivotY)};
+  constexpr glm::vec2 kThroat{-125.0f, -40.0f}, kNape{-70.0f, -140.0f};  // (y, z)
+  constexpr float kSlope = (kNape.x - kThroat.x) / (kNape.y - kThroat.y);
+  constexpr float kBandMm = 140.0f;
+  constexpr float kShoulderFromMm = 60.0f, kShoulderToMm = 90.0f, kShoulderOnsetMm = 30.0f;
+  face.headWeights.resize(face.skin.positions.size());
+  for (std::size_t v = 0; v < face.skin.positions.size(); ++v) {
+    const vec3& p = face.skin.positions[v];
+    const float below = kThroat.x + kSlope * (p.z - kThroat.y) - p.y;
+    const float rho = std::sqrt(p.x * p.x + (p.z - neckAxisZ(p.y)) * (p.z - neckAxisZ(p.y)));
+    const float neck = 1.0f - smoothstep(0.0f, kBandMm, below);
+    const float shoulders = smoothstep(0.0f, kShoulderOnsetMm, below) * smoothstep(kShoulderFromMm, kShoulderToMm, rho);
+    face.headWeights[v] = neck * (1.0f - shoulders);
+  }
+}
+
+}  // namespace
+
 face::Face buildFace() {
   face::Face face;
   buildSkin(face);
   buildParts(face);
   buildRig(face);
+  buildHead(face);
   buildFolds(face);
   buildWrinkles(face);
   // The skin's look: oily T-zone and flushed cheeks, from the eyes' landmarks.
