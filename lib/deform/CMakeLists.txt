@@ -12,3 +12,7 @@ target_link_libraries(faceanim_deform_test PRIVATE faceanim_deform)
 # expression databases (skips what is absent).
 faceanim_add_test(faceanim_deform_face_test face_deform_test.cpp)
 target_link_libraries(faceanim_deform_face_test PRIVATE faceanim_deform faceanim_anim)
+
+# The head's turn about the neck: on a synthetic face and the bundled one.
+faceanim_add_test(faceanim_head_test head_test.cpp)
+target_link_libraries(faceanim_head_test PRIVATE faceanim_deform)

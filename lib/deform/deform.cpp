@@ -50,6 +50,14 @@ glm::mat4 jawTransform(const face::Jaw& jaw, float jawDeg) {
   return toJoint * rot * glm::translate(glm::mat4(1.0f), -jaw.jointRight);
 }
 
+glm::mat4 headTransform(const face::Head& head, glm::vec3 headDeg) {
+  const glm::mat4 yaw = glm::rotate(glm::mat4(1.0f), headDeg.x * kDegToRad, glm::vec3(0.0f, 1.0f, 0.0f));
+  const glm::mat4 pitch = glm::rotate(glm::mat4(1.0f), -headDeg.y * kDegToRad, glm::vec3(1.0f, 0.0f, 0.0f));
+  const glm::mat4 roll = glm::rotate(glm::mat4(1.0f), -headDeg.z * kDegToRad, glm::vec3(0.0f, 0.0f, 1.0f));
+  return glm::translate(glm::mat4(1.0f), head.pivot) * yaw * pitch * roll *
+         glm::translate(glm::mat4(1.0f), -head.pivot);
+}
+
 glm::mat4 eyeTransform(const face::Eye& eye, glm::vec2 gazeDeg) {
   // Yaw about +y turns +z towards +x (the viewer's right); pitch up turns +z towards
   // +y, which is a rotation about +x by −pitch. Yaw after pitch: no roll.
@@ -73,6 +81,7 @@ core::FaceState clampState(const face::Face& face, const core::FaceState& state)
   out.jawDeg = std::clamp(finiteOr0(state.jawDeg), 0.0f, std::max(face.jaw.maxOpenDeg, 0.0f));
   out.gazeDeg.x = std::clamp(finiteOr0(state.gazeDeg.x), -kMaxGazeYawDeg, kMaxGazeYawDeg);
   out.gazeDeg.y = std::clamp(finiteOr0(state.gazeDeg.y), -kMaxGazePitchDeg, kMaxGazePitchDeg);
+  for (int a = 0; a < 3; ++a) out.headDeg[a] = std::clamp(finiteOr0(state.headDeg[a]), -kMaxHeadDeg, kMaxHeadDeg);
   for (size_t e = 0; e < 2; ++e) {
     out.lids[e].upper = std::clamp(finiteOr0(state.lids[e].upper), -1.0f, 1.0f);
     out.lids[e].lower = std::clamp(finiteOr0(state.lids[e].lower), -1.0f, 1.0f);
@@ -102,6 +111,16 @@ LidAngles lidAngles(const face::Face& face, const core::FaceState& clamped, int 
 Deformer::Deformer(const face::Face& rest, const DeformOptions& opts) : rest_(rest) {
   const auto& positions = rest.skin.positions;
   const size_t n = positions.size();
+  // The head's weights: none means the whole face turns rigidly.
+  for (size_t v = 0; v < n; ++v) {
+    const float w = rest.headWeights.empty() ? 1.0f
+                    : v < rest.headWeights.size() ? std::clamp(finiteOr0(rest.headWeights[v]), 0.0f, 1.0f)
+                                                  : 0.0f;
+    if (w >= 1.0f)
+      headRigid_.push_back(static_cast<std::uint32_t>(v));
+    else if (w > 0.0f)
+      headPartial_.push_back({static_cast<std::uint32_t>(v), w});
+  }
   muscles_.resize(rest.muscles.size());
   for (size_t m = 0; m < rest.muscles.size(); ++m) {
     const face::Muscle& muscle = rest.muscles[m];
@@ -226,10 +245,28 @@ void Deformer::deform(const core::FaceState& rawState, Pose& out) const {
   }
   out.lowerTeeth = jawTransform(jaw, state.jawDeg);
 
-  // 4. Eyes turn together; the upper teeth never move.
-  for (size_t e = 0; e < 2; ++e) out.eyes[e] = eyeTransform(rest_.eyes[e], state.gazeDeg);
+  // 4. Head: the rigid part by one matrix, the neck by its weights' share of the turn.
+  const bool headTurns = state.headDeg != glm::vec3(0.0f);
+  out.head = headTurns ? headTransform(rest_.head, state.headDeg) : glm::mat4(1.0f);
+  if (headTurns) {
+    for (std::uint32_t v : headRigid_) {
+      glm::vec3& p = out.skinPositions[v];
+      p = glm::vec3(out.head * glm::vec4(p, 1.0f));
+    }
+    for (const HeadVertex& hv : headPartial_) {
+      glm::vec3& p = out.skinPositions[hv.vertex];
+      p = glm::vec3(headTransform(rest_.head, hv.weight * state.headDeg) * glm::vec4(p, 1.0f));
+    }
+    out.lowerTeeth = out.head * out.lowerTeeth;
+  }
 
-  // 5. Normals of the deformed skin; the wrinkles' strengths.
+  // 5. Eyes turn together, within the head.
+  for (size_t e = 0; e < 2; ++e) {
+    out.eyes[e] = eyeTransform(rest_.eyes[e], state.gazeDeg);
+    if (headTurns) out.eyes[e] = out.head * out.eyes[e];
+  }
+
+  // 6. Normals of the deformed skin; the wrinkles' strengths.
   computeVertexNormals(out.skinPositions, rest_.skin.triangles, out.skinNormals);
   out.wrinkles.assign(wrinkleDrivers_.size(), 0.0f);
   for (size_t w = 0; w < wrinkleDrivers_.size(); ++w) {

@@ -18,6 +18,19 @@ namespace faceanim::deform {
 inline constexpr float kMaxGazeYawDeg = 35.0f;
 inline constexpr float kMaxGazePitchDeg = 25.0f;
 
+/// The head's range, degrees either way about each axis; FaceState::headDeg is clamped
+/// to it. The cervical spine turns ~80° sideways and bends ~50° each way; speakers'
+/// head motion stays within a few degrees, and the neck's skin is checked to ±20°.
+inline constexpr float kMaxHeadDeg = 20.0f;
+
+/// The head turned by `headDeg` (FaceState::headDeg: yaw, pitch, roll) about
+/// head.pivot: translate(pivot) · Ry(yaw) · Rx(−pitch) · Rz(−roll) · translate(−pivot).
+/// Roll first, then pitch, then yaw (the intrinsic yaw–pitch–roll of a turned head:
+/// the pitch is about the turned head's ear-to-ear axis, so a turned head nods as it
+/// would facing forward). Yaw turns +z towards +x, pitch turns +z towards +y (the chin
+/// rises), roll turns +y towards +x. Used as given (no clamp).
+glm::mat4 headTransform(const face::Head& head, glm::vec3 headDeg);
+
 /// The rigid transform of the lower jaw opened by `jawDeg` (paper section 4.3): a
 /// rotation about the axis through jaw.jointRight and jaw.jointLeft, positive opening
 /// (the chin goes down and back). `jawDeg` is used as given (no clamp).
@@ -49,7 +62,8 @@ LidAngles lidAngles(const face::Face& face, const core::FaceState& clamped, int 
 
 /// The state deform() really applies: contractions clamped to each muscle's
 /// [clampMin, clampMax] (one per muscle, missing ones 0), jaw clamped to
-/// [0, jaw.maxOpenDeg], gaze to ±kMaxGazeYawDeg / ±kMaxGazePitchDeg, lids to −1..1; any non-finite
+/// [0, jaw.maxOpenDeg], gaze to ±kMaxGazeYawDeg / ±kMaxGazePitchDeg, lids to −1..1, each
+/// of headDeg to ±kMaxHeadDeg; any non-finite
 /// number counts as 0. Throws core::InternalError when the state has more
 /// contractions than the face has muscles (a state made for another face).
 core::FaceState clampState(const face::Face& face, const core::FaceState& state);
@@ -86,6 +100,10 @@ class Deformer {
     std::uint32_t muscle;
     float weight;
   };
+  struct HeadVertex {
+    std::uint32_t vertex;
+    float weight;  ///< 0 < weight < 1 (weight 1: headRigid_)
+  };
   struct LidVertex {
     std::uint32_t vertex;
     std::uint8_t eye;     ///< 0 right, 1 left
@@ -99,6 +117,8 @@ class Deformer {
   std::vector<MuscleInfluence> muscles_;
   std::vector<JawVertex> jawVertices_;
   std::vector<LidVertex> lidVertices_;
+  std::vector<std::uint32_t> headRigid_;   ///< skin vertices of head weight 1
+  std::vector<HeadVertex> headPartial_;    ///< those of weight strictly between 0 and 1
   std::vector<std::vector<DriverIndex>> wrinkleDrivers_;  ///< per face.wrinkles entry
 };
 
@@ -116,8 +136,13 @@ class Deformer {
 ///  3. Jaw (section 4.3): each vertex that the jaw motion moves (Table 1: LOWER, BOTH,
 ///     JAWROT) turns about the jaw axis by jawWeights[v]·jawDeg, so the intermediate
 ///     band stretches smoothly; the lower teeth turn rigidly by the full angle.
-///  4. Eyes (section 4.4): both turn by gazeDeg; the upper teeth never move.
-///  5. Skin normals are recomputed (computeVertexNormals); each wrinkle's strength is
+///  4. Head (face::Head): each skin vertex turns about the pivot by headTransform of
+///     its head weight's share of headDeg (all three angles scaled), so a vertex of
+///     weight 1 gets the head's rigid transform exactly and the neck bends and twists
+///     smoothly; the upper teeth turn with the head (Pose::head).
+///  5. Eyes (section 4.4): both turn by gazeDeg within the head (head · eye); the lower
+///     teeth are head · jaw.
+///  6. Skin normals are recomputed (computeVertexNormals); each wrinkle's strength is
 ///     clamp(Σ weight·contraction, 0, 1) over its drivers.
 /// The state is clamped first (clampState). Never produces NaN for a valid face.
 /// Builds a Deformer each call; per frame, keep a Deformer instead.

@@ -47,7 +47,7 @@ std::string objText(const face::Face& face, const deform::Pose& pose, const std:
   if (!mtlName.empty()) out += fmt::format("mtllib {}\n", mtlName);
   size_t base = 0;
   appendPart(out, "skin", pose.skinPositions, pose.skinNormals, face.skin, base);
-  appendRigid(out, "upper_teeth", face.upperTeeth, glm::mat4(1.0f), base);
+  appendRigid(out, "upper_teeth", face.upperTeeth, pose.head, base);
   appendRigid(out, "lower_teeth", face.lowerTeeth, pose.lowerTeeth, base);
   appendRigid(out, "eye_r", face.eyeball, pose.eyes[0], base);
   appendRigid(out, "eye_l", face.eyeball, pose.eyes[1], base);
