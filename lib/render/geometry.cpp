@@ -67,11 +67,12 @@ FaceGeometry::FaceGeometry(const face::Face& face)
     parts_[static_cast<std::size_t>(skinPart_)].occludable = true;
   }
   if (!face.upperTeeth.triangles.empty()) {
-    RTCGeometry g = newTriangles(device_, face.upperTeeth, RTC_BUILD_QUALITY_HIGH, nullptr);
-    geometries_.push_back(g);
-    const int part = addPart(face.upperTeeth, face.upperTeeth.positions.data(), false);
-    parts_[static_cast<std::size_t>(part)].occludable = true;
-    attachTop(g, part);
+    upperTeethGeom_ = newTriangles(device_, face.upperTeeth, RTC_BUILD_QUALITY_HIGH, &upperTeethVertices_);
+    geometries_.push_back(upperTeethGeom_);
+    upperTeethPart_ = addPart(face.upperTeeth, reinterpret_cast<const glm::vec3*>(upperTeethVertices_), false);
+    parts_[static_cast<std::size_t>(upperTeethPart_)].occludable = true;
+    upperTeethRestNormals_ = parts_[static_cast<std::size_t>(upperTeethPart_)].normals;
+    attachTop(upperTeethGeom_, upperTeethPart_);
   }
   if (!face.lowerTeeth.triangles.empty()) {
     RTCScene child = nullptr;
@@ -155,6 +156,26 @@ void FaceGeometry::setPose(const deform::Pose& pose) {
     wrinkleStrengths_ = pose.wrinkles;
     rtcUpdateGeometryBuffer(skinGeom_, RTC_BUFFER_TYPE_VERTEX, 0);
     rtcCommitGeometry(skinGeom_);
+  }
+  if (upperTeethGeom_ != nullptr && pose.head != upperTeethHead_) {
+    // The upper teeth turn with the head; back at the identity they get the rest
+    // positions and normals themselves, bit for bit.
+    const std::vector<glm::vec3>& rest = face_.upperTeeth.positions;
+    auto* v = reinterpret_cast<glm::vec3*>(upperTeethVertices_);
+    std::vector<glm::vec3>& normals = parts_[static_cast<std::size_t>(upperTeethPart_)].normals;
+    if (pose.head == glm::mat4(1.0f)) {
+      std::memcpy(v, rest.data(), rest.size() * sizeof(glm::vec3));
+      normals = upperTeethRestNormals_;
+    } else {
+      const glm::mat3 n = normalMatrixOf(pose.head);
+      for (std::size_t i = 0; i < rest.size(); ++i) {
+        v[i] = glm::vec3(pose.head * glm::vec4(rest[i], 1.0f));
+        normals[i] = n * upperTeethRestNormals_[i];
+      }
+    }
+    upperTeethHead_ = pose.head;
+    rtcUpdateGeometryBuffer(upperTeethGeom_, RTC_BUFFER_TYPE_VERTEX, 0);
+    rtcCommitGeometry(upperTeethGeom_);
   }
   if (lowerTeethInst_ != nullptr) setTransform(lowerTeethInst_, lowerTeethPart_, pose.lowerTeeth);
   for (std::size_t i = 0; i < 2; ++i) {

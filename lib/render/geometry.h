@@ -1,7 +1,8 @@
 #pragma once
 
 // The face in Embree: the skin as one triangle geometry whose vertex buffer is replaced
-// every frame and refitted, the upper teeth static, the lower teeth and the two eyes
+// every frame and refitted, the upper teeth a triangle geometry whose vertices follow
+// the head's turn (rewritten only when it changes), the lower teeth and the two eyes
 // instances of their own scenes moved by the pose's transforms; and what a ray that
 // hits it has hit.
 
@@ -52,7 +53,7 @@ class FaceGeometry {
   FaceGeometry(const FaceGeometry&) = delete;
   FaceGeometry& operator=(const FaceGeometry&) = delete;
 
-  /// Moves the skin, the lower teeth and the eyes to `pose` (sizes must match the face:
+  /// Moves the skin, the teeth and the eyes to `pose` (sizes must match the face:
   /// otherwise core::InternalError). commit() before tracing.
   void setPose(const deform::Pose& pose);
   /// Rebuilds the top-level scene after setPose.
@@ -98,6 +99,14 @@ class FaceGeometry {
   float* skinVertices_ = nullptr;
   int skinPart_ = -1;
   int lowerTeethPart_ = -1;
+  /// The upper teeth: Embree's vertex buffer holds the rest positions turned by
+  /// upperTeethHead_ (the identity until the head turns, so an unturned head renders
+  /// exactly as static teeth did).
+  RTCGeometry upperTeethGeom_ = nullptr;
+  float* upperTeethVertices_ = nullptr;
+  int upperTeethPart_ = -1;
+  std::vector<glm::vec3> upperTeethRestNormals_;
+  glm::mat4 upperTeethHead_{1.0f};
   std::array<int, 2> eyePart_{-1, -1};
   std::array<RTCGeometry, 2> eyeInst_{nullptr, nullptr};
   RTCGeometry lowerTeethInst_ = nullptr;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
 
 #include "core/error.h"
 #include "deform/normals.h"
@@ -341,6 +342,39 @@ TEST(Renderer, PoseMovesTheEyes) {
   const auto after = r.intersect({32.0f, 0.0f, 100.0f}, {0.0f, 0.0f, -1.0f});
   ASSERT_TRUE(after.has_value());
   EXPECT_NEAR(before->distance - after->distance, 3.0f, 1e-3f);
+}
+
+TEST(Renderer, PoseHeadMovesTheUpperTeeth) {
+  // The upper teeth as a slab at y = 55 over the sphere: a ray straight down meets it
+  // 45 mm below its origin; with the head moved 5 mm up, 40 mm; back at rest, 45 again.
+  face::Face f = sphereFace(32, 16);
+  f.upperTeeth.positions = {{-200, 55, -200}, {200, 55, -200}, {200, 55, 200}, {-200, 55, 200}};
+  f.upperTeeth.triangles = {{0, 2, 1}, {0, 3, 2}};
+  f.upperTeeth.materials = {face::Material::kTeeth, face::Material::kTeeth};
+  Renderer r(f, lambertScene({0.0f, 0.0f, 1.0f}));
+  const auto hitAt = [&] { return r.intersect({10.0f, 100.0f, 0.0f}, {0.0f, -1.0f, 0.0f}); };
+  const auto rest = hitAt();
+  ASSERT_TRUE(rest.has_value());
+  EXPECT_EQ(rest->material, face::Material::kTeeth);
+  EXPECT_NEAR(rest->distance, 45.0f, 1e-4f);
+  deform::Pose pose = deform::restPose(f);
+  pose.head = glm::translate(glm::mat4(1.0f), glm::vec3(0.0f, 5.0f, 0.0f));
+  r.setPose(pose);
+  const auto up = hitAt();
+  ASSERT_TRUE(up.has_value());
+  EXPECT_NEAR(up->distance, 40.0f, 1e-4f);
+  // Tilted 30° about z: the slab's normal tilts with it.
+  pose.head = glm::rotate(glm::mat4(1.0f), 0.5236f, glm::vec3(0.0f, 0.0f, 1.0f));
+  r.setPose(pose);
+  const auto tilted = hitAt();
+  ASSERT_TRUE(tilted.has_value());
+  EXPECT_NEAR(std::abs(tilted->geometricNormal.x), 0.5f, 1e-3f);
+  pose.head = glm::mat4(1.0f);
+  r.setPose(pose);
+  const auto back = hitAt();
+  ASSERT_TRUE(back.has_value());
+  EXPECT_EQ(back->distance, rest->distance);
+  EXPECT_EQ(back->normal, rest->normal);
 }
 
 TEST(Renderer, WrongPoseSizeIsAnInternalError) {
