@@ -12,13 +12,15 @@
 //   2. --muscle NAME=VALUE...: explicit contractions, which replace the value from
 //      step 1 for that muscle; a value outside the muscle's clamp is an error;
 //   3. --lids UPPER,LOWER (both eyes, -1..1 each, else an error), replacing the lids of
-//      steps 1-2; --jaw DEGREES (0..jaw.maxOpenDeg, else an error) and --gaze X,Y (degrees, within
-//      deform::kMaxGazeYawDeg / kMaxGazePitchDeg, else an error).
+//      steps 1-2; --jaw DEGREES (0..jaw.maxOpenDeg, else an error), --gaze X,Y (degrees, within
+//      deform::kMaxGazeYawDeg / kMaxGazePitchDeg, else an error) and --head YAW,PITCH,ROLL
+//      (degrees, each within ±deform::kMaxHeadDeg, else an error).
 // A new source of muscle values slots in as another step in buildState() below.
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <cmath>
 #include <iostream>
@@ -54,6 +56,7 @@ struct PoseOptions {
   std::optional<float> jawDeg;
   std::string gaze;                      ///< X,Y
   std::string lids;                      ///< UPPER,LOWER
+  std::string head;                      ///< YAW,PITCH,ROLL
   std::string exportObj;
   std::string image;
   std::string scene;
@@ -67,6 +70,22 @@ std::optional<float> parseFloat(std::string_view s) {
   const auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || p != s.data() + s.size() || s.empty() || !std::isfinite(v)) return std::nullopt;
   return v;
+}
+
+/// The `N` comma-separated finite numbers of an option's value ("X,Y", "YAW,PITCH,ROLL"),
+/// or nothing when it is not exactly that.
+template <std::size_t N>
+std::optional<std::array<float, N>> parseNumbers(std::string_view s) {
+  std::array<float, N> out{};
+  for (std::size_t i = 0; i < N; ++i) {
+    const std::size_t comma = i + 1 < N ? s.find(',') : std::string_view::npos;
+    if (i + 1 < N && comma == std::string_view::npos) return std::nullopt;
+    const auto v = parseFloat(s.substr(0, comma));
+    if (!v) return std::nullopt;
+    out[i] = *v;
+    if (comma != std::string_view::npos) s.remove_prefix(comma + 1);
+  }
+  return out;
 }
 
 /// Splits "NAME=VALUE" for option `option`.
@@ -157,24 +176,33 @@ core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
     state.jawDeg = *o.jawDeg;
   }
   if (!o.gaze.empty()) {
-    const size_t comma = o.gaze.find(',');
-    const auto x = comma == std::string::npos ? std::nullopt : parseFloat(std::string_view(o.gaze).substr(0, comma));
-    const auto y = comma == std::string::npos ? std::nullopt : parseFloat(std::string_view(o.gaze).substr(comma + 1));
-    if (!x || !y) throw core::InputError(fmt::format("--gaze: error: expected X,Y in degrees, got '{}'", o.gaze));
-    if (std::abs(*x) > deform::kMaxGazeYawDeg || std::abs(*y) > deform::kMaxGazePitchDeg) {
-      throw core::InputError(fmt::format("--gaze: error: {},{} is outside ±{},±{} degrees", *x, *y,
+    const auto xy = parseNumbers<2>(o.gaze);
+    if (!xy) throw core::InputError(fmt::format("--gaze: error: expected X,Y in degrees, got '{}'", o.gaze));
+    const auto [x, y] = *xy;
+    if (std::abs(x) > deform::kMaxGazeYawDeg || std::abs(y) > deform::kMaxGazePitchDeg) {
+      throw core::InputError(fmt::format("--gaze: error: {},{} is outside ±{},±{} degrees", x, y,
                                          deform::kMaxGazeYawDeg, deform::kMaxGazePitchDeg));
     }
-    state.gazeDeg = {*x, *y};
+    state.gazeDeg = {x, y};
+  }
+  if (!o.head.empty()) {
+    const auto ypr = parseNumbers<3>(o.head);
+    if (!ypr) throw core::InputError(fmt::format("--head: error: expected YAW,PITCH,ROLL in degrees, got '{}'", o.head));
+    const auto [yaw, pitch, roll] = *ypr;
+    if (std::abs(yaw) > deform::kMaxHeadDeg || std::abs(pitch) > deform::kMaxHeadDeg ||
+        std::abs(roll) > deform::kMaxHeadDeg) {
+      throw core::InputError(fmt::format("--head: error: {},{},{} is outside ±{} degrees", yaw, pitch, roll,
+                                         deform::kMaxHeadDeg));
+    }
+    state.headDeg = {yaw, pitch, roll};
   }
   if (!o.lids.empty()) {
-    const size_t comma = o.lids.find(',');
-    const auto u = comma == std::string::npos ? std::nullopt : parseFloat(std::string_view(o.lids).substr(0, comma));
-    const auto l = comma == std::string::npos ? std::nullopt : parseFloat(std::string_view(o.lids).substr(comma + 1));
-    if (!u || !l) throw core::InputError(fmt::format("--lids: error: expected UPPER,LOWER, got '{}'", o.lids));
-    if (std::abs(*u) > 1.0f || std::abs(*l) > 1.0f)
-      throw core::InputError(fmt::format("--lids: error: {},{} is outside -1..1", *u, *l));
-    for (core::FaceState::Lids& lid : state.lids) lid = {*u, *l};
+    const auto ul = parseNumbers<2>(o.lids);
+    if (!ul) throw core::InputError(fmt::format("--lids: error: expected UPPER,LOWER, got '{}'", o.lids));
+    const auto [u, l] = *ul;
+    if (std::abs(u) > 1.0f || std::abs(l) > 1.0f)
+      throw core::InputError(fmt::format("--lids: error: {},{} is outside -1..1", u, l));
+    for (core::FaceState::Lids& lid : state.lids) lid = {u, l};
   }
   return state;
 }
@@ -232,6 +260,12 @@ void addPoseCommand(CLI::App& app, int& status) {
       ->type_name("UPPER,LOWER");
   cmd->add_option("--gaze", o->gaze, "X,Y: where both eyes look, degrees right and up")
       ->type_name("X,Y");
+  cmd->add_option("--head", o->head,
+                  fmt::format("YAW,PITCH,ROLL: the head's turn about the neck, degrees (face towards "
+                              "the viewer's right, chin up, top towards the viewer's right), each "
+                              "within ±{}",
+                              deform::kMaxHeadDeg))
+      ->type_name("YAW,PITCH,ROLL");
   cmd->add_option("--export-obj", o->exportObj, "Write the deformed face as OBJ (and a .mtl beside it)");
   cmd->add_option("-o,--output", o->image, "Render the pose to this image (.png or .exr)");
   cmd->add_option("--scene", o->scene, "Scene file for -o (default: scenes/portrait.toml)");
