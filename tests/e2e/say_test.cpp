@@ -319,6 +319,60 @@ TEST_F(Say, PoseLetterExportsTheLetterShape) {
   EXPECT_THAT(bad.err, HasSubstr("no mouth shape of its own"));
 }
 
+/// The mean of each object's vertices in an OBJ written by `pose --export-obj`, and the
+/// lowest skin vertex (the bottom cut under the shoulders).
+std::map<std::string, std::array<float, 3>> objCentres(const fs::path& obj) {
+  std::ifstream in(obj);
+  std::map<std::string, std::array<float, 4>> sum;
+  std::string line, object;
+  std::array<float, 4> lowest{0.0f, 1e9f, 0.0f, 1.0f};
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    std::string tag;
+    ls >> tag;
+    if (tag == "o") ls >> object;
+    if (tag == "v") {
+      std::array<float, 3> p{};
+      ls >> p[0] >> p[1] >> p[2];
+      auto& s = sum[object];
+      for (int k = 0; k < 3; ++k) s[k] += p[k];
+      s[3] += 1.0f;
+      if (object == "skin" && p[1] < lowest[1]) lowest = {p[0], p[1], p[2], 1.0f};
+    }
+  }
+  sum["skin_lowest"] = lowest;
+  std::map<std::string, std::array<float, 3>> out;
+  for (const auto& [name, s] : sum) out[name] = {s[0] / s[3], s[1] / s[3], s[2] / s[3]};
+  return out;
+}
+
+TEST_F(Say, PoseHeadTurnsTheHeadAndKeepsTheShoulders) {
+  std::map<std::string, std::map<std::string, std::array<float, 3>>> c;
+  int run = 0;
+  for (const char* head : {"0,0,0", "10,0,0", "0,-8,0"}) {
+    const fs::path obj = tmp("head_" + std::to_string(run++) + ".obj");
+    const RunResult r = faceanim(std::string("pose --head ") + head + " --export-obj " + obj.string());
+    ASSERT_EQ(r.code, 0) << r.err;
+    c[head] = objCentres(obj);
+    fs::remove(obj);
+    fs::remove(fs::path(obj).replace_extension(".mtl"));
+  }
+  // A turn to the viewer's right carries the teeth and eyes right (they sit ~80 mm in
+  // front of the neck's pivot); a nod takes them down; the bottom cut stays.
+  for (const char* part : {"upper_teeth", "lower_teeth", "eye_r", "eye_l"}) {
+    EXPECT_GT(c["10,0,0"][part][0], c["0,0,0"][part][0] + 8.0f) << part;
+    EXPECT_LT(c["0,-8,0"][part][1], c["0,0,0"][part][1] - 5.0f) << part;
+  }
+  for (const char* head : {"10,0,0", "0,-8,0"})
+    for (int k = 0; k < 3; ++k) EXPECT_EQ(c[head]["skin_lowest"][k], c["0,0,0"]["skin_lowest"][k]) << head;
+  const RunResult two = faceanim("pose --head 8,-6 --export-obj " + tmp("h.obj").string());
+  EXPECT_EQ(two.code, 1);
+  EXPECT_THAT(two.err, HasSubstr("--head: error: expected YAW,PITCH,ROLL in degrees, got '8,-6'"));
+  const RunResult far = faceanim("pose --head 25,0,0 --export-obj " + tmp("h.obj").string());
+  EXPECT_EQ(far.code, 1);
+  EXPECT_THAT(far.err, HasSubstr("--head: error: 25,0,0 is outside ±20 degrees"));
+}
+
 TEST_F(Say, SheetShowsEveryShape) {
   const fs::path out = tmp("sheet.png");
   const RunResult r = faceanim("sheet -o " + out.string() + " --size 48x36 --spp 1");
