@@ -32,7 +32,12 @@ struct PlanOptions {
   double rate = 1.0;
   bool audio = false;
   std::string voice = "tr";
+  std::string interpolation = "smooth";
 };
+
+anim::Interpolation interpolationOf(const PlanOptions& o) {
+  return anim::parseInterpolation(o.interpolation).value_or(anim::Interpolation::kSmooth);
+}
 
 /// Times rounded to the microsecond, so the JSON reads 0.265, not 0.26500000000000001.
 double us(double sec) { return std::round(sec * 1e6) / 1e6; }
@@ -72,6 +77,7 @@ void printJson(const anim::Timeline& tl, const PlanOptions& o) {
   j["input"] = o.input;
   j["fps"] = o.fps;
   j["rate"] = o.rate;
+  j["interpolation"] = std::string(anim::interpolationName(interpolationOf(o)));
   j["duration_s"] = us(tl.durationSec());
   j["frame_count"] = anim::frameCount(tl, o.fps);
   nlohmann::ordered_json keys = nlohmann::ordered_json::array();
@@ -116,7 +122,7 @@ void printJson(const anim::Timeline& tl, const PlanOptions& o) {
   j["expression_changes"] = std::move(ramps);
   if (o.frames) {
     nlohmann::ordered_json frames = nlohmann::ordered_json::array();
-    for (const anim::FrameSample& f : anim::sampleFrames(tl, o.fps)) {
+    for (const anim::FrameSample& f : anim::sampleFrames(tl, o.fps, interpolationOf(o))) {
       frames.push_back({{"index", f.index},
                         {"time_s", us(f.timeSec)},
                         {"from", f.fromKey},
@@ -162,7 +168,7 @@ void printTable(const anim::Timeline& tl, const PlanOptions& o) {
   if (o.frames) {
     std::cout << fmt::format("\n{:>5}  {:>7}  {:>5} {:>5} {:>6}  {:<12} {}\n", "frame", "time_s",
                              "from", "to", "s", "shows", "expressions");
-    for (const anim::FrameSample& f : anim::sampleFrames(tl, o.fps)) {
+    for (const anim::FrameSample& f : anim::sampleFrames(tl, o.fps, interpolationOf(o))) {
       std::cout << fmt::format("{:>5}  {:>7.3f}  {:>5} {:>5} {:>6.3f}  {:<12} {}\n", f.index,
                                f.timeSec, f.fromKey, f.toKey, f.s,
                                kf[static_cast<std::size_t>(f.ownerKey)].label +
@@ -240,6 +246,9 @@ void addPlanCommand(CLI::App& app, int& status) {
   cmd->add_flag("--json", opts->json, "print JSON instead of a table");
   cmd->add_flag("--frames", opts->frames,
                 "also list every frame: its keyframes, shape fraction s and expression degrees");
+  cmd->add_option("--interpolation", opts->interpolation,
+                  "in-betweens for --frames' s: smooth (default; s is the normalised time) or cosine")
+      ->check(CLI::IsMember({"smooth", "cosine"}));
   cmd->add_option("--fps", opts->fps, "frames per second (default 25)")
       ->check(CLI::Range(1.0, 240.0));
   cmd->add_option("--rate", opts->rate,
@@ -258,7 +267,8 @@ void addPlanCommand(CLI::App& app, int& status) {
            "with its time, duration, source line:column and the expression degrees the tags\n"
            "ask for, then the expression changes (smooth ramps). " +
            durationsHelp() +
-           " Frames\nbetween keyframes follow the paper's cosine scheme.\n\n"
+           " Frames\nbetween keyframes follow a smooth monotone spline through the keys (or, with\n"
+           "--interpolation cosine, the paper's cosine scheme).\n\n"
            "Diagnostics go to stderr; the schedule to stdout. Exits 1 (and prints no plan)\n"
            "when the text has errors, 2 when a file cannot be read.";
   });

@@ -61,6 +61,7 @@ struct SayOptions {
   double rate = 1.0;
   std::uint64_t seed = anim::kDefaultLifeSeed;
   bool still = false;
+  std::string interpolation = "smooth";
 };
 
 /// "A-B" (1-based, inclusive) or "N", within 1..count.
@@ -130,7 +131,8 @@ void runSay(const SayOptions& o) {
   const anim::SpeechTrack track =
       anim::buildSpeechTrack(script, in.letters, in.expressions, in.rig, o.fps, o.rate,
                              speech ? speech->letters : std::vector<anim::SoundSpan>{},
-                             anim::LifeOptions{!o.still, o.seed});
+                             anim::LifeOptions{!o.still, o.seed},
+                             anim::parseInterpolation(o.interpolation).value_or(anim::Interpolation::kSmooth));
   const int frameCount = static_cast<int>(track.frames.size());
   if (frameCount == 0) throw core::InputError(fmt::format("{}: error: nothing to say", o.input));
   const auto [first, last] = o.frames.empty() ? std::pair{1, frameCount} : parseFrameRange(o.frames, frameCount);
@@ -158,6 +160,7 @@ void runSay(const SayOptions& o) {
   // The blinks, gaze and head motion (anim/life.h): shards must agree on them.
   settings["seed"] = o.seed;
   settings["still"] = o.still;
+  settings["interpolation"] = std::string(anim::interpolationName(track.interpolation));
 
   const fs::path dir = o.outDir;
   const output::ExistingOutput policy = o.resume      ? output::ExistingOutput::kResume
@@ -266,6 +269,9 @@ void addSayCommand(CLI::App& app, int& status) {
                   "render only frames A-B (1-based, inclusive), same names and pixels as a full run");
   cmd->add_option("--threads", opts->threads, "render threads (default: all cores)");
   cmd->add_option("--rate", opts->rate, "speaking rate: 1.5 speaks 1.5 times as fast (0.1 to 10; default 1)");
+  cmd->add_option("--interpolation", opts->interpolation,
+                  "in-betweens: smooth (default; no velocity jump at a keyframe) or cosine (the paper's scheme)")
+      ->check(CLI::IsMember({"smooth", "cosine"}));
   cmd->add_flag("--audio", opts->audio,
                 "also say the text with espeak-ng into DIR/speech.wav and time the mouth by that voice");
   cmd->add_option("--voice", opts->voice, "espeak-ng voice for --audio (default tr; e.g. tr+f3, tr+m3)")

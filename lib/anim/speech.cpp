@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "anim/interpolation.h"
 #include "core/error.h"
 
 namespace faceanim::anim {
@@ -65,13 +66,26 @@ core::FaceState composeFrame(const MouthShape& from, const MouthShape& to, float
   const core::FaceState b = combineKey(to, expressions, rig);
   core::FaceState state;
   state.contractions.resize(a.contractions.size());
-  for (size_t m = 0; m < a.contractions.size(); ++m)
-    state.contractions[m] = (1.0f - s) * a.contractions[m] + s * b.contractions[m];
-  state.jawDeg = (1.0f - s) * a.jawDeg + s * b.jawDeg;
-  for (size_t e = 0; e < state.lids.size(); ++e) {
-    state.lids[e].upper = (1.0f - s) * a.lids[e].upper + s * b.lids[e].upper;
-    state.lids[e].lower = (1.0f - s) * a.lids[e].lower + s * b.lids[e].lower;
-  }
+  forEachChannel(state.contractions.size(),
+                 [&](auto channel) { channel(state) = (1.0f - s) * channel(a) + s * channel(b); });
+  return state;
+}
+
+core::FaceState smoothFrame(std::span<const MouthShape* const> shapes, std::span<const double> timesSec,
+                            std::size_t interval, double u, const ExpressionSum& expressions,
+                            const RigLimits& rig) {
+  if (shapes.empty() || shapes.size() != timesSec.size() || interval >= shapes.size())
+    throw core::InternalError("smoothFrame: keyframe shapes and times do not match");
+  std::vector<core::FaceState> keys;
+  keys.reserve(shapes.size());
+  for (const MouthShape* shape : shapes) keys.push_back(combineKey(*shape, expressions, rig));
+  core::FaceState state;
+  state.contractions.resize(keys[interval].contractions.size());
+  std::vector<double> values(keys.size());
+  forEachChannel(state.contractions.size(), [&](auto channel) {
+    for (std::size_t k = 0; k < keys.size(); ++k) values[k] = channel(keys[k]);
+    channel(state) = static_cast<float>(monotoneSpline(timesSec, values, interval, u));
+  });
   return state;
 }
 

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <span>
 #include <string>
 #include <utility>
@@ -47,19 +48,24 @@ namespace faceanim::anim {
 ///
 ///     upper = clamp(S_upper + E_upper),   lower = clamp(S_lower + E_lower).
 ///
-/// A frame between keyframes A and B at cosine shape fraction s (the timeline's, paper
-/// section 5.2) is the linear blend of the two combined keyframes:
+/// A frame at time t between keyframes A and B blends the combined keyframes rule(K, E),
+/// with E taken at the frame's own time, so expression ramps stay smooth across keyframes
+/// and each keyframe shows exactly rule(K, E). Channel by channel, by the interpolation
+/// (anim::Interpolation):
 ///
-///     c = (1 − s)·rule(A, E) + s·rule(B, E),   jaw = (1 − s)·jaw(A, E) + s·jaw(B, E),
+///     cosine (paper section 5.2):  c = (1 − s)·rule(A, E) + s·rule(B, E), s the timeline's
+///                                  cosine shape fraction (composeFrame);
+///     smooth (the default):        c = the monotone C1 spline through rule(K, E) of the
+///                                  keys around t at their times (anim::monotoneSpline;
+///                                  smoothFrame): no velocity jump at a key, never past
+///                                  either key.
 ///
-/// with E taken at the frame's own time, so expression ramps stay smooth across
-/// keyframes and each keyframe (s = 1) shows exactly rule(B, E). The blend of two
-/// clamped vectors stays within the limits.
+/// Both stay between the two keys' values, so within the limits.
 ///
 /// Every channel of the face follows the same two steps: combine at each keyframe
-/// (combineKey: one line per channel), then blend the two keyframes (composeFrame).
-/// A new channel is a field of MouthShape, ExpressionSum and core::FaceState and one line
-/// in each of the two.
+/// (combineKey: one line per channel), then blend the keyframes (forEachChannel: one line
+/// per channel, used by both schemes). A new channel is a field of MouthShape,
+/// ExpressionSum and core::FaceState and one line in each of the two.
 
 /// What the active expressions bring to a frame, each at its (ramped) degree: their
 /// contractions summed muscle by muscle and their jaw openings summed (E and E_jaw above).
@@ -92,10 +98,43 @@ float combineJaw(const MouthShape& shape, float expressionJawDeg, const RigLimit
 core::FaceState combineKey(const MouthShape& shape, const ExpressionSum& expressions,
                            const RigLimits& rig);
 
+/// Calls `visit(channel)` once for every animated channel of a face state with `muscles`
+/// contractions, where `channel(state)` is that channel's float of a (const or mutable)
+/// core::FaceState. The blend of keyframes goes through this list, one line per channel:
+/// a new field of core::FaceState is blended by both schemes once it is listed here.
+template <typename Visit>
+void forEachChannel(std::size_t muscles, Visit&& visit) {
+  for (std::size_t m = 0; m < muscles; ++m) visit([m](auto& s) -> auto& { return s.contractions[m]; });
+  visit([](auto& s) -> auto& { return s.jawDeg; });
+  visit([](auto& s) -> auto& { return s.gazeDeg.x; });
+  visit([](auto& s) -> auto& { return s.gazeDeg.y; });
+  for (std::size_t e = 0; e < 2; ++e) {
+    visit([e](auto& s) -> auto& { return s.lids[e].upper; });
+    visit([e](auto& s) -> auto& { return s.lids[e].lower; });
+  }
+  visit([](auto& s) -> auto& { return s.headDeg.x; });
+  visit([](auto& s) -> auto& { return s.headDeg.y; });
+  visit([](auto& s) -> auto& { return s.headDeg.z; });
+  visit([](auto& s) -> auto& { return s.tongue.tip; });
+  visit([](auto& s) -> auto& { return s.tongue.back; });
+  visit([](auto& s) -> auto& { return s.lipSeal; });
+}
+
 /// The face state of one frame between keyframe shapes `from` and `to` at shape fraction
-/// `fraction` (0 = from, 1 = to): the blend of combineKey(from) and combineKey(to).
+/// `fraction` (0 = from, 1 = to): the linear blend of combineKey(from) and
+/// combineKey(to), every channel (the paper's cosine scheme gives the fraction).
 core::FaceState composeFrame(const MouthShape& from, const MouthShape& to, float fraction,
                              const ExpressionSum& expressions, const RigLimits& rig);
+
+/// The face state of one frame on the smooth scheme: `shapes` are consecutive keyframe
+/// shapes at `timesSec` (the frame's interval and up to one key on each side: more do
+/// not change the result), the frame lies on the interval from shapes[interval] to
+/// shapes[interval + 1] at normalised time u. Every channel is the monotone spline
+/// (anim::monotoneSpline) through combineKey of each shape under `expressions` (the
+/// frame's own). u = 0 gives exactly combineKey(shapes[interval]).
+core::FaceState smoothFrame(std::span<const MouthShape* const> shapes, std::span<const double> timesSec,
+                            std::size_t interval, double u, const ExpressionSum& expressions,
+                            const RigLimits& rig);
 
 /// The shape of no letter: every muscle at 0, the jaw closed, nothing held, all of the
 /// expressions' jaw let through. combineKey of it is the face of the expressions alone

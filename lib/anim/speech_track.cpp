@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "anim/life.h"
 #include "anim/speech.h"
 #include "anim/timeline.h"
@@ -94,7 +96,8 @@ std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDat
 
 SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& letters,
                              const ExpressionDatabase& expressions, const RigLimits& rig, double fps,
-                             double rate, const std::vector<SoundSpan>& alignment, const LifeOptions& life) {
+                             double rate, const std::vector<SoundSpan>& alignment, const LifeOptions& life,
+                             Interpolation interpolation) {
   TimingModel timing = letters.timing();
   timing.rate = rate;
   const Timeline timeline = buildTimeline(script, timing, alignment);
@@ -102,15 +105,33 @@ SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& l
   SpeechTrack track;
   track.fps = fps;
   track.durationSec = timeline.durationSec();
-  const std::vector<FrameSample> samples = sampleFrames(timeline, fps);
+  track.interpolation = interpolation;
+  const std::vector<FrameSample> samples = sampleFrames(timeline, fps, interpolation);
+  const auto& keys = timeline.keyframes();
   track.frames.reserve(samples.size());
+  std::vector<const MouthShape*> window;
+  std::vector<double> windowSec;
   for (const FrameSample& s : samples) {
     SpeechFrame f;
     f.timeSec = s.timeSec;
     for (const ExpressionDegree& e : s.expressions) f.expressions.emplace_back(e.name, e.degree);
-    const MouthShape& from = shapes[static_cast<size_t>(s.fromKey)];
-    const MouthShape& to = shapes[static_cast<size_t>(s.toKey)];
-    f.state = composeFrame(from, to, static_cast<float>(s.s), sumExpressions(expressions, f.expressions, rig), rig);
+    const ExpressionSum sum = sumExpressions(expressions, f.expressions, rig);
+    if (interpolation == Interpolation::kCosine) {
+      const MouthShape& from = shapes[static_cast<size_t>(s.fromKey)];
+      const MouthShape& to = shapes[static_cast<size_t>(s.toKey)];
+      f.state = composeFrame(from, to, static_cast<float>(s.s), sum, rig);
+    } else {
+      // The frame's interval and one key on each side: all the monotone spline reads.
+      const size_t first = static_cast<size_t>(std::max(s.fromKey - 1, 0));
+      const size_t last = std::min(static_cast<size_t>(s.toKey) + 1, keys.size() - 1);
+      window.clear();
+      windowSec.clear();
+      for (size_t k = first; k <= last; ++k) {
+        window.push_back(&shapes[k]);
+        windowSec.push_back(keys[k].timeSec);
+      }
+      f.state = smoothFrame(window, windowSec, static_cast<size_t>(s.fromKey) - first, s.u, sum, rig);
+    }
     const Keyframe& owner = timeline.keyframes()[static_cast<size_t>(s.ownerKey)];
     f.letter = owner.label;
     f.kind = kindName(owner);

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "anim/expressions.h"
+#include "anim/interpolation.h"
 #include "anim/letters.h"
 #include "anim/life.h"
 #include "anim/timeline.h"
@@ -24,7 +25,10 @@ struct SpeechFrame {
   std::string shape;    ///< the letter database shape it moves to
   std::string source;   ///< "line:column" of that letter in the input; "" for rest
   bool keyframe = false;   ///< the frame lands on its keyframe
-  double fraction = 0.0;   ///< cosine shape fraction towards that keyframe (section 5.2)
+  /// How far from the keyframe before towards the next (FrameSample::s): the paper's
+  /// cosine shape fraction (section 5.2) with Interpolation::kCosine, the normalised time
+  /// with kSmooth.
+  double fraction = 0.0;
   float blink = 0.0f;      ///< how far a blink has shut the eyes, 0..1 (anim/life.h)
   /// The active expressions at this frame, canonical name → (ramped) degree.
   std::vector<std::pair<std::string, double>> expressions;
@@ -34,6 +38,7 @@ struct SpeechFrame {
 struct SpeechTrack {
   double fps = 25.0;
   double durationSec = 0.0;
+  Interpolation interpolation = Interpolation::kSmooth;  ///< how the frames were blended
   std::vector<SpeechFrame> frames;
 };
 
@@ -49,15 +54,18 @@ std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDat
 /// Schedules `script` on the timeline (lib/anim/timeline.h) with the letter database's
 /// timing model (LetterDatabase::timing(): its durations and closure letters) at speaking
 /// rate `rate`, samples it at `fps` and applies the frame rule (speech.h) with the letter
-/// database to every frame. A letter whose entry is "previous" (ğ) shows the shape of the
-/// keyframe before it. With an `alignment` (one span per letter, e.g. from lib/audio) the
-/// letters are timed by the voice instead of the timing model (buildTimeline). With
-/// life.enabled the face also blinks, looks about and moves its head (anim::addLife,
-/// after the frame rule); by default it shows the text's motion only (`say --still`).
+/// database to every frame, blending the keyframes by `interpolation` (smoothFrame, or
+/// composeFrame for the paper's cosine scheme). A letter whose entry is "previous" (ğ)
+/// shows the shape of the keyframe before it. With an `alignment` (one span per letter,
+/// e.g. from lib/audio) the letters are timed by the voice instead of the timing model
+/// (buildTimeline). With life.enabled the face also blinks, looks about and moves its
+/// head (anim::addLife, after the frame rule); by default it shows the text's motion only
+/// (`say --still`).
 SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& letters,
                              const ExpressionDatabase& expressions, const RigLimits& rig,
                              double fps, double rate = 1.0,
                              const std::vector<SoundSpan>& alignment = {},
-                             const LifeOptions& life = {});
+                             const LifeOptions& life = {},
+                             Interpolation interpolation = Interpolation::kSmooth);
 
 }  // namespace faceanim::anim

@@ -271,7 +271,7 @@ int frameCount(const Timeline& timeline, double fps) {
   return static_cast<int>(std::floor(timeline.durationSec() * fps + 1e-9)) + 1;
 }
 
-FrameSample sampleFrame(const Timeline& timeline, int frameIndex, double fps) {
+FrameSample sampleFrame(const Timeline& timeline, int frameIndex, double fps, Interpolation interpolation) {
   if (!(fps > 0.0)) throw core::InputError("the frame rate must be positive");
   FrameSample f;
   f.index = frameIndex;
@@ -295,18 +295,18 @@ FrameSample sampleFrame(const Timeline& timeline, int frameIndex, double fps) {
     f.toKey = k + 1;
     const double dt = to.timeSec - from.timeSec;
     f.u = f.isKeyframe || dt <= 0.0 ? 0.0 : std::clamp((f.timeSec - from.timeSec) / dt, 0.0, 1.0);
-    f.s = cosineShapeFraction(f.u);
+    f.s = interpolation == Interpolation::kCosine ? cosineShapeFraction(f.u) : f.u;
     f.ownerKey = f.s < 0.5 ? f.fromKey : f.toKey;
   }
   f.expressions = timeline.expressionsAt(f.timeSec);
   return f;
 }
 
-std::vector<FrameSample> sampleFrames(const Timeline& timeline, double fps) {
+std::vector<FrameSample> sampleFrames(const Timeline& timeline, double fps, Interpolation interpolation) {
   const int n = frameCount(timeline, fps);
   std::vector<FrameSample> out;
   out.reserve(static_cast<std::size_t>(n));
-  for (int i = 0; i < n; ++i) out.push_back(sampleFrame(timeline, i, fps));
+  for (int i = 0; i < n; ++i) out.push_back(sampleFrame(timeline, i, fps, interpolation));
   return out;
 }
 

@@ -6,6 +6,7 @@
 #include <utility>
 #include <vector>
 
+#include "anim/interpolation.h"
 #include "anim/timing.h"
 #include "core/source_loc.h"
 #include "text/script.h"
@@ -24,8 +25,8 @@ struct ExpressionDegree {
 };
 
 /// A keyframe: one per letter and two per pause and per closure letter (the shape and
-/// its hold) of the script, plus the rest face at the start and the end. Between two keyframes the face moves by the paper's cosine
-/// scheme (anim/interpolation.h).
+/// its hold) of the script, plus the rest face at the start and the end. Between two
+/// keyframes the face moves by an anim::Interpolation (anim/interpolation.h).
 struct Keyframe {
   KeyKind kind = KeyKind::kRest;
   char32_t letter = 0;                         ///< kLetter: Turkish lower case
@@ -120,8 +121,11 @@ struct FrameSample {
   int fromKey = 0;       ///< the keyframe before (or at) the frame
   int toKey = 0;         ///< the keyframe after it (== fromKey after the last keyframe)
   double u = 0.0;        ///< normalised time between the two, 0..1
-  /// Shape fraction: the face is (1 − s)·shape(fromKey) + s·shape(toKey), with
-  /// s = (2/π)·arccos(1 − u) (the paper's cosine scheme at a fixed frame rate).
+  /// How far the frame lies from fromKey towards toKey, by the interpolation it was
+  /// sampled with. kCosine: the shape fraction s = (2/π)·arccos(1 − u) (the paper's
+  /// cosine scheme at a fixed frame rate), the face is (1 − s)·shape(fromKey) +
+  /// s·shape(toKey). kSmooth: s = u; every channel follows its own monotone spline through
+  /// the keys (anim::smoothFrame), so no one fraction describes the face.
   double s = 0.0;
   int ownerKey = 0;       ///< the keyframe whose shape dominates: fromKey if s < 0.5
   bool isKeyframe = false;  ///< the frame falls on fromKey's time (within 1 µs)
@@ -130,9 +134,12 @@ struct FrameSample {
 
 /// Frames of a timeline at `fps`: floor(duration · fps) + 1 (frame 0 at time 0).
 int frameCount(const Timeline& timeline, double fps);
-/// A pure function of the timeline, the frame index and the rate.
-FrameSample sampleFrame(const Timeline& timeline, int frameIndex, double fps);
+/// A pure function of the timeline, the frame index, the rate and the interpolation
+/// (which decides only FrameSample::s and ownerKey).
+FrameSample sampleFrame(const Timeline& timeline, int frameIndex, double fps,
+                        Interpolation interpolation = Interpolation::kSmooth);
 /// All frames, in order.
-std::vector<FrameSample> sampleFrames(const Timeline& timeline, double fps);
+std::vector<FrameSample> sampleFrames(const Timeline& timeline, double fps,
+                                      Interpolation interpolation = Interpolation::kSmooth);
 
 }  // namespace faceanim::anim

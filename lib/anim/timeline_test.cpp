@@ -306,7 +306,7 @@ TEST(Sampling, FramesAtAFixedRate) {
   const double fps = 25.0;
   const int n = frameCount(tl, fps);
   EXPECT_EQ(n, static_cast<int>(std::floor(tl.durationSec() * fps)) + 1);
-  const auto frames = sampleFrames(tl, fps);
+  const auto frames = sampleFrames(tl, fps, Interpolation::kCosine);
   ASSERT_EQ(static_cast<int>(frames.size()), n);
   const auto& keys = tl.keyframes();
   for (const FrameSample& f : frames) {
@@ -323,7 +323,7 @@ TEST(Sampling, FramesAtAFixedRate) {
       EXPECT_EQ(f.ownerKey, f.s < 0.5 ? f.fromKey : f.toKey);
     }
     // Pure: the same frame again gives the same answer.
-    const FrameSample again = sampleFrame(tl, f.index, fps);
+    const FrameSample again = sampleFrame(tl, f.index, fps, Interpolation::kCosine);
     EXPECT_EQ(again.fromKey, f.fromKey);
     EXPECT_EQ(again.s, f.s);
     EXPECT_EQ(again.expressions, f.expressions);
@@ -336,6 +336,22 @@ TEST(Sampling, FramesAtAFixedRate) {
   EXPECT_EQ(frames.back().fromKey, static_cast<int>(keys.size()) - 1);
   EXPECT_EQ(frames.back().toKey, frames.back().fromKey);
   EXPECT_EQ(frames.back().expressions, degrees({{"EYEBROW", 4}}));
+}
+
+TEST(Sampling, TheSmoothSchemeReportsTheNormalisedTime) {
+  // Each channel follows its own curve there: s is u, the owner the nearer key in time.
+  const Timeline tl = buildTimeline(parse(kPaper), defaults());
+  const auto cosine = sampleFrames(tl, 25.0, Interpolation::kCosine);
+  const auto smooth = sampleFrames(tl, 25.0);
+  ASSERT_EQ(smooth.size(), cosine.size());
+  for (std::size_t i = 0; i < smooth.size(); ++i) {
+    EXPECT_EQ(smooth[i].fromKey, cosine[i].fromKey);
+    EXPECT_EQ(smooth[i].toKey, cosine[i].toKey);
+    EXPECT_EQ(smooth[i].u, cosine[i].u);
+    EXPECT_EQ(smooth[i].isKeyframe, cosine[i].isKeyframe);
+    EXPECT_EQ(smooth[i].s, smooth[i].u);
+    EXPECT_EQ(smooth[i].ownerKey, smooth[i].u < 0.5 ? smooth[i].fromKey : smooth[i].toKey);
+  }
 }
 
 TEST(Sampling, OtherFrameRates) {
