@@ -1,9 +1,11 @@
 #include "anim/speech.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "anim/speech_track.h"
 #include "anim/timeline.h"
+#include "core/error.h"
 
 #include <gtest/gtest.h>
 
@@ -114,6 +116,62 @@ TEST(Speech, AKeyIsTheFrameThatLandsOnIt) {
   EXPECT_EQ(key.contractions, combineShape(a, e.contractions, rig));
   EXPECT_EQ(key.jawDeg, frame.jawDeg);
   EXPECT_EQ(key.jawDeg, combineJaw(a, e.jawDeg, rig));
+}
+
+TEST(Speech, EveryChannelIsBlendedOnce) {
+  // forEachChannel lists every animated field of a face state; both schemes blend them.
+  core::FaceState a, b;
+  a.contractions = {0.1f, 0.2f};
+  b.contractions = {0.3f, 0.6f};
+  int n = 0;
+  float next = 1.0f;
+  forEachChannel(a.contractions.size(), [&](auto channel) {
+    ++n;
+    channel(b) = next;
+    next += 1.0f;
+  });
+  EXPECT_EQ(n, 2 + 1 + 2 + 4 + 3 + 2 + 1);  // muscles, jaw, gaze, lids, head, tongue, lip seal
+  EXPECT_EQ(b.contractions, (std::vector<float>{1.0f, 2.0f}));
+  EXPECT_EQ(b.jawDeg, 3.0f);
+  EXPECT_EQ(b.gazeDeg.y, 5.0f);
+  EXPECT_EQ(b.lids[1].lower, 9.0f);
+  EXPECT_EQ(b.headDeg.z, 12.0f);
+  EXPECT_EQ(b.tongue.back, 14.0f);
+  EXPECT_EQ(b.lipSeal, 15.0f);
+}
+
+TEST(Speech, SmoothFramesAreTheKeysOnTheKeysAndStayBetweenThem) {
+  RigLimits rig = smallRig();
+  rig.maxJawDeg = 20.0f;
+  const MouthShape rest = shape({0.0f, 0.0f, 0.0f}, {false, false, false}, 0.2f);
+  const MouthShape a = shape({0.2f, 0.1f, -0.3f}, {false, false, false}, 8.0f);
+  const MouthShape closed = shape({0.6f, 0.0f, 0.0f}, {true, true, false}, 0.15f);
+  const ExpressionSum smile{{0.0f, 0.5f, 0.0f}, 0.0f, 0.3f};
+  const std::vector<const MouthShape*> keys{&rest, &a, &closed, &closed, &a};
+  const std::vector<double> t{0.0, 0.2, 0.3, 0.35, 0.4};
+  for (std::size_t k = 0; k + 1 < keys.size(); ++k) {
+    const core::FaceState at = smoothFrame(keys, t, k, 0.0, smile, rig);
+    const core::FaceState key = combineKey(*keys[k], smile, rig);
+    EXPECT_EQ(at.contractions, key.contractions) << k;
+    EXPECT_EQ(at.jawDeg, key.jawDeg) << k;
+    EXPECT_EQ(at.lids[0].upper, key.lids[0].upper) << k;
+    const core::FaceState next = combineKey(*keys[k + 1], smile, rig);
+    EXPECT_EQ(smoothFrame(keys, t, k, 1.0, smile, rig).jawDeg, next.jawDeg) << k;
+    for (double u : {0.25, 0.5, 0.75}) {
+      const core::FaceState f = smoothFrame(keys, t, k, u, smile, rig);
+      EXPECT_GE(f.jawDeg, std::min(key.jawDeg, next.jawDeg)) << k;
+      EXPECT_LE(f.jawDeg, std::max(key.jawDeg, next.jawDeg)) << k;
+    }
+  }
+  // The closure's hold is flat: lips and jaw stay shut between its two keys.
+  const core::FaceState held = smoothFrame(keys, t, 2, 0.5, smile, rig);
+  EXPECT_EQ(held.contractions, combineKey(closed, smile, rig).contractions);
+  EXPECT_EQ(held.jawDeg, 0.15f);
+  // A window of the keys around the frame gives what all of them give.
+  const std::vector<const MouthShape*> window(keys.begin() + 1, keys.end());
+  const std::vector<double> windowSec(t.begin() + 1, t.end());
+  EXPECT_EQ(smoothFrame(window, windowSec, 1, 0.3, smile, rig).jawDeg, smoothFrame(keys, t, 2, 0.3, smile, rig).jawDeg);
+  EXPECT_THROW(smoothFrame(keys, windowSec, 0, 0.3, smile, rig), core::InternalError);
 }
 
 TEST(Speech, TheNeutralShapeShowsTheExpressionsAlone) {

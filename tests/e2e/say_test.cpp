@@ -530,4 +530,47 @@ TEST_F(Say, TheFaceBlinksLooksAboutAndMovesItsHeadBySeed) {
   for (const fs::path& d : {a, b, c, still}) fs::remove_all(d);
 }
 
+/// The largest change of the jaw's velocity between consecutive frames, as a share of
+/// its peak velocity: max |v[i+1] − v[i]| / max |v[i]|, v[i] = jaw[i+1] − jaw[i].
+double jawVelocityJump(const nlohmann::json& timing) {
+  std::vector<double> jaw;
+  for (const auto& f : timing["frames"]) jaw.push_back(f["jaw_deg"].get<double>());
+  double peak = 0.0, jump = 0.0;
+  for (std::size_t i = 0; i + 1 < jaw.size(); ++i) peak = std::max(peak, std::abs(jaw[i + 1] - jaw[i]));
+  for (std::size_t i = 0; i + 2 < jaw.size(); ++i)
+    jump = std::max(jump, std::abs((jaw[i + 2] - jaw[i + 1]) - (jaw[i + 1] - jaw[i])));
+  return peak > 0.0 ? jump / peak : 0.0;
+}
+
+TEST_F(Say, TheSmoothDefaultHasNoVelocityJumpAndCosineStaysSelectable) {
+  // Sampled at 240 fps (one frame rendered, every frame's jaw_deg in timing.json) the
+  // default's jaw velocity changes between two samples by at most 20 % of its peak; the
+  // paper's cosine scheme jumps from rest to full speed (docs/anim.md gives both).
+  for (const char* example : {"paper", "paragraph"}) {
+    const std::string input = (kSource / "examples" / (std::string(example) + ".txt")).string();
+    std::map<std::string, double> jump;
+    for (const char* scheme : {"", "cosine"}) {
+      const fs::path d = tmp(std::string("interpolation_") + example + scheme);
+      fs::remove_all(d);
+      const std::string option = *scheme ? std::string(" --interpolation ") + scheme : std::string();
+      const RunResult r = faceanim("say " + input + " -o " + d.string() + kSmall + " --fps 240 --frames 1-1" + option);
+      ASSERT_EQ(r.code, 0) << r.err;
+      const nlohmann::json timing = readJson(d / "timing.json");
+      ASSERT_EQ(timing["frames"].size(), timing["frame_count"].get<std::size_t>());  // every frame, not just the rendered one
+      EXPECT_EQ(listDir(d).size(), 2u);  // frame_00001.png and timing.json
+      const std::string name = *scheme ? scheme : "smooth";
+      EXPECT_EQ(timing["settings"]["interpolation"], name);
+      jump[name] = jawVelocityJump(timing);
+      RecordProperty(std::string("jaw_velocity_jump_") + example + "_" + name, std::to_string(jump[name]));
+      fs::remove_all(d);
+    }
+    EXPECT_LE(jump["smooth"], 0.2) << example;
+    EXPECT_GT(jump["cosine"], 0.9) << example;
+  }
+  const RunResult bad = faceanim("say " + paper() + " -o " + tmp("badscheme").string() + kSmall + " --interpolation linear");
+  EXPECT_NE(bad.code, 0);
+  EXPECT_THAT(bad.err, HasSubstr("--interpolation"));
+  EXPECT_FALSE(fs::exists(tmp("badscheme")));
+}
+
 }  // namespace
