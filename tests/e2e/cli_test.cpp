@@ -126,6 +126,24 @@ TEST(PlanCommand, FramesFpsAndRate) {
   EXPECT_EQ(frames.back()["expressions"], eyebrow);
 }
 
+TEST(PlanCommand, InterpolationDecidesTheFramesFraction) {
+  const CliRun smooth = faceanim("plan examples/paper.txt --json --frames");
+  const CliRun cosine = faceanim("plan examples/paper.txt --json --frames --interpolation cosine");
+  ASSERT_EQ(smooth.code, 0) << smooth.err;
+  ASSERT_EQ(cosine.code, 0) << cosine.err;
+  const nlohmann::json a = nlohmann::json::parse(smooth.out);
+  const nlohmann::json b = nlohmann::json::parse(cosine.out);
+  EXPECT_EQ(a["interpolation"], "smooth");
+  EXPECT_EQ(b["interpolation"], "cosine");
+  ASSERT_EQ(a["frames"].size(), b["frames"].size());
+  // Frame 7 (0.28 s) lies 0.6 of the way from the m's release (0.25 s) to the e (0.3 s):
+  // smooth reports the normalised time, cosine its shape fraction (2/π)·arccos(1 − u).
+  EXPECT_EQ(a["frames"][7]["from"], 2);
+  EXPECT_NEAR(a["frames"][7]["s"].get<double>(), 0.6, 1e-6);
+  EXPECT_NEAR(b["frames"][7]["s"].get<double>(), 2.0 / 3.141592653589793 * std::acos(1.0 - 0.6), 1e-6);
+  EXPECT_NE(faceanim("plan examples/paper.txt --frames --interpolation linear").code, 0);
+}
+
 TEST(PlanCommand, AudioTimesTheLettersByTheVoice) {
   const CliRun model = faceanim("plan examples/paper.txt --json");
   const CliRun voice = faceanim("plan examples/paper.txt --json --audio");
