@@ -175,6 +175,21 @@ struct Wrinkle {
 
 std::string_view linesName(Wrinkle::Lines l);  ///< "horizontal", "vertical", "radial"
 
+/// The tongue's rig (core::FaceState::tongue): two regions of the tongue, the tip and the
+/// back (the dorsum under the soft palate), each move towards a target fixed to the
+/// upper jaw. The jaw carries the whole tongue first; then a vertex with tip weight w
+/// moves by tip·w·(ridge − the jaw-carried tipAnchor), so at tip = 1 the anchor (the
+/// tip's upper front) lands on `ridge` whatever the jaw opening, and likewise for the
+/// back with `palate` and backAnchor. Positions are in the rest frame, which is the
+/// upper jaw's (the upper teeth never move relative to it). See docs/face.md, "The tongue".
+struct Tongue {
+  glm::vec3 ridge{};       ///< just behind the upper incisors on the alveolar ridge (t d n l r)
+  glm::vec3 palate{};      ///< under the back of the hard palate / the velum (k g)
+  glm::vec3 tipAnchor{};   ///< the tongue point that goes to `ridge` (rest pose)
+  glm::vec3 backAnchor{};  ///< the tongue point that goes to `palate` (rest pose)
+  bool present = false;    ///< false: the face has no tongue rig (a Waters import)
+};
+
 /// A face ready to deform: the rest pose and its rig.
 struct Face {
   std::string name;    ///< shown by `faceanim info`
@@ -202,6 +217,15 @@ struct Face {
   /// (and inside the mouth), smoothly down to 0 across the neck, 0 on the shoulders.
   /// Empty = 1 everywhere: the whole face turns rigidly (a face without a neck).
   std::vector<float> headWeights;
+  /// Share of the tongue's tip / back motion a vertex follows, 0..1 (Tongue); 0 off the
+  /// tongue. Empty when the face has no tongue rig.
+  std::vector<float> tongueTipWeights;
+  std::vector<float> tongueBackWeights;
+  /// How much of its jaw turn a vertex gives up when the lips are sealed
+  /// (core::FaceState::lipSeal), 0..1: 1 on the lips, fading to 0 towards the chin, so a
+  /// sealed mouth keeps the lips together while the chin takes the opening (deform.h).
+  /// Empty when the face has none (the lips then always follow the jaw).
+  std::vector<float> lipSealWeights;
 
   TriMesh upperTeeth;  ///< rigid, turns only with the head (tag NONE)
   TriMesh lowerTeeth;  ///< rigid, turns with the jaw and the head (tag JAWROT)
@@ -214,6 +238,7 @@ struct Face {
   Jaw jaw;
   Lids lids;  ///< closeDeg 0 when the face has none
   Head head;  ///< rig.toml's [head], or estimatedHeadPivot() for a face without one
+  Tongue tongue;  ///< present false when the face has none
   std::vector<Fold> folds;        ///< none in a Waters import
   std::vector<Wrinkle> wrinkles;  ///< none in a Waters import
 

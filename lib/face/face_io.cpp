@@ -134,6 +134,16 @@ void readSkin(core::TomlTable& skin, Face& face) {
       for (std::size_t i = 0; i < n; ++i) skin.element(*a, key, i, (*out)[i], {0.0, 1.0});
     }
   }
+  // The tongue's weights (both or neither, with [tongue]) and the lips' seal weights:
+  // optional.
+  for (auto [key, out] : {std::pair{"tongue_tip_weights", &face.tongueTipWeights},
+                          std::pair{"tongue_back_weights", &face.tongueBackWeights},
+                          std::pair{"lip_seal_weights", &face.lipSealWeights}}) {
+    if (const toml::array* a = skin.array(key, n, "numbers (one per skin vertex)")) {
+      out->assign(n, 0.0f);
+      for (std::size_t i = 0; i < n; ++i) skin.element(*a, key, i, (*out)[i], {0.0, 1.0});
+    }
+  }
   if (const toml::array* a = skin.array("mirror", n, "vertex indices (one per skin vertex)", core::Need::kRequired)) {
     std::vector<bool> ok(n, false);
     for (std::size_t i = 0; i < n; ++i) {
@@ -198,6 +208,18 @@ void readLids(core::TomlTable& t, Face& face) {
   t.require("lower_drop_deg", l.lowerDropDeg, {0.0, 90.0});
   t.require("follow_gaze_upper", l.followGazeUpper, {0.0, 1.0});
   t.require("follow_gaze_lower", l.followGazeLower, {0.0, 1.0});
+  t.finish();
+}
+
+/// [tongue]: the tongue's targets and anchors (face::Tongue), on the midline.
+void readTongue(core::TomlTable& t, Face& face) {
+  Tongue& g = face.tongue;
+  g.present = true;
+  for (auto [key, out] : {std::pair{"ridge", &g.ridge}, std::pair{"palate", &g.palate},
+                          std::pair{"tip_anchor", &g.tipAnchor}, std::pair{"back_anchor", &g.backAnchor}}) {
+    if (t.require(key, *out) && std::abs(out->x) > kMirrorToleranceMm)
+      t.error(*t.peek(key), fmt::format("[tongue] {} must lie on the midline (x = 0), not x = {}", key, out->x));
+  }
   t.finish();
 }
 
@@ -446,6 +468,7 @@ Face parseFace(std::string_view rigText, const std::string& rigName, std::string
   if (auto lids = root.table("lids")) readLids(*lids, face);
   const bool head = root.peek("head") != nullptr;
   if (auto t = root.table("head")) readHead(*t, face);
+  if (auto tongue = root.table("tongue")) readTongue(*tongue, face);
   if (auto skin = root.table("skin", core::Need::kRequired)) readSkin(*skin, face);
   if (auto muscles = root.tables("muscles", core::Need::kRequired)) readMuscles(*muscles, face);
   if (auto folds = root.tables("folds")) readFolds(*folds, face);
@@ -463,6 +486,12 @@ Face parseFace(std::string_view rigText, const std::string& rigName, std::string
   if (!head && !face.headWeights.empty())
     root.error(*root.peek("skin"), "head_weights in [skin] need a [head] table");
   if (!head) face.head.pivot = estimatedHeadPivot(face);
+  // The tongue needs both its weights and the weights their tongue.
+  const bool tongueWeights = !face.tongueTipWeights.empty() && !face.tongueBackWeights.empty();
+  if (face.tongue.present && !tongueWeights)
+    root.error(*root.peek("tongue"), "[tongue] needs both tongue_tip_weights and tongue_back_weights in [skin]");
+  if (!face.tongue.present && (!face.tongueTipWeights.empty() || !face.tongueBackWeights.empty()))
+    root.error(*root.peek("skin"), "tongue_tip_weights / tongue_back_weights in [skin] need a [tongue] table");
   root.finish();
   if (d.hasErrors()) throw core::InputError(std::move(d));
   return face;
@@ -546,6 +575,13 @@ std::string rigText(const Face& face, const std::string& geometryFile) {
          "# head_weights entry (data/face/README.md).\n";
     o += fmt::format("[head]\npivot = {}\n\n", v3(face.head.pivot));
   }
+  if (face.tongue.present) {
+    const Tongue& g = face.tongue;
+    o += "# The tongue: its tip goes to the ridge, its back to the palate, each vertex by its\n"
+         "# tongue_tip_weights / tongue_back_weights entry (data/face/README.md).\n";
+    o += fmt::format("[tongue]\nridge = {}\npalate = {}\ntip_anchor = {}\nback_anchor = {}\n\n", v3(g.ridge),
+                     v3(g.palate), v3(g.tipAnchor), v3(g.backAnchor));
+  }
   const std::size_t n = face.skin.positions.size();
   o += "# One entry per vertex of the skin object, in its order (the comment at the end of\n"
        "# each line is the index of the line's first vertex).\n";
@@ -566,6 +602,12 @@ std::string rigText(const Face& face, const std::string& geometryFile) {
     perVertex("upper_lid_weights", 12, [&](std::size_t i) { return fmt::format("{}", face.upperLidWeights[i]); });
     perVertex("lower_lid_weights", 12, [&](std::size_t i) { return fmt::format("{}", face.lowerLidWeights[i]); });
   }
+  if (face.tongue.present) {
+    perVertex("tongue_tip_weights", 12, [&](std::size_t i) { return fmt::format("{}", face.tongueTipWeights[i]); });
+    perVertex("tongue_back_weights", 12, [&](std::size_t i) { return fmt::format("{}", face.tongueBackWeights[i]); });
+  }
+  if (face.lipSealWeights.size() == n)
+    perVertex("lip_seal_weights", 12, [&](std::size_t i) { return fmt::format("{}", face.lipSealWeights[i]); });
   perVertex("mirror", 16, [&](std::size_t i) { return fmt::format("{}", face.mirrorOf[i]); });
   if (face.skinZones.size() == n) {
     o += "# [oil, flush] of each vertex: the oily T-zone and the flushed cheeks, nose tip, ears.\n";

@@ -342,6 +342,51 @@ TEST(FaceIo, HeadIsReadOrEstimatedFromTheEyes) {
   }
 }
 
+TEST(FaceIo, TheTongueAndTheLipSealAreReadWrittenAndChecked) {
+  const std::string weights =
+      "tongue_tip_weights = [0, 0, 1, 0.5]\ntongue_back_weights = [0, 0, 0.25, 1]\nlip_seal_weights = [0, 0, 0, 1]\n";
+  const std::string tongue =
+      "[tongue]\nridge = [0, -58, -1]\npalate = [0, -57, -27]\ntip_anchor = [0, -73, -6.5]\nback_anchor = [0, -72, -27]\n\n";
+  const std::string withTongue =
+      replaced(replaced(rig(), "mirror = [1, 0, 2, 3]\n", "mirror = [1, 0, 2, 3]\n" + weights), "[skin]\n", tongue + "[skin]\n");
+  const Face f = parseFace(withTongue, "rig.toml", kObj, "face.obj");
+  ASSERT_TRUE(f.tongue.present);
+  EXPECT_EQ(f.tongue.ridge, glm::vec3(0.0f, -58.0f, -1.0f));
+  EXPECT_EQ(f.tongue.backAnchor, glm::vec3(0.0f, -72.0f, -27.0f));
+  EXPECT_EQ(f.tongueTipWeights, (std::vector<float>{0.0f, 0.0f, 1.0f, 0.5f}));
+  EXPECT_EQ(f.tongueBackWeights, (std::vector<float>{0.0f, 0.0f, 0.25f, 1.0f}));
+  EXPECT_EQ(f.lipSealWeights, (std::vector<float>{0.0f, 0.0f, 0.0f, 1.0f}));
+  const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_tongue_test";
+  std::filesystem::remove_all(dir);
+  writeFace(f, dir);
+  const Face g = loadFace(dir);
+  EXPECT_TRUE(g.tongue.present);
+  EXPECT_EQ(g.tongue.palate, f.tongue.palate);
+  EXPECT_EQ(g.tongue.tipAnchor, f.tongue.tipAnchor);
+  EXPECT_EQ(g.tongueTipWeights, f.tongueTipWeights);
+  EXPECT_EQ(g.tongueBackWeights, f.tongueBackWeights);
+  EXPECT_EQ(g.lipSealWeights, f.lipSealWeights);
+  std::filesystem::remove_all(dir);
+  // Without any of it: no tongue rig, no seal weights.
+  const Face plain = parseFace(rig(), "rig.toml", kObj, "face.obj");
+  EXPECT_FALSE(plain.tongue.present);
+  EXPECT_TRUE(plain.tongueTipWeights.empty());
+  EXPECT_TRUE(plain.lipSealWeights.empty());
+  // Broken: the table without its weights, weights without the table, a target off the
+  // midline, a weight out of range.
+  const std::vector<std::pair<std::string, std::string>> broken = {
+      {replaced(rig(), "[skin]\n", tongue + "[skin]\n"), "[tongue] needs both tongue_tip_weights and tongue_back_weights"},
+      {replaced(rig(), "mirror = [1, 0, 2, 3]\n", "mirror = [1, 0, 2, 3]\n" + weights), "need a [tongue] table"},
+      {replaced(withTongue, "ridge = [0, -58, -1]", "ridge = [2, -58, -1]"), "[tongue] ridge must lie on the midline"},
+      {replaced(withTongue, "lip_seal_weights = [0, 0, 0, 1]", "lip_seal_weights = [0, 0, 0, 2]"),
+       "[skin] lip_seal_weights[3] = 2 is out of range (0 to 1)"},
+  };
+  for (const auto& [text, expected] : broken) {
+    const std::string err = firstError(text);
+    EXPECT_NE(err.find(expected), std::string::npos) << "expected \"" << expected << "\" in \"" << err << "\"";
+  }
+}
+
 TEST(FaceIo, MissingFilesAreIoErrors) {
   EXPECT_THROW(loadFace("/nonexistent/rig.toml"), core::IoError);
   const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_empty";
