@@ -86,6 +86,9 @@ core::FaceState clampState(const face::Face& face, const core::FaceState& state)
     out.lids[e].upper = std::clamp(finiteOr0(state.lids[e].upper), -1.0f, 1.0f);
     out.lids[e].lower = std::clamp(finiteOr0(state.lids[e].lower), -1.0f, 1.0f);
   }
+  out.tongue.tip = std::clamp(finiteOr0(state.tongue.tip), 0.0f, 1.0f);
+  out.tongue.back = std::clamp(finiteOr0(state.tongue.back), 0.0f, 1.0f);
+  out.lipSeal = std::clamp(finiteOr0(state.lipSeal), 0.0f, 1.0f);
   return out;
 }
 
@@ -148,7 +151,16 @@ Deformer::Deformer(const face::Face& rest, const DeformOptions& opts) : rest_(re
     if (!face::moves(face::MotionTag::kJawRot, tag)) continue;  // Table 1
     const float w = v < rest.jawWeights.size() ? finiteOr0(rest.jawWeights[v]) : 0.0f;
     if (w <= 0.0f) continue;
-    jawVertices_.push_back({static_cast<std::uint32_t>(v), std::min(w, 1.0f)});
+    const float seal = v < rest.lipSealWeights.size() ? std::clamp(finiteOr0(rest.lipSealWeights[v]), 0.0f, 1.0f) : 0.0f;
+    jawVertices_.push_back({static_cast<std::uint32_t>(v), std::min(w, 1.0f), seal});
+  }
+  if (rest.tongue.present) {
+    for (size_t v = 0; v < n; ++v) {
+      const float wt = v < rest.tongueTipWeights.size() ? std::clamp(finiteOr0(rest.tongueTipWeights[v]), 0.0f, 1.0f) : 0.0f;
+      const float wb = v < rest.tongueBackWeights.size() ? std::clamp(finiteOr0(rest.tongueBackWeights[v]), 0.0f, 1.0f) : 0.0f;
+      if (wt == 0.0f && wb == 0.0f) continue;
+      tongueVertices_.push_back({static_cast<std::uint32_t>(v), wt, wb});
+    }
   }
   if (rest.lids.present()) {
     for (size_t v = 0; v < n; ++v) {
@@ -240,10 +252,20 @@ void Deformer::deform(const core::FaceState& rawState, Pose& out) const {
     const glm::vec3 axis = jawAxis(jaw);
     for (const JawVertex& jv : jawVertices_) {
       glm::vec3& p = out.skinPositions[jv.vertex];
-      p = rotateAbout(p, jaw.jointRight, axis, jv.weight * jawRad);
+      p = rotateAbout(p, jaw.jointRight, axis, jv.weight * (1.0f - state.lipSeal * jv.sealWeight) * jawRad);
     }
   }
   out.lowerTeeth = jawTransform(jaw, state.jawDeg);
+
+  // 3b. Tongue: its tip and back towards their targets, from where the jaw put them.
+  if (!tongueVertices_.empty() && (state.tongue.tip > 0.0f || state.tongue.back > 0.0f)) {
+    const face::Tongue& g = rest_.tongue;
+    const glm::vec3 axis = jawAxis(jaw);
+    const glm::vec3 tipMove = state.tongue.tip * (g.ridge - rotateAbout(g.tipAnchor, jaw.jointRight, axis, jawRad));
+    const glm::vec3 backMove = state.tongue.back * (g.palate - rotateAbout(g.backAnchor, jaw.jointRight, axis, jawRad));
+    for (const TongueVertex& tv : tongueVertices_)
+      out.skinPositions[tv.vertex] += tv.tipWeight * tipMove + tv.backWeight * backMove;
+  }
 
   // 4. Head: the rigid part by one matrix, the neck by its weights' share of the turn.
   const bool headTurns = state.headDeg != glm::vec3(0.0f);

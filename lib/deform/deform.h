@@ -63,8 +63,8 @@ LidAngles lidAngles(const face::Face& face, const core::FaceState& clamped, int 
 /// The state deform() really applies: contractions clamped to each muscle's
 /// [clampMin, clampMax] (one per muscle, missing ones 0), jaw clamped to
 /// [0, jaw.maxOpenDeg], gaze to ±kMaxGazeYawDeg / ±kMaxGazePitchDeg, lids to −1..1, each
-/// of headDeg to ±kMaxHeadDeg; any non-finite
-/// number counts as 0. Throws core::InternalError when the state has more
+/// of headDeg to ±kMaxHeadDeg, the tongue's tip and back and the lip seal to 0..1; any
+/// non-finite number counts as 0. Throws core::InternalError when the state has more
 /// contractions than the face has muscles (a state made for another face).
 core::FaceState clampState(const face::Face& face, const core::FaceState& state);
 
@@ -95,6 +95,12 @@ class Deformer {
   struct JawVertex {
     std::uint32_t vertex;
     float weight;
+    float sealWeight;  ///< face::Face::lipSealWeights, 0 without
+  };
+  struct TongueVertex {
+    std::uint32_t vertex;
+    float tipWeight;
+    float backWeight;
   };
   struct DriverIndex {
     std::uint32_t muscle;
@@ -119,6 +125,7 @@ class Deformer {
   std::vector<LidVertex> lidVertices_;
   std::vector<std::uint32_t> headRigid_;   ///< skin vertices of head weight 1
   std::vector<HeadVertex> headPartial_;    ///< those of weight strictly between 0 and 1
+  std::vector<TongueVertex> tongueVertices_;
   std::vector<std::vector<DriverIndex>> wrinkleDrivers_;  ///< per face.wrinkles entry
 };
 
@@ -134,8 +141,17 @@ class Deformer {
 ///     weights' share of lidAngles(); on the sphere it lies on, so a lid never enters
 ///     the eyeball.
 ///  3. Jaw (section 4.3): each vertex that the jaw motion moves (Table 1: LOWER, BOTH,
-///     JAWROT) turns about the jaw axis by jawWeights[v]·jawDeg, so the intermediate
-///     band stretches smoothly; the lower teeth turn rigidly by the full angle.
+///     JAWROT) turns about the jaw axis by
+///         jawWeights[v] · (1 − lipSeal · lipSealWeights[v]) · jawDeg,
+///     so the intermediate band stretches smoothly; the lower teeth turn rigidly by the
+///     full angle. The seal (AU24, b m p) takes the lips out of the jaw's turn: at
+///     lipSeal 1 the lips (seal weight 1) stay together while the chin below them,
+///     whose seal weight fades to 0, takes the opening (docs/face.md, "The lip seal").
+///  3b. Tongue (face::Tongue), after the jaw has carried it: with A' the jaw-carried tip
+///     anchor and B' the back anchor, each tongue vertex moves by
+///         tip · tipWeight[v] · (ridge − A') + back · backWeight[v] · (palate − B'),
+///     so at tip = 1 the anchor lands on the ridge whatever the jaw opening (and at
+///     back = 1 the back one on the palate); at 0 and 0 it lies on the floor of the mouth.
 ///  4. Head (face::Head): each skin vertex turns about the pivot by headTransform of
 ///     its head weight's share of headDeg (all three angles scaled), so a vertex of
 ///     weight 1 gets the head's rigid transform exactly and the neck bends and twists

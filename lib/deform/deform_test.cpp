@@ -193,6 +193,104 @@ TEST(Deform, ClampStateLimitsJawAndGaze) {
   EXPECT_EQ(clampState(f, s).contractions.size(), f.muscles.size());
 }
 
+TEST(Deform, ClampStateLimitsTheTongueAndTheSeal) {
+  const face::Face f = makeGridFace();
+  core::FaceState s;
+  s.tongue = {1.5f, -0.5f};
+  s.lipSeal = std::nanf("");
+  const core::FaceState c = clampState(f, s);
+  EXPECT_FLOAT_EQ(c.tongue.tip, 1.0f);
+  EXPECT_FLOAT_EQ(c.tongue.back, 0.0f);
+  EXPECT_FLOAT_EQ(c.lipSeal, 0.0f);
+  s.lipSeal = 2.0f;
+  EXPECT_FLOAT_EQ(clampState(f, s).lipSeal, 1.0f);
+}
+
+/// The grid face with a "tongue": the vertex at (0, −20) is the tip anchor (tip weight
+/// 1), its neighbour at (0, −25) has tip weight 0.5 and back weight 1 (the back anchor).
+face::Face gridWithTongue() {
+  face::Face f = makeGridFace();
+  const size_t n = f.skin.positions.size();
+  const auto at = [&](float x, float y) {
+    for (size_t v = 0; v < n; ++v)
+      if (f.skin.positions[v].x == x && f.skin.positions[v].y == y) return v;
+    return n;
+  };
+  f.tongue.present = true;
+  f.tongueTipWeights.assign(n, 0.0f);
+  f.tongueBackWeights.assign(n, 0.0f);
+  const size_t tip = at(0.0f, -20.0f), back = at(0.0f, -25.0f);
+  f.tongueTipWeights[tip] = 1.0f;
+  f.tongueTipWeights[back] = 0.5f;
+  f.tongueBackWeights[back] = 1.0f;
+  f.tongue.tipAnchor = f.skin.positions[tip];
+  f.tongue.backAnchor = f.skin.positions[back];
+  f.tongue.ridge = {0.0f, -5.0f, 12.0f};
+  f.tongue.palate = {0.0f, -8.0f, 4.0f};
+  return f;
+}
+
+TEST(Tongue, AtOneTheTipAnchorLandsOnTheRidgeWhateverTheJaw) {
+  const face::Face f = gridWithTongue();
+  const size_t tip = static_cast<size_t>(std::find(f.tongueTipWeights.begin(), f.tongueTipWeights.end(), 1.0f) -
+                                         f.tongueTipWeights.begin());
+  for (float jaw : {0.0f, 5.0f, 20.0f}) {
+    core::FaceState s;
+    s.jawDeg = jaw;
+    s.tongue.tip = 1.0f;
+    EXPECT_NEAR(glm::distance(deform(f, s).skinPositions[tip], f.tongue.ridge), 0.0f, 1e-3f) << jaw;
+    // Half way: half way between where the jaw carries it and the ridge.
+    s.tongue.tip = 0.5f;
+    const glm::vec3 carried = apply(jawTransform(f.jaw, jaw), f.tongue.tipAnchor);
+    EXPECT_NEAR(glm::distance(deform(f, s).skinPositions[tip], 0.5f * (carried + f.tongue.ridge)), 0.0f, 1e-3f);
+  }
+}
+
+TEST(Tongue, WeightsShareTheMoveAndChannelsAdd) {
+  const face::Face f = gridWithTongue();
+  core::FaceState s;
+  s.jawDeg = 8.0f;
+  const Pose still = deform(f, s);
+  s.tongue = {0.6f, 0.8f};
+  const Pose p = deform(f, s);
+  const glm::mat4 jaw = jawTransform(f.jaw, 8.0f);
+  const glm::vec3 tipMove = 0.6f * (f.tongue.ridge - apply(jaw, f.tongue.tipAnchor));
+  const glm::vec3 backMove = 0.8f * (f.tongue.palate - apply(jaw, f.tongue.backAnchor));
+  for (size_t v = 0; v < f.skin.positions.size(); ++v) {
+    const glm::vec3 expected = still.skinPositions[v] + f.tongueTipWeights[v] * tipMove + f.tongueBackWeights[v] * backMove;
+    EXPECT_NEAR(glm::distance(p.skinPositions[v], expected), 0.0f, 1e-3f) << v;
+  }
+  // Tongue at 0: the same face as one without a tongue rig.
+  s.tongue = {};
+  face::Face plain = f;
+  plain.tongue = {};
+  plain.tongueTipWeights.clear();
+  plain.tongueBackWeights.clear();
+  EXPECT_EQ(deform(f, s).skinPositions, deform(plain, s).skinPositions);
+}
+
+TEST(LipSeal, SealedVerticesGiveUpTheirShareOfTheJaw) {
+  // jaw angle of a vertex = weight · (1 − seal · sealWeight) · jawDeg.
+  face::Face f = makeGridFace();
+  const size_t n = f.skin.positions.size();
+  f.lipSealWeights.assign(n, 0.0f);
+  for (size_t v = 0; v < n; ++v) f.lipSealWeights[v] = std::clamp((f.skin.positions[v].y + 30.0f) / 20.0f, 0.0f, 1.0f);
+  for (float seal : {0.0f, 0.5f, 1.0f}) {
+    core::FaceState s;
+    s.jawDeg = 10.0f;
+    s.lipSeal = seal;
+    const Pose p = deform(f, s);
+    for (size_t v = 0; v < n; ++v) {
+      if (f.vertexTags[v] == face::VertexTag::kUpper || f.vertexTags[v] == face::VertexTag::kNone) continue;
+      const float deg = f.jawWeights[v] * (1.0f - seal * f.lipSealWeights[v]) * 10.0f;
+      EXPECT_NEAR(glm::distance(p.skinPositions[v], apply(jawTransform(f.jaw, deg), f.skin.positions[v])), 0.0f, 1e-3f)
+          << v << " seal " << seal;
+    }
+    // The lower teeth turn by the full angle whatever the seal.
+    EXPECT_EQ(p.lowerTeeth, jawTransform(f.jaw, 10.0f));
+  }
+}
+
 TEST(Jaw, LowerTeethMoveRigidlyAndAxisPointsStay) {
   const face::Face f = makeGridFace();
   core::FaceState s;
