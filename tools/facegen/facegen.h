@@ -29,6 +29,13 @@ void buildFolds(face::Face& face);
 /// bridge, crow's feet); after buildRig.
 void buildWrinkles(face::Face& face);
 
+/// The tongue's rig (face::Tongue: the alveolar ridge and palate targets, the anchors)
+/// and its tip and back weights, from the tongue-material vertices; after buildParts
+/// (the ridge lies on the upper gum).
+void buildTongue(face::Face& face);
+/// The lips' seal weights (Face::lipSealWeights): 1 on the lips, fading towards the chin.
+void buildLipSeal(face::Face& face);
+
 /// Renders front, three-quarter and profile views of `face` at rest into `folder` as
 /// PNG files with a small z-buffer rasteriser (preview.cpp): a check of the geometry
 /// that does not need the Embree renderer. `jawDeg` opens the jaw (lower skin by its

@@ -1259,10 +1259,14 @@ void buildSkin(face::Face& face) {
   addEar(h);
 
   // --- the tongue: a flattened ellipsoid on the floor of the mouth --------------------
+  // It lies in the lower dental arch, below the occlusal plane, its tip ~4 mm behind the
+  // lower incisors' lingual faces, its sides clear of the lower gums and its back of the
+  // cavity's floor, so that the tongue's rig (rig.cpp, buildTongue) can raise it without
+  // going through the teeth or the mouth's walls.
   {
     constexpr int kLon = 10, kLat = 6;  // half: longitudes −π..0
-    const vec3 c{0.0f, kStomionY - 7.5f, -15.0f};
-    const vec3 r{16.5f, 5.0f, 21.0f};
+    const vec3 c{0.0f, kStomionY - 5.5f, -19.5f};
+    const vec3 r{12.0f, 4.5f, 16.0f};
     std::vector<std::vector<std::uint32_t>> t(kLat, std::vector<std::uint32_t>(kLon + 1));
     for (int la = 0; la < kLat; ++la) {
       const float ph = -kPi / 2.0f + kPi * static_cast<float>(la + 1) / (kLat + 1);

@@ -2,10 +2,12 @@
 // (section 4.2), placed where the anatomy puts them on this head, and the head's turn
 // about the neck.
 
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/vec2.hpp>
 #include <string>
+#include <vector>
 
 #include "face/skin_zones.h"
 #include "facegen.h"
@@ -339,7 +341,117 @@ void buildHead(face::Face& face) {
   }
 }
 
+/// The vertices of the skin's triangles of material `m`.
+std::vector<bool> verticesOf(const face::TriMesh& mesh, face::Material m) {
+  std::vector<bool> out(mesh.positions.size(), false);
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    if (mesh.materials[t] == m)
+      for (int k = 0; k < 3; ++k) out[mesh.triangles[t][k]] = true;
+  return out;
+}
+
 }  // namespace
+
+void buildTongue(face::Face& face) {
+  const face::TriMesh& skin = face.skin;
+  const std::size_t n = skin.positions.size();
+  const std::vector<bool> tongue = verticesOf(skin, face::Material::kTongue);
+  const std::vector<bool> cavity = verticesOf(skin, face::Material::kCavity);
+  // The tongue's extent (rest pose).
+  float zFront = -1e9f, zBack = 1e9f, yBottom = 1e9f;
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!tongue[v]) continue;
+    zFront = std::max(zFront, skin.positions[v].z);
+    zBack = std::min(zBack, skin.positions[v].z);
+    yBottom = std::min(yBottom, skin.positions[v].y);
+  }
+  // The anchors are tongue vertices on the midline (so that at 1 a vertex lands exactly
+  // on its target): the tip's is the foremost above the tongue's middle height (the
+  // blade, which touches the ridge on t d n l), the back's the highest one round 7 mm
+  // behind the tongue's middle (the dorsum under the velum, k g).
+  const float zMid = 0.5f * (zFront + zBack);
+  std::uint32_t tip = 0, back = 0;
+  float bestTip = -1e9f, bestBack = -1e9f;
+  for (std::size_t v = 0; v < n; ++v) {
+    const glm::vec3 p = skin.positions[v];
+    if (!tongue[v] || std::abs(p.x) > 1e-4f) continue;
+    if (p.y > yBottom + 4.0f && p.z > bestTip) bestTip = p.z, tip = static_cast<std::uint32_t>(v);
+    const float backScore = p.y - 0.3f * std::abs(p.z - (zMid - 7.0f));
+    if (backScore > bestBack) bestBack = backScore, back = static_cast<std::uint32_t>(v);
+  }
+  face::Tongue& g = face.tongue;
+  g.present = true;
+  g.tipAnchor = skin.positions[tip];
+  g.backAnchor = skin.positions[back];
+  // The alveolar ridge: the lingual side of the upper gum just above the central
+  // incisors' necks (their edge is 1.8 mm below the stomion and the crowns 10.2 mm long),
+  // 1 mm off its surface so the blade rests on it, not in it.
+  const float ridgeY = kStomionY + 10.0f;
+  float lingualZ = 1e9f;
+  for (const glm::vec3& p : face.upperTeeth.positions)
+    if (std::abs(p.x) < 2.0f && std::abs(p.y - ridgeY) < 1.0f) lingualZ = std::min(lingualZ, p.z);
+  g.ridge = {0.0f, ridgeY, lingualZ - 1.0f};
+  // The palate over the back anchor: the mouth cavity's roof there (its midline
+  // vertices above the lip line, interpolated in depth), 1.5 mm under it.
+  std::vector<glm::vec2> roof;  // (z, y)
+  for (std::size_t v = 0; v < n; ++v) {
+    const glm::vec3 p = skin.positions[v];
+    if (cavity[v] && std::abs(p.x) < 1e-4f && p.y > kStomionY) roof.push_back({p.z, p.y});
+  }
+  std::sort(roof.begin(), roof.end(), [](const glm::vec2& a, const glm::vec2& b) { return a.x < b.x; });
+  float roofY = kStomionY;
+  for (std::size_t i = 0; i + 1 < roof.size(); ++i)
+    if (roof[i].x <= g.backAnchor.z && g.backAnchor.z <= roof[i + 1].x) {
+      const float u = (g.backAnchor.z - roof[i].x) / (roof[i + 1].x - roof[i].x);
+      roofY = roof[i].y + u * (roof[i + 1].y - roof[i].y);
+    }
+  g.palate = {0.0f, roofY - 1.5f, g.backAnchor.z};
+  // Weights: the tip's rises from 0 in the tongue's middle to 1 over its front 4 mm
+  // (the blade and tip bend up, the body arches after them); the back's is a bump round
+  // the back anchor, fading 15 mm in front of and behind it and less on the underside
+  // (the dorsum bunches up into the palate while the floor of the mouth stays). Both
+  // fall off towards the tongue's sides (to half and 60 %), so that the middle rises
+  // into the narrow front of the palate while the edges stay clear of the gums.
+  face.tongueTipWeights.assign(n, 0.0f);
+  face.tongueBackWeights.assign(n, 0.0f);
+  for (std::size_t v = 0; v < n; ++v) {
+    if (!tongue[v]) continue;
+    const glm::vec3 p = skin.positions[v];
+    const float ax = std::abs(p.x);
+    face.tongueTipWeights[v] = smoothstep(zMid + 2.0f, zFront - 4.0f, p.z) * (1.0f - 0.5f * smoothstep(0.0f, 9.0f, ax));
+    const float along = 1.0f - smoothstep(0.0f, 15.0f, std::abs(p.z - g.backAnchor.z));
+    const float height = 0.4f + 0.6f * smoothstep(yBottom, g.backAnchor.y, p.y);
+    face.tongueBackWeights[v] = along * height * (1.0f - 0.4f * smoothstep(0.0f, 12.0f, ax));
+  }
+}
+
+void buildLipSeal(face::Face& face) {
+  const face::TriMesh& skin = face.skin;
+  const std::size_t n = skin.positions.size();
+  const std::vector<bool> lips = verticesOf(skin, face::Material::kLips);
+  const std::vector<bool> inside = [&] {
+    std::vector<bool> in = verticesOf(skin, face::Material::kCavity);
+    const std::vector<bool> t = verticesOf(skin, face::Material::kTongue);
+    for (std::size_t v = 0; v < n; ++v) in[v] = in[v] || t[v];
+    return in;
+  }();
+  // 1 on the lips (both, so the corners seal too) and down to the lower vermilion's
+  // border, fading to 0 over the 14 mm below it (the labiomental fold, the chin takes the
+  // opening) and over the 12 mm beyond the mouth corners; the cavity and the tongue
+  // follow the jaw.
+  face.lipSealWeights.assign(n, 0.0f);
+  for (std::size_t v = 0; v < n; ++v) {
+    const glm::vec3 p = skin.positions[v];
+    if (inside[v] && !lips[v]) continue;
+    if (p.y > kSubnasaleY || p.z < -40.0f) continue;
+    const float ax = std::abs(p.x);
+    const float border = lipLineY(std::min(ax, kMouthHalfWidth)) - lowerVermilionHeight(std::min(ax, kMouthHalfWidth));
+    const float down = 1.0f - smoothstep(border, border - 14.0f, p.y);
+    const float side = 1.0f - smoothstep(kMouthHalfWidth, kMouthHalfWidth + 12.0f, ax);
+    face.lipSealWeights[v] = lips[v] && ax <= kMouthHalfWidth ? 1.0f : down * side;
+    if (face.lipSealWeights[v] < 1e-3f) face.lipSealWeights[v] = 0.0f;
+  }
+}
 
 face::Face buildFace() {
   face::Face face;
@@ -349,6 +461,8 @@ face::Face buildFace() {
   buildHead(face);
   buildFolds(face);
   buildWrinkles(face);
+  buildTongue(face);
+  buildLipSeal(face);
   // The skin's look: oily T-zone and flushed cheeks, from the eyes' landmarks.
   face.skinZones = face::skinZonesFromLandmarks(face);
   return face;
