@@ -62,6 +62,9 @@ MouthShape parseShape(core::TomlTable& t, const RigLimits& rig, const core::Toml
   t.read("closure", shape.closure);
   t.read("upper_lid", shape.upperLid, {-1.0, 1.0});
   t.read("lower_lid", shape.lowerLid, {-1.0, 1.0});
+  t.read("tongue_tip", shape.tongueTip, {0.0, 1.0});
+  t.read("tongue_back", shape.tongueBack, {0.0, 1.0});
+  t.read("lip_seal", shape.lipSeal, {0.0, 1.0});
   t.read("note", shape.note);
   t.finish();
   return shape;

@@ -61,6 +61,15 @@ struct MouthShape {
   /// core::FaceState::Lids; the frame rule adds the expressions' and clamps.
   float upperLid = 0.0f;
   float lowerLid = 0.0f;
+  /// Keys tongue_tip / tongue_back (default 0): the tongue the shape asks for, 0..1 as
+  /// core::FaceState::Tongue (t d n l r tip 1, k g back 1, open vowels 0). The letter's
+  /// own: expressions never move the tongue and coarticulation keeps it.
+  float tongueTip = 0.0f;
+  float tongueBack = 0.0f;
+  /// Key lip_seal (default 0): the lips pressed together, 0..1 as core::FaceState::lipSeal
+  /// (b m p 1, so they close with the jaw a few millimetres open). The letter's own, like
+  /// the tongue.
+  float lipSeal = 0.0f;
   core::SourceLoc loc;              ///< where the shape is defined
 };
 

@@ -76,6 +76,35 @@ TEST(Letters, ExpressionJawShareIsReadAndChecked) {
   EXPECT_THAT(firstError(minimal("jaw_deg = 1.0\nexpression_jaw = 1.5")), HasSubstr("expression_jaw = 1.5 is out of range"));
 }
 
+TEST(Letters, TongueAndLipSealAreReadAndChecked) {
+  const RigLimits rig = standardRig();
+  const LetterDatabase db =
+      LetterDatabase::parse(minimal("jaw_deg = 1.0\ntongue_tip = 0.75\ntongue_back = 0.25\nlip_seal = 1"), "t", rig);
+  EXPECT_FLOAT_EQ(db.shape(0).tongueTip, 0.75f);
+  EXPECT_FLOAT_EQ(db.shape(0).tongueBack, 0.25f);
+  EXPECT_FLOAT_EQ(db.shape(0).lipSeal, 1.0f);
+  const LetterDatabase plain = LetterDatabase::parse(minimal(), "t", rig);
+  EXPECT_FLOAT_EQ(plain.shape(0).tongueTip, 0.0f);
+  EXPECT_FLOAT_EQ(plain.shape(0).lipSeal, 0.0f);
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1.0\ntongue_tip = 1.5")), HasSubstr("tongue_tip = 1.5 is out of range (0 to 1)"));
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1.0\nlip_seal = -1")), HasSubstr("lip_seal = -1 is out of range (0 to 1)"));
+}
+
+TEST(Letters, TheBundledTongueAndSeal) {
+  // t d n l r put the tip on the ridge, k g the back on the palate, a lies low, b m p seal.
+  const LetterDatabase db = LetterDatabase::load(defaultLettersPath(), standardRig());
+  for (char32_t c : {U't', U'd', U'n', U'l', U'r'}) EXPECT_FLOAT_EQ(db.shape(db.letter(c)->shape).tongueTip, 1.0f);
+  for (char32_t c : {U'k', U'g'}) EXPECT_FLOAT_EQ(db.shape(db.letter(c)->shape).tongueBack, 1.0f);
+  for (char32_t c : {U's', U'z', U'ş', U'ç', U'c', U'j'}) {
+    const float tip = db.shape(db.letter(c)->shape).tongueTip;
+    EXPECT_GT(tip, 0.3f);
+    EXPECT_LT(tip, 1.0f);
+  }
+  EXPECT_FLOAT_EQ(db.shape(db.letter(U'a')->shape).tongueTip, 0.0f);
+  EXPECT_FLOAT_EQ(db.shape(db.letter(U'a')->shape).tongueBack, 0.0f);
+  for (char32_t c : {U'b', U'm', U'p'}) EXPECT_FLOAT_EQ(db.shape(db.letter(c)->shape).lipSeal, 1.0f);
+}
+
 TEST(Letters, AboutTwentySoundDefinitions) {
   EXPECT_GE(bundled().shapes().size(), 16u);
   EXPECT_LE(bundled().shapes().size(), 24u);
@@ -132,7 +161,8 @@ TEST(Letters, ErrorsNameTheirPlace) {
             "letters.toml:3:1: unknown key \"jaw_degs\" in [shapes.x] (did you mean \"jaw_deg\"?)");
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\nopen = 2")),
             "letters.toml:3:1: unknown key \"open\" in [shapes.x]; "
-            "expected one of: jaw_deg, muscles, hold, coarticulation, expression_jaw, closure, upper_lid, lower_lid, note");
+            "expected one of: jaw_deg, muscles, hold, coarticulation, expression_jaw, closure, upper_lid, lower_lid, "
+            "tongue_tip, tongue_back, lip_seal, note");
   EXPECT_EQ(firstError(minimal("jaw_deg = 1\nmuscles = { risorious_l = 0.2 }")),
             "letters.toml:3:13: unknown muscle \"risorious_l\" in [shapes.x.muscles] (did you mean \"risorius_l\"?)");
   EXPECT_EQ(firstError(minimal("jaw_deg = \"wide\"")),

@@ -56,6 +56,9 @@ core::FaceState combineKey(const MouthShape& shape, const ExpressionSum& express
   // The lids add like an ordinary muscle, the same for both eyes.
   auto lid = [](float shapeValue, float e) { return std::clamp(shapeValue + (std::isfinite(e) ? e : 0.0f), -1.0f, 1.0f); };
   for (core::FaceState::Lids& l : key.lids) l = {lid(shape.upperLid, expressions.upperLid), lid(shape.lowerLid, expressions.lowerLid)};
+  // The tongue and the lip seal are the letter's alone.
+  key.tongue = {shape.tongueTip, shape.tongueBack};
+  key.lipSeal = shape.lipSeal;
   return key;
 }
 

@@ -48,6 +48,9 @@ namespace faceanim::anim {
 ///
 ///     upper = clamp(S_upper + E_upper),   lower = clamp(S_lower + E_lower).
 ///
+/// The tongue (tongue_tip, tongue_back) and the lip seal (lip_seal) are the shape's
+/// alone: expressions never move the tongue, and a bilabial seals whatever the face shows.
+///
 /// A frame at time t between keyframes A and B blends the combined keyframes rule(K, E),
 /// with E taken at the frame's own time, so expression ramps stay smooth across keyframes
 /// and each keyframe shows exactly rule(K, E). Channel by channel, by the interpolation

@@ -65,6 +65,26 @@ TEST(Speech, FramesBlendTheCombinedKeyframesAndTheJaw) {
   EXPECT_EQ(mid.gazeDeg.x, 0.0f);
 }
 
+TEST(Speech, TheTongueAndTheSealAreTheLettersAndBlend) {
+  const RigLimits rig = smallRig();
+  MouthShape t = shape({0.0f, 0.0f, 0.0f}, {false, false, false}, 3.0f);
+  t.tongueTip = 1.0f;
+  MouthShape b = shape({0.6f, 0.0f, 0.0f}, {true, true, false}, 2.2f);
+  b.lipSeal = 1.0f;
+  b.tongueBack = 0.5f;
+  // A smile, however strong, moves neither.
+  const ExpressionSum smile{{0.0f, 1.0f, 0.0f}, 5.0f, 0.0f, 0.0f};
+  const core::FaceState kt = combineKey(t, smile, rig);
+  EXPECT_FLOAT_EQ(kt.tongue.tip, 1.0f);
+  EXPECT_FLOAT_EQ(kt.tongue.back, 0.0f);
+  EXPECT_FLOAT_EQ(kt.lipSeal, 0.0f);
+  const core::FaceState mid = composeFrame(t, b, 0.25f, smile, rig);
+  EXPECT_FLOAT_EQ(mid.tongue.tip, 0.75f);
+  EXPECT_FLOAT_EQ(mid.tongue.back, 0.125f);
+  EXPECT_FLOAT_EQ(mid.lipSeal, 0.25f);
+  EXPECT_FLOAT_EQ(composeFrame(t, b, 1.0f, smile, rig).lipSeal, 1.0f);
+}
+
 TEST(Speech, ExpressionMusclesNeverMoveTheJaw) {
   const RigLimits rig = smallRig();
   const MouthShape a = shape({0.0f, 0.0f, 0.0f}, {false, false, false}, 3.0f);
@@ -293,6 +313,15 @@ TEST(SpeechTrack, ConsonantsTakeOnTheVowelsAroundThem) {
     }
   }
   EXPECT_EQ(seenN, 2);
+  // The tongue and the seal stay the letter's own: the n keeps its tip on the ridge
+  // between two a's.
+  for (size_t k = 0; k < timeline.keyframes().size(); ++k) {
+    if (timeline.keyframes()[k].letter != U'n') continue;
+    EXPECT_FLOAT_EQ(shapes[k].tongueTip, n.tongueTip);
+    EXPECT_FLOAT_EQ(shapes[k].tongueBack, n.tongueBack);
+    EXPECT_FLOAT_EQ(shapes[k].lipSeal, n.lipSeal);
+  }
+  EXPECT_FLOAT_EQ(n.tongueTip, 1.0f);
   // Vowels and labials are anchors: they keep their own shapes.
   for (size_t k = 0; k < timeline.keyframes().size(); ++k) {
     if (timeline.keyframes()[k].letter == U'a') {

@@ -46,8 +46,9 @@ struct SpeechTrack {
 /// pause its pause shape; rest the rest shape), with coarticulation: a shape with
 /// coarticulation c > 0 (t d n l r k g h y s z …) becomes (1 − c)·itself + c·(the mean of
 /// the nearest "anchor" sounds on each side within the phrase: letters whose shapes have
-/// c = 0, the vowels and the labials), contractions and jaw alike; held muscles stay the
-/// letter's own. So "ana" keeps the jaw open through the n, as a speaker's does, instead
+/// c = 0, the vowels and the labials), contractions and jaw alike; held muscles, the
+/// tongue and the lip seal stay the letter's own (a t keeps its tip on the ridge between
+/// two a's). So "ana" keeps the jaw open through the n, as a speaker's does, instead
 /// of snapping shut on every consonant. Each keeps its database name.
 std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDatabase& letters);
 
