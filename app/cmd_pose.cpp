@@ -14,7 +14,8 @@
 //   3. --lids UPPER,LOWER (both eyes, -1..1 each, else an error), replacing the lids of
 //      steps 1-2; --jaw DEGREES (0..jaw.maxOpenDeg, else an error), --gaze X,Y (degrees, within
 //      deform::kMaxGazeYawDeg / kMaxGazePitchDeg, else an error) and --head YAW,PITCH,ROLL
-//      (degrees, each within ±deform::kMaxHeadDeg, else an error).
+//      (degrees, each within ±deform::kMaxHeadDeg, else an error); --tongue TIP,BACK (0..1
+//      each, else an error), replacing the letter's tongue.
 // A new source of muscle values slots in as another step in buildState() below.
 
 #include <fmt/format.h>
@@ -57,6 +58,7 @@ struct PoseOptions {
   std::string gaze;                      ///< X,Y
   std::string lids;                      ///< UPPER,LOWER
   std::string head;                      ///< YAW,PITCH,ROLL
+  std::string tongue;                    ///< TIP,BACK
   std::string exportObj;
   std::string image;
   std::string scene;
@@ -204,6 +206,14 @@ core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
       throw core::InputError(fmt::format("--lids: error: {},{} is outside -1..1", u, l));
     for (core::FaceState::Lids& lid : state.lids) lid = {u, l};
   }
+  if (!o.tongue.empty()) {
+    const auto tb = parseNumbers<2>(o.tongue);
+    if (!tb) throw core::InputError(fmt::format("--tongue: error: expected TIP,BACK, got '{}'", o.tongue));
+    const auto [t, b] = *tb;
+    if (t < 0.0f || t > 1.0f || b < 0.0f || b > 1.0f)
+      throw core::InputError(fmt::format("--tongue: error: {},{} is outside 0..1", t, b));
+    state.tongue = {t, b};
+  }
   return state;
 }
 
@@ -258,6 +268,10 @@ void addPoseCommand(CLI::App& app, int& status) {
                   "UPPER,LOWER: both eyes' lids, -1..1 each (upper -1 shut, +1 raised; lower +1 "
                   "raised and tightened, -1 dropped), replacing the expressions' and the letter's")
       ->type_name("UPPER,LOWER");
+  cmd->add_option("--tongue", o->tongue,
+                  "TIP,BACK: the tongue, 0..1 each (tip 1 on the alveolar ridge, back 1 against the "
+                  "palate), replacing the letter's")
+      ->type_name("TIP,BACK");
   cmd->add_option("--gaze", o->gaze, "X,Y: where both eyes look, degrees right and up")
       ->type_name("X,Y");
   cmd->add_option("--head", o->head,

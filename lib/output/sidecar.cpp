@@ -50,6 +50,7 @@ nlohmann::json toJson(const anim::SpeechTrack& track, const Sidecar& s) {
     j["head"] = {{"yaw_deg", rounded(f.state.headDeg.x, 3)},
                  {"pitch_deg", rounded(f.state.headDeg.y, 3)},
                  {"roll_deg", rounded(f.state.headDeg.z, 3)}};
+    j["tongue"] = {{"tip", rounded(f.state.tongue.tip, 3)}, {"back", rounded(f.state.tongue.back, 3)}};
     frames.push_back(std::move(j));
   }
   doc["frames"] = std::move(frames);

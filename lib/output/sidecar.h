@@ -32,7 +32,7 @@ struct Sidecar {
 /// frames[]: index (1-based, the number in the file name), file (relative to the
 /// sidecar's folder), time_s, letter, kind, shape, source, keyframe, fraction,
 /// expressions (NAME → degree), jaw_deg, blink (0..1), gaze {yaw_deg, pitch_deg} (the eyes
-/// in the head), head {yaw_deg, pitch_deg, roll_deg}.
+/// in the head), head {yaw_deg, pitch_deg, roll_deg}, tongue {tip, back} (0..1).
 nlohmann::json toJson(const anim::SpeechTrack& track, const Sidecar& sidecar);
 
 /// Writes a JSON document to `path` through a temporary file in the same folder and a
