@@ -2,6 +2,9 @@
 # of the letter shapes on the deformed default face.
 faceanim_add_test(faceanim_shapes_test shapes_test.cpp)
 target_link_libraries(faceanim_shapes_test PRIVATE faceanim_anim faceanim_face faceanim_deform)
+# The tongue on the deformed default face: reaches its targets, never through the teeth.
+faceanim_add_test(faceanim_tongue_test tongue_test.cpp)
+target_link_libraries(faceanim_tongue_test PRIVATE faceanim_anim faceanim_face faceanim_deform)
 
 faceanim_add_test(faceanim_say_test say_test.cpp LABELS e2e)
 target_link_libraries(faceanim_say_test PRIVATE nlohmann_json::nlohmann_json)

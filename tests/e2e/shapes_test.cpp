@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "anim/expressions.h"
 #include "anim/letters.h"
@@ -41,6 +42,12 @@ constexpr float kClosedGapMm = 1.0f;
 /// the jaw 2-5 mm open (lips sealed by the orbicularis, as real speakers do), which
 /// shortens the move; then this goes back towards 10 mm.
 constexpr float kMaxStepMm = 16.5f;
+/// The largest distance a tongue vertex may travel between two frames at 25 fps (mm).
+/// The tongue's tip crosses the mouth from the floor, where an open vowel's jaw carries
+/// it, to the alveolar ridge within one consonant (t after a: ~26 mm in 65 ms), so one
+/// 40 ms frame takes a large share of it. The bound catches a tongue that jumps (a
+/// missing keyframe, a weight of the wrong sign) rather than a measured human speed.
+constexpr float kMaxTongueStepMm = 20.0f;
 /// Lips-material vertices below this height (mm, the origin is at the eyes) are the mouth.
 constexpr float kBelowNoseMm = -45.0f;
 
@@ -152,6 +159,27 @@ TEST(Shapes, BmpCloseTheLips) {
   for (char32_t c : {U'b', U'm', U'p'}) {
     const MouthMeasure m = letterMouth(c);
     EXPECT_LT(m.gapMm, kClosedGapMm) << "letter " << static_cast<unsigned>(c);
+  }
+}
+
+TEST(Shapes, BmpSealTheLipsWithTheJawOpen) {
+  // face-facts: "p b m closed and pressed with the jaw at 2-5 mm". The incisal opening
+  // is how far the lower incisors' edge has moved from the shut jaw; the lips stay
+  // sealed (the lip seal takes them out of the jaw's turn, the chin takes the opening).
+  const Fixture& fx = fixture();
+  glm::vec3 edge{0.0f, -1e9f, 0.0f};
+  for (const glm::vec3& p : fx.face.lowerTeeth.positions)
+    if (std::abs(p.x) < 1.0f && p.y > edge.y) edge = p;
+  for (char32_t c : {U'b', U'm', U'p'}) {
+    const anim::MouthShape& s = fx.letters.shape(fx.letters.letter(c)->shape);
+    const deform::Pose pose = fx.deformer->deform(anim::composeFrame(s, s, 1.0f, {}, fx.rig));
+    const float incisalMm = glm::distance(glm::vec3(pose.lowerTeeth * glm::vec4(edge, 1.0f)), edge);
+    EXPECT_GE(incisalMm, 2.0f) << static_cast<unsigned>(c);
+    EXPECT_LE(incisalMm, 5.0f) << static_cast<unsigned>(c);
+    const float gap = measure(pose).gapMm;
+    EXPECT_NEAR(gap, 0.0f, 0.5f) << static_cast<unsigned>(c);
+    RecordProperty(fmt::format("bmp_incisal_mm_{}", static_cast<unsigned>(c)), std::to_string(incisalMm));
+    RecordProperty(fmt::format("bmp_lip_gap_mm_{}", static_cast<unsigned>(c)), std::to_string(gap));
   }
 }
 
@@ -323,26 +351,34 @@ TEST(Shapes, NoVertexJumpsBetweenFramesOfThePapersExample) {
   ASSERT_FALSE(diags.hasErrors());
   const anim::SpeechTrack track = anim::buildSpeechTrack(script, fx.letters, fx.expressions, fx.rig, 25.0);
   ASSERT_GT(track.frames.size(), 20u);
+  // The tongue is measured on its own (an articulator inside the mouth, faster than
+  // the lips and mostly hidden by them): kMaxTongueStepMm.
+  std::vector<bool> tongue(fx.face.skin.positions.size(), false);
+  for (size_t t = 0; t < fx.face.skin.triangles.size(); ++t)
+    if (fx.face.skin.materials[t] == face::Material::kTongue)
+      for (int k = 0; k < 3; ++k) tongue[fx.face.skin.triangles[t][k]] = true;
   deform::Pose prev = fx.deformer->deform(track.frames[0].state);
-  float worst = 0.0f;
-  size_t worstFrame = 0;
-  size_t worstVertex = 0;
+  struct Worst {
+    float mm = 0.0f;
+    size_t frame = 0, vertex = 0;
+  };
+  Worst skin, tip;
   for (size_t i = 1; i < track.frames.size(); ++i) {
     deform::Pose cur = fx.deformer->deform(track.frames[i].state);
     for (size_t v = 0; v < cur.skinPositions.size(); ++v) {
       const float d = glm::length(cur.skinPositions[v] - prev.skinPositions[v]);
-      if (d > worst) {
-        worst = d;
-        worstFrame = i + 1;
-        worstVertex = v;
-      }
+      Worst& w = tongue[v] ? tip : skin;
+      if (d > w.mm) w = {d, i + 1, v};
     }
     prev = std::move(cur);
   }
-  const glm::vec3 at = fx.face.skin.positions[worstVertex];
-  EXPECT_LT(worst, kMaxStepMm) << "at frame " << worstFrame << ", vertex " << worstVertex << " at rest ("
-                               << at.x << ", " << at.y << ", " << at.z << ")";
-  RecordProperty("max_vertex_step_mm", std::to_string(worst));
+  for (const auto& [w, bound, what] : {std::tuple{skin, kMaxStepMm, "skin"}, std::tuple{tip, kMaxTongueStepMm, "tongue"}}) {
+    const glm::vec3 at = fx.face.skin.positions[w.vertex];
+    EXPECT_LT(w.mm, bound) << what << " at frame " << w.frame << " (" << track.frames[w.frame - 1].letter << "), vertex "
+                           << w.vertex << " at rest (" << at.x << ", " << at.y << ", " << at.z << ")";
+  }
+  RecordProperty("max_vertex_step_mm", std::to_string(skin.mm));
+  RecordProperty("max_tongue_step_mm", std::to_string(tip.mm));
 }
 
 }  // namespace
