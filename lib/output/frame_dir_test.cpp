@@ -159,6 +159,7 @@ TEST_F(TempDir, SidecarSchema) {
   f.fraction = 1.0;
   f.expressions = {{"SMILE", 3.0}};
   f.state.jawDeg = 1.6f;
+  f.state.tongue = {0.25f, 0.5f};
   track.frames = {f, f};
   Sidecar s;
   s.format = ImageFormat::kPng;
@@ -179,6 +180,8 @@ TEST_F(TempDir, SidecarSchema) {
   EXPECT_EQ(j["keyframe"], true);
   EXPECT_DOUBLE_EQ(j["expressions"]["SMILE"].get<double>(), 3.0);
   EXPECT_DOUBLE_EQ(j["jaw_deg"].get<double>(), 1.6);
+  EXPECT_DOUBLE_EQ(j["tongue"]["tip"].get<double>(), 0.25);
+  EXPECT_DOUBLE_EQ(j["tongue"]["back"].get<double>(), 0.5);
   // Written through a temporary file: nothing else is left in the folder.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
 }

@@ -109,10 +109,11 @@ TEST_F(Say, FrameCountMatchesDurationTimesFps) {
     std::snprintf(name, sizeof name, "frame_%05d.png", i + 1);
     EXPECT_EQ(f["file"], name);
     EXPECT_NEAR(f["time_s"].get<double>(), i / 25.0, 1e-6);
-    for (const char* key : {"letter", "source", "keyframe", "expressions", "jaw_deg", "blink", "gaze", "head"})
+    for (const char* key : {"letter", "source", "keyframe", "expressions", "jaw_deg", "blink", "gaze", "head", "tongue"})
       EXPECT_TRUE(f.contains(key)) << key;
     for (const char* key : {"yaw_deg", "pitch_deg"}) EXPECT_TRUE(f["gaze"].contains(key)) << key;
     for (const char* key : {"yaw_deg", "pitch_deg", "roll_deg"}) EXPECT_TRUE(f["head"].contains(key)) << key;
+    for (const char* key : {"tip", "back"}) EXPECT_TRUE(f["tongue"].contains(key)) << key;
   }
 }
 
