@@ -38,9 +38,12 @@ constexpr float kClosedGapMm = 1.0f;
 /// (jaw 0.15° -> 8°) in that time. The paper's cosine scheme covers s(40/50) ≈ 0.87 of it
 /// in one frame (12.7 mm, b of "araban"); the smooth default, which must start from the
 /// held closure and arrive at the "a" (an extremum) with zero speed, puts 0.92 of it
-/// into the frame around the middle of the move (16.0 mm). The fix is the closure with
-/// the jaw 2-5 mm open (lips sealed by the orbicularis, as real speakers do), which
-/// shortens the move; then this goes back towards 10 mm.
+/// into the frame around the middle of the move (16.0 mm). b m p now seal the lips with
+/// the jaw 2.2° (3.4 mm) open (FaceState::lipSeal), which shortens the chin's move, but
+/// the sealed lower lip still travels its whole way (0 -> 8°, and from the closure's
+/// light press to the a's depressor): 15.98 mm at 25 fps with the smooth default, in the
+/// b -> a of "merhaba". What is left is the 50 ms release itself (a longer release, or
+/// the lip starting to part within the hold, would bring it back towards 10 mm).
 constexpr float kMaxStepMm = 16.5f;
 /// The largest distance a tongue vertex may travel between two frames at 25 fps (mm).
 /// The tongue's tip crosses the mouth from the floor, where an open vowel's jaw carries
