@@ -16,7 +16,8 @@ namespace faceanim::facegen {
 /// and wrinkles, the head's neck pivot and weights. Deterministic.
 face::Face buildFace();
 
-/// Skin part of the head (the zipper and ring code in mesher.cpp).
+/// Skin part of the head, its lid rig and the jaw weights, regions, tags and mirror
+/// pairs of its vertices (mesher.cpp runs the stages of skin_stages.h).
 void buildSkin(face::Face& face);
 /// Upper and lower teeth with their gums, and the eyeball (parts.cpp).
 void buildParts(face::Face& face);

@@ -16,8 +16,6 @@ using face::TriMesh;
 using glm::uvec3;
 using glm::vec3;
 
-constexpr float kPi = 3.14159265358979f;
-
 float spow(float v, float e) { return (v < 0.0f ? -1.0f : 1.0f) * std::pow(std::abs(v), e); }
 
 /// Mirrors every vertex and triangle of `mesh` into x > 0 (the meshes are built for the

@@ -9,8 +9,6 @@ namespace {
 
 using glm::vec3;
 
-constexpr float kPi = 3.14159265358979f;
-
 // Signed-distance style primitives (approximate distances are enough: the mesher only
 // needs the zero set and a field that grows roughly like a distance near it).
 
@@ -59,8 +57,8 @@ float segmentSide(const glm::vec2& p, const glm::vec2& a, const glm::vec2& b, fl
 /// throat runs from under the chin (z ≈ −38) down and back to the sternal notch
 /// (z ≈ −54) and the nape from under the skull down and back to the shoulders. The
 /// sternocleidomastoids run from behind the ears to the sternum, the trapezius from the
-/// nape out to the shoulders; the chest and shoulders are cut flat below the portrait
-/// frame (y −290). q is on the x ≥ 0 side.
+/// nape out to the shoulders; the chest and shoulders are cut flat at the portrait
+/// frame's bottom (kBustCutY). q is on the x ≥ 0 side.
 float neckField(const vec3& q) {
   const float zc = neckAxisZ(q.y);
   // Slimmer under the jaw (the submandibular hollow), so that the mandible's border
@@ -81,7 +79,7 @@ float neckField(const vec3& q) {
   float bust = ellipsoid(q, {0.0f, -295.0f, -100.0f}, {165.0f, 75.0f, 82.0f});
   bust = smin(bust, ellipsoid(q, {160.0f, -262.0f, -102.0f}, {38.0f, 42.0f, 46.0f}), 20.0f);
   neck = smin(neck, bust, 30.0f);
-  return std::max(neck, -(q.y + 290.0f));
+  return std::max(neck, -(q.y - kBustCutY));
 }
 
 // --- the lips (offsets in mm, added in front of the muzzle) ---------------------------
@@ -183,41 +181,21 @@ float lowerVermilionHeight(float x) {
 float headAzimuth(const vec3& p) { return std::atan2(p.x, p.z - kHeadAxisZ); }
 
 float hairlineY(float azimuthRad) {
-  // Through knots in |azimuth|: forehead, temples, sideburns in front of the ears,
-  // above the ears, the nape.
-  // An adult man's: a slight recession at each temple (the line rises ~4 mm over the
-  // outer third of the forehead before it turns down to the temples), and a gentle
-  // waviness (±0.7 mm, a few cm long) so that it is not drawn with a ruler.
-  // The sideburn: a strip ~12 mm wide in front of the ear, squared off at the bottom.
-  static constexpr float kAz[] = {0.0f, 0.25f, 0.48f, 0.62f, 0.9f, 1.16f, 1.22f, 1.33f, 1.39f, 1.5f, 2.05f, 2.4f, 3.15f};
-  static constexpr float kY[] = {75.0f, 75.8f, 79.0f, 75.5f, 60.0f, 38.0f, 6.0f, 3.0f, 20.0f, 24.0f, 24.0f, -18.0f, -52.0f};
-  constexpr int kN = static_cast<int>(sizeof(kAz) / sizeof(kAz[0]));
+  // Through the knots of landmarks.h in |azimuth|, with a gentle waviness (±0.7 mm, a
+  // few cm long) so that it is not drawn with a ruler.
+  constexpr int kN = static_cast<int>(sizeof(kHairlineY) / sizeof(kHairlineY[0]));
   const float a = std::abs(azimuthRad);
   const float wave = 0.7f * std::sin(9.0f * a + 0.6f) * (1.0f - smoothstep(1.1f, 1.3f, a));
   for (int i = 0; i + 1 < kN; ++i) {
-    if (a <= kAz[i + 1]) {
+    if (a <= kHairlineAzimuthRad[i + 1]) {
       // Smooth between the knots (a cosine ease) so that the line has no corners.
-      const float t = (a - kAz[i]) / (kAz[i + 1] - kAz[i]);
+      const float t = (a - kHairlineAzimuthRad[i]) / (kHairlineAzimuthRad[i + 1] - kHairlineAzimuthRad[i]);
       const float e = 0.5f - 0.5f * std::cos(kPi * t);
       const float lin = i >= 5 && i <= 7 ? t : e;  // the sideburn's edges stay straight
-      return kY[i] + lin * (kY[i + 1] - kY[i]) + wave;
+      return kHairlineY[i] + lin * (kHairlineY[i + 1] - kHairlineY[i]) + wave;
     }
   }
-  return kY[kN - 1];
-}
-
-bool inBrow(float x, float y) {
-  const float ax = std::abs(x);
-  // Brow from the inner end (x 16) through the peak at ~0.95 eye widths from the inner
-  // canthus (x ≈ 44) to the tail (x 52) (face-facts.md, "Profile").
-  if (ax < 15.0f || ax > 53.0f) return false;
-  const float t = (ax - 15.0f) / 38.0f;
-  const float lower = 11.5f + 4.0f * t + 1.0f * std::sin(t * kPi) ;
-  const float peak = 1.0f - std::abs(ax - 44.0f) / 30.0f;
-  float upper = 19.5f + 3.5f * peak;
-  if (ax > 46.0f) upper -= (ax - 46.0f) * 0.9f;
-  if (ax < 20.0f) upper -= (20.0f - ax) * 0.2f;
-  return y > lower && y < upper;
+  return kHairlineY[kN - 1];
 }
 
 float headField(const vec3& p) {
@@ -259,14 +237,14 @@ float headField(const vec3& p) {
   // Neck and shoulders, blended into the skull with a smaller width than the jaw so that
   // the jaw line and the under-chin stay crisp.
   d = smin(d, neckField(q), 10.0f);
-  // The ears are shells of their own (mesher.cpp, addEar), sunk into the side of the head.
+  // The ears are shells of their own (ear.cpp), sunk into the side of the head.
   // Eye sockets: the orbits recede around the eyeballs; the lids are shaped separately.
   d = ssub(d, ellipsoid(q, {kEyeX, 0.5f, 3.5f}, {16.5f, 12.5f, 11.0f}), 5.0f);
   // The nose, blended into the face.
   d = smin(d, noseField(p), 5.0f);
   // Nostrils: shallow hollows in the nose's underside either side of the columella,
   // set back under the tip lobule so that the front view does not see into them (the
-  // mesher lines them with a dark oval); the alar crease round each wing.
+  // mesher lines them with a dark lens, nostril.cpp); the alar crease round each wing.
   d = ssub(d, ellipsoid(q, {7.0f, -43.8f, 21.0f}, {2.5f, 1.6f, 4.0f}), 1.5f);
   d = ssub(d, alarGroove(q), 1.2f);
 
