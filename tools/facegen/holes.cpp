@@ -32,9 +32,13 @@ using glm::vec3;
 constexpr float kHoleMarginMm = 1.8f;
 /// Steps in a hole's edge this close to its loops make the zipper's triangles fold.
 constexpr float kStepNearLoopMm = 9.0f;
+/// Only grid vertices in front of this depth can lie in a hole (the outlines are front
+/// views; the back of the head overlaps them).
+constexpr float kHoleBehindZ = -25.0f;
 /// The centre the mouth's seam is zipped round (front view).
 constexpr vec2 kMouthSeamCentre{0.0f, kStomionY - 3.0f};
 
+/// Whether p lies inside the closed polygon `poly` (even-odd rule).
 bool pointInPolygon(const vec2& p, const std::vector<vec2>& poly) {
   bool in = false;
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
@@ -44,6 +48,7 @@ bool pointInPolygon(const vec2& p, const std::vector<vec2>& poly) {
   return in;
 }
 
+/// The distance from p to the nearest edge of the closed polygon `poly`.
 float distToPolygon(const vec2& p, const std::vector<vec2>& poly) {
   float best = 1e9f;
   for (std::size_t i = 0, j = poly.size() - 1; i < poly.size(); j = i++) {
@@ -172,10 +177,9 @@ void relaxEyeSeam(HalfMesh& h, const std::vector<std::uint32_t>& holeEdge, std::
   }
 }
 
-/// Whether a grid vertex at p lies in the hole of the outline `poly` (only vertices on
-/// the front of the head can).
+/// Whether a grid vertex at p lies in the hole of the outline `poly`.
 bool inHole(const vec3& p, const std::vector<vec2>& poly) {
-  if (p.z < -25.0f) return false;
+  if (p.z < kHoleBehindZ) return false;
   const vec2 xy{p.x, p.y};
   return pointInPolygon(xy, poly) || distToPolygon(xy, poly) < kHoleMarginMm;
 }
