@@ -1,17 +1,16 @@
 // The right ear (the left is its mirror): a closed shell of its own whose inner half is
 // sunk into the side of the head (the grid's cells, ~6 mm, are too coarse for an ear's
 // folds). Its lateral face is a polar grid round the concha, rings running parallel to
-// the outline, with the simple forms of an auricle: the concha's bowl sinking into the head behind the
-// tragus, the antihelix ridge, the scapha's groove, the helix's rolled rim and the
-// solid lobe; the plate stands off the head more at the back (the auricle's ~25°
-// protrusion). Length ~62 mm from the brow's level to the nose base's, width ~35,
-// tilted back kEarTiltDeg, behind the jaw joint (face-facts.md).
+// the outline, with the simple forms of an auricle: the concha's bowl sinking into the head behind
+// the tragus, the antihelix ridge, the scapha's groove, the helix's rolled rim and the solid lobe;
+// the plate stands off the head more at the back (the auricle's ~25° protrusion). Length ~62 mm
+// from the brow's level to the nose base's, width ~35, tilted back kEarTiltDeg, behind the jaw
+// joint (face-facts.md).
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <glm/geometric.hpp>
+#include <vector>
 
 #include "sculpt.h"
 #include "skin_stages.h"
@@ -32,9 +31,9 @@ void addEar(HalfMesh& h) {
   constexpr float kMedialS[] = {0.8f};
   constexpr int kMedial = static_cast<int>(sizeof(kMedialS) / sizeof(kMedialS[0]));
   const float tilt = degToRad(kEarTiltDeg);
-  const vec3 up{0.0f, std::cos(tilt), -std::sin(tilt)};  // U: along the ear, top leaning back
+  const vec3 up{0.0f, std::cos(tilt), -std::sin(tilt)};     // U: along the ear, top leaning back
   const vec3 back{0.0f, -std::sin(tilt), -std::cos(tilt)};  // V: across it, towards the back
-  const vec3 out{-1.0f, 0.0f, 0.0f};                     // W: away from the head
+  const vec3 out{-1.0f, 0.0f, 0.0f};                        // W: away from the head
   // The concha's centre, on the side of the head (the ear canal's opening).
   const vec3 centre = castInward({0.0f, kEarCanalY, kEarCanalZ}, out, 150.0f);
   auto gauss = [](float x, float sigma) { return std::exp(-(x * x) / (2.0f * sigma * sigma)); };
@@ -68,12 +67,14 @@ void addEar(HalfMesh& h) {
     // groove, the helix's rim, and the rim's edge curling back.
     const float antihelix = 3.4f * gauss(s - 0.56f, 0.07f) * (1.0f - front) * (1.0f - lobe);
     const float tragus = 3.5f * gauss(s - 0.5f, 0.1f) * front * (1.0f - lobe);
-    const float scapha = -1.5f * gauss(s - 0.72f, 0.08f) * (1.0f - front) * (1.0f - lobe);  // wider, not a crack
+    const float scapha =
+        -1.5f * gauss(s - 0.72f, 0.08f) * (1.0f - front) * (1.0f - lobe);  // wider, not a crack
     const float rim = 3.5f * gauss(s - 0.87f, 0.07f) * (1.0f - lobe * 0.6f) * (1.0f - 0.7f * front);
     const float edge = -2.5f * smoothstep(0.9f, 1.0f, s);
     // The lobe is solid: no bowl below the antitragus, a soft cushion instead.
     const float cushion = base + 2.5f * std::sin(kPi * std::clamp((s - 0.3f) / 0.7f, 0.0f, 1.0f));
-    const float upper = std::max(bowl, s > 0.4f ? base : bowl) + antihelix + tragus + scapha + rim + edge;
+    const float upper =
+        std::max(bowl, s > 0.4f ? base : bowl) + antihelix + tragus + scapha + rim + edge;
     return upper * (1.0f - lobe) + (std::max(bowl, cushion) + edge) * lobe;
   };
   auto point = [&](float s, float a, bool medial) {
@@ -90,14 +91,17 @@ void addEar(HalfMesh& h) {
   };
   auto angle = [](int m) { return 2.0f * kPi * static_cast<float>(m) / kAround; };
   std::vector<std::vector<std::uint32_t>> rings;
-  const std::uint32_t latPole = h.add(centre + (0.3f * standOff(0.0f, 0.0f) - 1.6f) * out, false, Part::kEar);
+  const std::uint32_t latPole =
+      h.add(centre + (0.3f * standOff(0.0f, 0.0f) - 1.6f) * out, false, Part::kEar);
   for (int k = 0; k < kRings; ++k) {
     rings.emplace_back();
-    for (int m = 0; m < kAround; ++m) rings.back().push_back(h.add(point(kRingS[k], angle(m), false), false, Part::kEar));
+    for (int m = 0; m < kAround; ++m)
+      rings.back().push_back(h.add(point(kRingS[k], angle(m), false), false, Part::kEar));
   }
   for (int k = 0; k < kMedial; ++k) {
     rings.emplace_back();
-    for (int m = 0; m < kAround; ++m) rings.back().push_back(h.add(point(kMedialS[k], angle(m), true), false, Part::kEar));
+    for (int m = 0; m < kAround; ++m)
+      rings.back().push_back(h.add(point(kMedialS[k], angle(m), true), false, Part::kEar));
   }
   const std::uint32_t medPole = h.add(centre + (-10.0f) * out, false, Part::kEar);
   // Triangles, then their winding from the shell's volume (outwards: positive).
@@ -113,10 +117,13 @@ void addEar(HalfMesh& h) {
   }
   float volume = 0.0f;
   for (const uvec3& tr : t)
-    volume += glm::dot(h.pos[tr.x] - centre, glm::cross(h.pos[tr.y] - centre, h.pos[tr.z] - centre));
+    volume +=
+        glm::dot(h.pos[tr.x] - centre, glm::cross(h.pos[tr.y] - centre, h.pos[tr.z] - centre));
   for (const uvec3& tr : t) {
-    if (volume > 0.0f) h.tri(tr.x, tr.y, tr.z, Material::kSkin);
-    else h.tri(tr.x, tr.z, tr.y, Material::kSkin);
+    if (volume > 0.0f)
+      h.tri(tr.x, tr.y, tr.z, Material::kSkin);
+    else
+      h.tri(tr.x, tr.z, tr.y, Material::kSkin);
   }
 }
 

@@ -6,9 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <glm/geometric.hpp>
+#include <vector>
 
 #include "sculpt.h"
 #include "skin_stages.h"
@@ -61,7 +60,8 @@ vec2 eyeOuter(float psi) {
 /// Medially the ramp is long, so that the brow's head does not turn a sharp corner of
 /// the loops (a crease there).
 float browArc(float psi) {
-  return std::cos(psi) > 0.0f ? smoothstep(0.1f, 0.6f, std::sin(psi)) : smoothstep(0.25f, 0.55f, std::sin(psi));
+  return std::cos(psi) > 0.0f ? smoothstep(0.1f, 0.6f, std::sin(psi))
+                              : smoothstep(0.25f, 0.55f, std::sin(psi));
 }
 
 /// The brow's lower and upper edge heights at |x| = ax (front view) and how much of it
@@ -91,7 +91,7 @@ struct EyeRing {
 };
 
 constexpr EyeRing kEyeRings[] = {
-    {0.0f, 12.35f, 0.0f}, {0.035f, 13.3f, 0.0f}, {0.1f, 13.9f, 0.0f}, {0.22f, 14.2f, 0.15f},
+    {0.0f, 12.35f, 0.0f}, {0.035f, 13.3f, 0.0f}, {0.1f, 13.9f, 0.0f},  {0.22f, 14.2f, 0.15f},
     {0.4f, 14.5f, 0.5f},  {0.62f, 15.0f, 0.85f}, {0.82f, 15.0f, 1.0f}, {1.0f, 15.0f, 1.0f},
 };
 static_assert(sizeof(kEyeRings) / sizeof(kEyeRings[0]) == kEyeRingCount);
@@ -134,7 +134,8 @@ BrowPlacement browPlacement(int k, float psi, float toSurface) {
     if (kk == k) {
       // The volume swells in from the head (a bump at the loops' sharp turn there
       // creased the skin) and tapers off to the tail.
-      lift = w * (k == kBrowMiddleLoop ? 1.0f : 0.3f) * (0.5f + 0.7f * (1.0f - smoothstep(20.0f, 50.0f, -q.x))) *
+      lift = w * (k == kBrowMiddleLoop ? 1.0f : 0.3f) *
+             (0.5f + 0.7f * (1.0f - smoothstep(20.0f, 50.0f, -q.x))) *
              smoothstep(15.0f, 23.0f, -q.x);
       // Lifted onto the brow, the loop sits on the brow's skin, not on the lid sphere
       // (left behind it, the lower loops folded the brow's head into a 113° crease).
@@ -177,7 +178,8 @@ vec3 eyeRingPoint(int k, int m) {
   }
   // Loops 4 on that lie well beyond the lid sphere (over the brow's head, past the
   // corners) sit on the sculpted skin rather than between it and the sphere's wrap.
-  if (k >= kBrowLowerLoop) toSurface = std::max(toSurface, smoothstep(lidR - 0.5f, lidR + 1.5f, rho));
+  if (k >= kBrowLowerLoop)
+    toSurface = std::max(toSurface, smoothstep(lidR - 0.5f, lidR + 1.5f, rho));
   vec3 onLid{xy.x, xy.y, z};
   vec3 p = onLid;
   if (toSurface > 0.0f) {
@@ -209,7 +211,8 @@ std::vector<Ring> addCup(HalfMesh& h, const Ring& margin) {
       const float az = std::atan2(d0.y, d0.x);
       const float sp = std::sin(std::min(polar, 2.8f));
       const vec3 d{sp * std::cos(az), sp * std::sin(az), std::cos(std::min(polar, 2.8f))};
-      cup[static_cast<std::size_t>(k)][m] = h.add(kRightEyeCentre + kCupRadiusMm * d, false, Part::kEyeCup);
+      cup[static_cast<std::size_t>(k)][m] =
+          h.add(kRightEyeCentre + kCupRadiusMm * d, false, Part::kEyeCup);
     }
   return cup;
 }
@@ -218,14 +221,14 @@ std::vector<Ring> addCup(HalfMesh& h, const Ring& margin) {
 /// corners are a b c d: the upper lid's margin carries the lashes (a dark line along it),
 /// and the brow is the upper arcs of the strips between the 5th and 7th loops, only where
 /// the brow moved both ends of the strip onto its edges. Otherwise plain skin.
-Material lidStripMaterial(const HalfMesh& h, int k, int m, std::uint32_t a, std::uint32_t b, std::uint32_t c,
-                          std::uint32_t d) {
+Material lidStripMaterial(const HalfMesh& h, int k, int m, std::uint32_t a, std::uint32_t b,
+                          std::uint32_t c, std::uint32_t d) {
   if (k == 0 && upperLash(m)) return Material::kBrow;
   const vec3 qc = 0.25f * (h.pos[a] + h.pos[b] + h.pos[c] + h.pos[d]);
   const BrowEdges e = browEdges(std::abs(qc.x));
   const float arc = std::min(browArc(eyeLoopPsi(m)), browArc(eyeLoopPsi(m + 1)));
-  const bool brow = (k == kBrowLowerLoop || k == kBrowMiddleLoop) && qc.y > 7.0f && e.weight * arc > 0.5f &&
-                    e.upper - e.lower > 1.0f;
+  const bool brow = (k == kBrowLowerLoop || k == kBrowMiddleLoop) && qc.y > 7.0f &&
+                    e.weight * arc > 0.5f && e.upper - e.lower > 1.0f;
   return brow ? Material::kBrow : Material::kSkin;
 }
 
@@ -238,7 +241,8 @@ EyeRings buildEye(HalfMesh& h, face::Lids& lids) {
     for (int m = 0; m < kEyeLoop; ++m)
       eye.rings[static_cast<std::size_t>(k)][m] = h.add(eyeRingPoint(k, m), false, Part::kSkin);
   eye.cup = addCup(h, eye.rings[0]);
-  const std::uint32_t cupPole = h.add(kRightEyeCentre + vec3(0.0f, 0.0f, -kCupRadiusMm), false, Part::kEyeCup);
+  const std::uint32_t cupPole =
+      h.add(kRightEyeCentre + vec3(0.0f, 0.0f, -kCupRadiusMm), false, Part::kEyeCup);
   lids = lidWeights(h, eye);
 
   // Strips between consecutive loops from the cup's pole out: the cup's deep fold, the
@@ -259,8 +263,10 @@ EyeRings buildEye(HalfMesh& h, face::Lids& lids) {
         continue;
       }
       const Material mat = lidStripMaterial(h, static_cast<int>(c) - 2, m, a, b, cc, d);
-      if (mat == Material::kSkin) skinQuad(h, a, b, cc, d);
-      else h.quad(a, b, cc, d, mat);
+      if (mat == Material::kSkin)
+        skinQuad(h, a, b, cc, d);
+      else
+        h.quad(a, b, cc, d, mat);
     }
   return eye;
 }

@@ -25,14 +25,19 @@ constexpr float kRayReachMm = 400.0f;
 constexpr float kFirstExitBelowRad = degToRad(-35.0f);
 
 /// The outermost surface point along `dir` from the grid's origin.
-vec3 castFromGridOrigin(const vec3& dir) { return castInward(kGridOrigin, dir, kRayReachMm); }
+vec3 castFromGridOrigin(const vec3& dir) {
+  return castInward(kGridOrigin, dir, kRayReachMm);
+}
 
 /// The grid's surface point at azimuth θ and elevation φ.
-vec3 gridSurface(float thetaRad, float phiRad) { return castFromGridOrigin(gridDir(thetaRad, phiRad)); }
+vec3 gridSurface(float thetaRad, float phiRad) {
+  return castFromGridOrigin(gridDir(thetaRad, phiRad));
+}
 
 /// `n` values evenly spaced from `from` (included) towards `to` (not included).
 void span(std::vector<float>& out, float from, float to, int n) {
-  for (int i = 0; i < n; ++i) out.push_back(from + (to - from) * static_cast<float>(i) / static_cast<float>(n));
+  for (int i = 0; i < n; ++i)
+    out.push_back(from + (to - from) * static_cast<float>(i) / static_cast<float>(n));
 }
 
 /// Column azimuths of the right half, from the back (−π) to the front midline (0):
@@ -104,7 +109,8 @@ vec3 neckRowPoint(float thetaRad, float topY, int k) {
 }  // namespace
 
 vec3 gridDir(float thetaRad, float phiRad) {
-  return {std::cos(phiRad) * std::sin(thetaRad), std::sin(phiRad), std::cos(phiRad) * std::cos(thetaRad)};
+  return {std::cos(phiRad) * std::sin(thetaRad), std::sin(phiRad),
+          std::cos(phiRad) * std::cos(thetaRad)};
 }
 
 Grid castGrid(HalfMesh& h) {
@@ -119,31 +125,33 @@ Grid castGrid(HalfMesh& h) {
   auto P = [&](int i, int j) -> vec3& { return pos[static_cast<std::size_t>(j * nc + i)]; };
   for (int j = kNeckRows; j < nr; ++j)
     for (int i = 0; i < nc; ++i) {
-      const float th = g.thetaRad[static_cast<std::size_t>(i)];
-      const float ph = underChinPhi(g.phiRad[static_cast<std::size_t>(j - kNeckRows)], th);
+      const float th = g.theta(i);
+      const float ph = underChinPhi(g.phi(j), th);
       const vec3 dir = gridDir(th, ph);
-      P(i, j) = ph < kFirstExitBelowRad ? castOutward(kGridOrigin, dir, kRayReachMm) : castFromGridOrigin(dir);
+      P(i, j) = ph < kFirstExitBelowRad ? castOutward(kGridOrigin, dir, kRayReachMm)
+                                        : castFromGridOrigin(dir);
     }
   for (int i = 0; i < nc; ++i)
     for (int k = 0; k < kNeckRows; ++k)
-      P(i, kNeckRows - 1 - k) = neckRowPoint(g.thetaRad[static_cast<std::size_t>(i)], P(i, kNeckRows).y, k);
+      P(i, kNeckRows - 1 - k) = neckRowPoint(g.theta(i), P(i, kNeckRows).y, k);
   g.ids.resize(pos.size());
   for (int j = 0; j < nr; ++j)
     for (int i = 0; i < nc; ++i)
-      g.ids[static_cast<std::size_t>(j * nc + i)] = h.add(P(i, j), i == 0 || i == nc - 1, Part::kSkin);
+      g.ids[static_cast<std::size_t>(j * nc + i)] =
+          h.add(P(i, j), i == 0 || i == nc - 1, Part::kSkin);
   return g;
 }
 
 void snapToHairline(HalfMesh& h, const Grid& g) {
   // In each column, the grid vertex nearest the hairline moves up or down the column onto it.
   for (int i = 0; i < g.columns; ++i) {
-    const float th = g.thetaRad[static_cast<std::size_t>(i)];
+    const float th = g.theta(i);
     for (int j = kNeckRows; j + 1 < g.rows; ++j) {
       const float f0 = aboveHairline(h.pos[g.at(i, j)]), f1 = aboveHairline(h.pos[g.at(i, j + 1)]);
       if (!(f0 < 0.0f && f1 >= 0.0f)) continue;
-      const float onLine = bisectUpper(g.phiRad[static_cast<std::size_t>(j - kNeckRows)],
-                                       g.phiRad[static_cast<std::size_t>(j + 1 - kNeckRows)],
-                                       [&](float ph) { return aboveHairline(gridSurface(th, ph)) < 0.0f; });
+      const float onLine = bisectUpper(g.phi(j), g.phi(j + 1), [&](float ph) {
+        return aboveHairline(gridSurface(th, ph)) < 0.0f;
+      });
       const std::uint32_t v = -f0 < f1 ? g.at(i, j) : g.at(i, j + 1);
       vec3 p = gridSurface(th, onLine);
       if (h.midline[v]) p.x = 0.0f;
@@ -155,17 +163,16 @@ void snapToHairline(HalfMesh& h, const Grid& g) {
   // between columns and the columns' moves leave steps: move, in each such row, the
   // vertex nearer the line sideways onto it.
   for (int j = kNeckRows; j < g.rows; ++j) {
-    const float ph = g.phiRad[static_cast<std::size_t>(j - kNeckRows)];
+    const float ph = g.phi(j);
     if (ph < kFirstExitBelowRad) continue;
     for (int i = 0; i + 1 < g.columns; ++i) {
       const std::uint32_t a = g.at(i, j), b = g.at(i + 1, j);
       if (h.onHairline[a] || h.onHairline[b]) continue;
       const float fa = aboveHairline(h.pos[a]), fb = aboveHairline(h.pos[b]);
       if ((fa < 0.0f) == (fb < 0.0f) || std::abs(headAzimuth(h.pos[a])) < 1.0f) continue;
-      const float onLine = bisectUpper(g.thetaRad[static_cast<std::size_t>(i)],
-                                       g.thetaRad[static_cast<std::size_t>(i + 1)], [&](float th) {
-                                         return (aboveHairline(gridSurface(th, ph)) < 0.0f) == (fa < 0.0f);
-                                       });
+      const float onLine = bisectUpper(g.theta(i), g.theta(i + 1), [&](float th) {
+        return (aboveHairline(gridSurface(th, ph)) < 0.0f) == (fa < 0.0f);
+      });
       const std::uint32_t v = std::abs(fa) < std::abs(fb) ? a : b;
       if (h.midline[v]) continue;
       h.pos[v] = gridSurface(onLine, ph);
@@ -176,7 +183,8 @@ void snapToHairline(HalfMesh& h, const Grid& g) {
 
 Poles addPoles(HalfMesh& h) {
   Poles p;
-  p.bottom = h.add(castInward({0.0f, kSkinBottomRowY, neckAxisZ(kSkinBottomRowY)}, {0.0f, -1.0f, 0.0f}, kRayReachMm),
+  p.bottom = h.add(castInward({0.0f, kSkinBottomRowY, neckAxisZ(kSkinBottomRowY)},
+                              {0.0f, -1.0f, 0.0f}, kRayReachMm),
                    true, Part::kSkin);
   p.top = h.add(castFromGridOrigin({0.0f, 1.0f, 0.0f}), true, Part::kSkin);
   return p;
@@ -186,13 +194,16 @@ void triangulateGrid(HalfMesh& h, const Grid& g, const Holes& holes, std::uint32
   for (int j = kNeckRows; j < g.rows - 1; ++j)
     for (int i = 0; i < g.columns - 1; ++i) {
       if (holes(i, j) != Cell::kKept) continue;
-      const std::uint32_t a = g.at(i, j), b = g.at(i + 1, j), c = g.at(i + 1, j + 1), d = g.at(i, j + 1);
+      const std::uint32_t a = g.at(i, j), b = g.at(i + 1, j), c = g.at(i + 1, j + 1),
+                          d = g.at(i, j + 1);
       // Split along the hairline where it crosses the quad diagonally, else along the
       // shorter diagonal; each triangle's material from where it lies.
-      const bool acOnLine = h.onHairline[a] && h.onHairline[c], bdOnLine = h.onHairline[b] && h.onHairline[d];
+      const bool acOnLine = h.onHairline[a] && h.onHairline[c],
+                 bdOnLine = h.onHairline[b] && h.onHairline[d];
       skinQuadSplit(h, a, b, c, d, acOnLine || (!bdOnLine && acIsShorter(h, a, b, c, d)));
     }
-  for (int i = 0; i < g.columns - 1; ++i) skinTri(h, g.at(i, g.rows - 1), g.at(i + 1, g.rows - 1), topPole);
+  for (int i = 0; i < g.columns - 1; ++i)
+    skinTri(h, g.at(i, g.rows - 1), g.at(i + 1, g.rows - 1), topPole);
 }
 
 }  // namespace faceanim::facegen

@@ -31,12 +31,15 @@ void HalfMesh::tri(std::uint32_t a, std::uint32_t b, std::uint32_t c, Material m
   mats.push_back(m);
 }
 
-void HalfMesh::quad(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d, Material m) {
+void HalfMesh::quad(std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d,
+                    Material m) {
   tri(a, b, c, m);
   tri(a, c, d, m);
 }
 
-float aboveHairline(const vec3& p) { return p.y - hairlineY(headAzimuth(p)); }
+float aboveHairline(const vec3& p) {
+  return p.y - hairlineY(headAzimuth(p));
+}
 
 void skinTri(HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c) {
   constexpr float kOnLineMm = -0.05f;
@@ -61,7 +64,8 @@ void skinQuadSplit(HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t 
   }
 }
 
-bool acIsShorter(const HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d) {
+bool acIsShorter(const HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c,
+                 std::uint32_t d) {
   return glm::length(h.pos[a] - h.pos[c]) <= glm::length(h.pos[b] - h.pos[d]);
 }
 

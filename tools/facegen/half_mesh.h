@@ -1,9 +1,8 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "face/face.h"
 
@@ -24,10 +23,11 @@ struct HalfMesh {
   std::vector<std::uint8_t> midline;
   std::vector<std::int8_t> lipSide;  ///< +1 upper lip set, −1 lower lip set, 0 neither
   std::vector<Part> part;
-  std::vector<float> cavityWeight;   ///< jaw weight of cavity vertices (−1: computed)
-  std::vector<float> lipScale;       ///< the lips' inner rings are narrower: x / lipScale is on the lip line
-  std::vector<float> upperLid;       ///< share of the upper lid's turn (face::Lids)
-  std::vector<float> lowerLid;       ///< share of the lower lid's turn
+  std::vector<float> cavityWeight;  ///< jaw weight of cavity vertices (−1: computed)
+  std::vector<float>
+      lipScale;  ///< the lips' inner rings are narrower: x / lipScale is on the lip line
+  std::vector<float> upperLid;           ///< share of the upper lid's turn (face::Lids)
+  std::vector<float> lowerLid;           ///< share of the lower lid's turn
   std::vector<std::uint8_t> onHairline;  ///< a grid vertex moved onto the hairline
   std::vector<glm::uvec3> tris;
   std::vector<face::Material> mats;
@@ -65,7 +65,8 @@ void skinQuad(HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c, st
 void skinQuadSplit(HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d,
                    bool alongAC);
 /// Whether a–c is the quad's shorter diagonal (or as long as b–d).
-bool acIsShorter(const HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c, std::uint32_t d);
+bool acIsShorter(const HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint32_t c,
+                 std::uint32_t d);
 
 /// Fills `face`'s skin with `h` and its mirror image: the vertices no triangle uses are
 /// dropped, every vertex off the midline gets a partner at −x (face.mirrorOf), every

@@ -4,18 +4,18 @@
 // boundary is one simple chain (the mouth: midline to midline) or loop (the eye), and
 // the two are zipped together.
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
+#include <glm/geometric.hpp>
 #include <map>
 #include <string>
 #include <tuple>
 #include <utility>
 #include <vector>
-
-#include <fmt/format.h>
-#include <glm/geometric.hpp>
 
 #include "core/error.h"
 #include "sculpt.h"
@@ -64,7 +64,7 @@ float distToPolygon(const vec2& p, const std::vector<vec2>& poly) {
 /// together) with triangles, advancing along whichever chain is behind in angle
 /// around `centre`.
 void zipChains(HalfMesh& h, const std::vector<std::uint32_t>& inner,
-            const std::vector<std::uint32_t>& outer, const vec2& centre) {
+               const std::vector<std::uint32_t>& outer, const vec2& centre) {
   auto angles = [&](const std::vector<std::uint32_t>& chain) {
     std::vector<float> a;
     float prev = 0.0f;
@@ -95,8 +95,7 @@ void zipChains(HalfMesh& h, const std::vector<std::uint32_t>& inner,
   };
   std::size_t i = 0, j = 0;
   while (i + 1 < inner.size() || j + 1 < outer.size()) {
-    bool advanceInner =
-        j + 1 >= outer.size() || (i + 1 < inner.size() && ai[i + 1] < ao[j + 1]);
+    bool advanceInner = j + 1 >= outer.size() || (i + 1 < inner.size() && ai[i + 1] < ao[j + 1]);
     // Prefer the other choice when the angle rule's triangle would fold over.
     if (advanceInner && j + 1 < outer.size() && !ccw(inner[i], outer[j], inner[i + 1]) &&
         ccw(inner[i], outer[j], outer[j + 1]))
@@ -122,7 +121,8 @@ void zipChains(HalfMesh& h, const std::vector<std::uint32_t>& inner,
 /// neighbours slide over the sculpted surface towards the mean of their neighbours
 /// (Laplacian smoothing, each step pulled back onto the surface along the field's
 /// gradient); the eye's loops themselves stay where they are.
-void relaxEyeSeam(HalfMesh& h, const std::vector<std::uint32_t>& holeEdge, std::size_t firstZipTri) {
+void relaxEyeSeam(HalfMesh& h, const std::vector<std::uint32_t>& holeEdge,
+                  std::size_t firstZipTri) {
   std::map<std::uint32_t, std::vector<std::uint32_t>> nbrs;
   auto link = [&](std::uint32_t a, std::uint32_t b) {
     auto& na = nbrs[a];
@@ -196,15 +196,17 @@ Boundary holeBoundary(const Grid& g, const Holes& holes, Cell hole) {
   for (int j = 0; j < holes.rows; ++j)
     for (int i = 0; i < holes.columns; ++i) {
       if (holes(i, j) != hole) continue;
-      const std::uint32_t a = g.at(i, j), b = g.at(i + 1, j), c = g.at(i + 1, j + 1), d = g.at(i, j + 1);
+      const std::uint32_t a = g.at(i, j), b = g.at(i + 1, j), c = g.at(i + 1, j + 1),
+                          d = g.at(i, j + 1);
       const std::array<std::tuple<std::uint32_t, std::uint32_t, int, int>, 4> edges{
           {{a, b, i, j - 1}, {b, c, i + 1, j}, {c, d, i, j + 1}, {d, a, i - 1, j}}};
       for (const auto& [from, to, ni, nj] : edges) {
         if (holes.at(ni, nj) == hole) continue;
         if (ni >= holes.columns) continue;  // the midline column: continues in the mirror half
         if (out.next.count(from))
-          throw core::InternalError(fmt::format("facegen: hole {} boundary is not simple at cell ({}, {})",
-                                                static_cast<int>(hole), i, j));
+          throw core::InternalError(
+              fmt::format("facegen: hole {} boundary is not simple at cell ({}, {})",
+                          static_cast<int>(hole), i, j));
         out.next[from] = to;
         ++out.incoming[to];
       }
@@ -221,7 +223,8 @@ Cell Holes::at(int i, int j) const {
   return (*this)(i, j);
 }
 
-Holes cutHoles(const HalfMesh& h, const Grid& g, const std::vector<vec2>& mouth, const std::vector<vec2>& eye) {
+Holes cutHoles(const HalfMesh& h, const Grid& g, const std::vector<vec2>& mouth,
+               const std::vector<vec2>& eye) {
   Holes holes;
   holes.columns = g.columns - 1;
   holes.rows = g.rows - 1;
@@ -230,8 +233,10 @@ Holes cutHoles(const HalfMesh& h, const Grid& g, const std::vector<vec2>& mouth,
     for (int i = 0; i < holes.columns; ++i)
       for (auto [di, dj] : {std::pair{0, 0}, {1, 0}, {1, 1}, {0, 1}}) {
         const vec3& p = h.pos[g.at(i + di, j + dj)];
-        if (inHole(p, mouth)) holes(i, j) = Cell::kMouth;
-        else if (inHole(p, eye)) holes(i, j) = Cell::kEye;
+        if (inHole(p, mouth))
+          holes(i, j) = Cell::kMouth;
+        else if (inHole(p, eye))
+          holes(i, j) = Cell::kEye;
       }
   // Fill notches and pinches so that each hole's boundary is one simple loop.
   for (bool changed = true; changed;) {
@@ -243,14 +248,17 @@ Holes cutHoles(const HalfMesh& h, const Grid& g, const std::vector<vec2>& mouth,
           const bool l = holes.at(i - 1, j) == hole, r = holes.at(i + 1, j) == hole;
           const bool d = holes.at(i, j - 1) == hole, u = holes.at(i, j + 1) == hole;
           // Two hole cells touching only at a corner of this cell.
-          const bool pinch = (l && u && holes.at(i - 1, j + 1) != hole) || (u && r && holes.at(i + 1, j + 1) != hole) ||
-                             (r && d && holes.at(i + 1, j - 1) != hole) || (d && l && holes.at(i - 1, j - 1) != hole);
+          const bool pinch = (l && u && holes.at(i - 1, j + 1) != hole) ||
+                             (u && r && holes.at(i + 1, j + 1) != hole) ||
+                             (r && d && holes.at(i + 1, j - 1) != hole) ||
+                             (d && l && holes.at(i - 1, j - 1) != hole);
           // Fill a cell in the corner of a step when it is close to the loops.
           bool step = false;
           if (((l || r) && (u || d))) {
-            const vec3 cc = 0.25f * (h.pos[g.at(i, j)] + h.pos[g.at(i + 1, j)] + h.pos[g.at(i + 1, j + 1)] +
-                                     h.pos[g.at(i, j + 1)]);
-            step = distToPolygon({cc.x, cc.y}, hole == Cell::kMouth ? mouth : eye) < kStepNearLoopMm;
+            const vec3 cc = 0.25f * (h.pos[g.at(i, j)] + h.pos[g.at(i + 1, j)] +
+                                     h.pos[g.at(i + 1, j + 1)] + h.pos[g.at(i, j + 1)]);
+            step =
+                distToPolygon({cc.x, cc.y}, hole == Cell::kMouth ? mouth : eye) < kStepNearLoopMm;
           }
           if ((l && r) || (u && d) || (l + r + u + d >= 3) || pinch || step) {
             holes(i, j) = hole;
@@ -301,7 +309,8 @@ void stitchEye(HalfMesh& h, const Grid& g, const Holes& holes, const Ring& eyeOu
   float best = 1e9f;
   for (const auto& [from, to] : next) {
     const vec3& p = h.pos[from];
-    float da = std::abs(std::remainder(std::atan2(p.y - centre.y, p.x - centre.x) - a0, 2.0f * kPi));
+    float da =
+        std::abs(std::remainder(std::atan2(p.y - centre.y, p.x - centre.x) - a0, 2.0f * kPi));
     if (da < best) {
       best = da;
       start = from;
@@ -312,9 +321,11 @@ void stitchEye(HalfMesh& h, const Grid& g, const Holes& holes, const Ring& eyeOu
     const std::uint32_t n = next.at(outer.back());
     outer.push_back(n);
     if (n == start) break;
-    if (outer.size() > next.size() + 1) throw core::InternalError("facegen: the eye hole's boundary is not one loop");
+    if (outer.size() > next.size() + 1)
+      throw core::InternalError("facegen: the eye hole's boundary is not one loop");
   }
-  if (outer.size() != next.size() + 1) throw core::InternalError("facegen: the eye hole's boundary is not one loop");
+  if (outer.size() != next.size() + 1)
+    throw core::InternalError("facegen: the eye hole's boundary is not one loop");
   std::vector<std::uint32_t> ringChain;
   for (int m = 0; m <= kEyeLoop; ++m) ringChain.push_back(eyeOuter[m % kEyeLoop]);
   const std::size_t firstZipTri = h.tris.size();

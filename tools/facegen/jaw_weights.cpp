@@ -51,9 +51,12 @@ void assignJawWeights(const HalfMesh& h, const std::vector<std::uint32_t>& src, 
         const float lipX = ax / h.lipScale[hv];
         const float corner = smoothstep(kMouthHalfWidth - 15.0f, kMouthHalfWidth - 0.5f, lipX);
         const int side = h.lipSide[hv];
-        if (side > 0) w = base * corner;
-        else if (side < 0) w = 1.0f - (1.0f - base) * corner;
-        else w = base;
+        if (side > 0)
+          w = base * corner;
+        else if (side < 0)
+          w = 1.0f - (1.0f - base) * corner;
+        else
+          w = base;
         // Nothing behind the jaw joints (fading out from z −70 to −96) or down the neck follows
         // the jaw.
         const float mandibleBorder = kMentonY + 0.42f * behindLips;

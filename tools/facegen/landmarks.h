@@ -15,14 +15,20 @@ namespace faceanim::facegen {
 
 // --- the eyes -------------------------------------------------------------------------
 
-inline constexpr float kEyeX = 31.5f;             ///< eyeball centres' |x|: half the interpupillary distance 63
-inline constexpr float kEyeRadius = 12.0f;        ///< eyeball radius (diameter ~24)
-inline constexpr float kIrisRadius = 5.85f;       ///< iris radius (diameter 11.7)
-inline constexpr float kPupilRadius = 2.0f;       ///< pupil radius (diameter ~4)
+/// The eyeball centres' |x|: half the interpupillary distance 63.
+inline constexpr float kEyeX = 31.5f;
+/// Eyeball radius (diameter ~24).
+inline constexpr float kEyeRadius = 12.0f;
+/// Iris radius (diameter 11.7).
+inline constexpr float kIrisRadius = 5.85f;
+/// Pupil radius (diameter ~4).
+inline constexpr float kPupilRadius = 2.0f;
 /// The right eyeball's centre (the left one's is its mirror image).
 inline constexpr glm::vec3 kRightEyeCentre{-kEyeX, 0.0f, 0.0f};
-inline constexpr float kCanthusInnerX = 15.7f;    ///< inner eye corners' |x|: intercanthal width 31.4
-inline constexpr float kCanthusOuterX = 46.5f;    ///< outer eye corners' |x|: biocular width 93, fissure 30.8
+/// Inner eye corners' |x|: intercanthal width 31.4.
+inline constexpr float kCanthusInnerX = 15.7f;
+/// Outer eye corners' |x|: biocular width 93, fissure 30.8.
+inline constexpr float kCanthusOuterX = 46.5f;
 /// The mesh's lid corners, |x| of the lid margin's inner and outer ends: inside the
 /// fissure's 28 mm, so that the lids can wrap round the eyeball to meet there instead of
 /// leaving a wedge open beside it.
@@ -34,18 +40,25 @@ inline constexpr glm::vec2 kRightOrbitCentre{-32.0f, 3.0f};
 
 // --- the nose -------------------------------------------------------------------------
 
-inline constexpr float kNasionY = 8.0f;           ///< soft nasion, a little above the pupils
-inline constexpr float kSubnasaleY = -45.0f;      ///< nose height nasion–subnasale 53
+/// Height of the soft nasion (the nose's root), a little above the pupils.
+inline constexpr float kNasionY = 8.0f;
+/// Height of the subnasale (the nose's base): nose height nasion–subnasale 53.
+inline constexpr float kSubnasaleY = -45.0f;
 /// The right nostril's centre in the nose floor's (x, z): the middle of its dark lens.
 inline constexpr glm::vec2 kRightNostrilXZ{-6.7f, 21.4f};
 
 // --- the mouth and chin ---------------------------------------------------------------
 
-inline constexpr float kStomionY = -68.0f;        ///< the closed lips' meeting line on the midline; upper lip sn–sto 23
-inline constexpr float kMentonY = -115.0f;        ///< chin bottom: face height n–gn 123, lower face sn–gn 70
-inline constexpr float kMouthHalfWidth = 27.0f;   ///< mouth corners' |x| (cheilion): mouth width 54
-inline constexpr float kUpperVermilion = 8.5f;    ///< upper vermilion height on the cupid's bow, 8–10
-inline constexpr float kLowerVermilion = 10.0f;   ///< lower vermilion height on the midline, 9–11
+/// Height of the stomion, where the closed lips meet on the midline: upper lip sn–sto 23.
+inline constexpr float kStomionY = -68.0f;
+/// Height of the menton, the chin's bottom: face height n–gn 123, lower face sn–gn 70.
+inline constexpr float kMentonY = -115.0f;
+/// Mouth corners' |x| (cheilion): mouth width 54.
+inline constexpr float kMouthHalfWidth = 27.0f;
+/// Upper vermilion height on the cupid's bow, 8–10.
+inline constexpr float kUpperVermilion = 8.5f;
+/// Lower vermilion height on the midline, 9–11.
+inline constexpr float kLowerVermilion = 10.0f;
 
 // --- the ears -------------------------------------------------------------------------
 
@@ -63,7 +76,9 @@ inline constexpr float kHeadAxisZ = -72.0f;
 
 /// The depth of the neck's axis (x = 0) at height y: the neck leans forward, its centre
 /// moving back ~21 mm for every 100 mm down.
-inline float neckAxisZ(float y) { return -88.0f + 0.21f * (y + 100.0f); }
+inline float neckAxisZ(float y) {
+  return -88.0f + 0.21f * (y + 100.0f);
+}
 
 /// The flat cut under the chest and shoulders: the bottom of the portrait frame.
 inline constexpr float kBustCutY = -290.0f;
@@ -78,9 +93,9 @@ inline constexpr float kSkinBottomRowY = -284.0f;
 /// rises ~4 mm over the outer third of the forehead before it turns down to the
 /// temples); the sideburn, knots 5 to 8, is a strip ~12 mm wide in front of the ear,
 /// squared off at the bottom.
-inline constexpr float kHairlineAzimuthRad[] = {0.0f,  0.25f, 0.48f, 0.62f, 0.9f,  1.16f, 1.22f,
-                                                1.33f, 1.39f, 1.5f,  2.05f, 2.4f,  3.15f};
-inline constexpr float kHairlineY[] = {75.0f, 75.8f, 79.0f, 75.5f, 60.0f, 38.0f, 6.0f,
+inline constexpr float kHairlineAzimuthRad[] = {0.0f,  0.25f, 0.48f, 0.62f, 0.9f, 1.16f, 1.22f,
+                                                1.33f, 1.39f, 1.5f,  2.05f, 2.4f, 3.15f};
+inline constexpr float kHairlineY[] = {75.0f, 75.8f, 79.0f, 75.5f, 60.0f,  38.0f, 6.0f,
                                        3.0f,  20.0f, 24.0f, 24.0f, -18.0f, -52.0f};
 static_assert(sizeof(kHairlineAzimuthRad) == sizeof(kHairlineY));
 

@@ -3,9 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <glm/geometric.hpp>
+#include <vector>
 
 #include "sculpt.h"
 #include "skin_stages.h"
@@ -57,7 +56,8 @@ face::Lids lidWeights(HalfMesh& h, const EyeRings& eyeRings) {
     const std::uint32_t hi = eye[0][m];
     const std::uint32_t lo = eye[0][kEyeLoop - m];
     const float a = elevation(hi) - elevation(lo);
-    opening[static_cast<std::size_t>(m)] = opening[static_cast<std::size_t>(kEyeLoop - m)] = std::max(a, 0.0f);
+    opening[static_cast<std::size_t>(m)] = opening[static_cast<std::size_t>(kEyeLoop - m)] =
+        std::max(a, 0.0f);
     if (h.pos[hi].y - h.pos[lo].y > tallest) tallest = h.pos[hi].y - h.pos[lo].y, middle = a;
   }
   // A vertex and its partner across the fissure (same ring and column) must not pass

@@ -21,15 +21,15 @@ constexpr int kMouthCorner = kMouthLoop / 2;  ///< loop index of the right mouth
 
 /// A ring on the lips or the skin round them.
 struct MouthRing {
-  float extendMm;       ///< beyond the corner at x = ±kMouthHalfWidth
-  float vermilion;      ///< fraction of the vermilion height (rings on the lips), or
-  float skinUpperMm;    ///< above the upper vermilion border (rings on the skin)
-  float skinLowerMm;    ///< below the lower vermilion border
+  float extendMm;     ///< beyond the corner at x = ±kMouthHalfWidth
+  float vermilion;    ///< fraction of the vermilion height (rings on the lips), or
+  float skinUpperMm;  ///< above the upper vermilion border (rings on the skin)
+  float skinLowerMm;  ///< below the lower vermilion border
 };
 
 constexpr MouthRing kMouthRings[] = {
-    {0.0f, 0.0f, 0.0f, 0.0f},  {0.7f, 0.3f, 0.0f, 0.0f},  {1.4f, 0.64f, 0.0f, 0.0f},
-    {2.0f, 1.0f, 0.0f, 0.0f},  {3.3f, 1.0f, 2.2f, 3.0f},  {5.5f, 1.0f, 5.0f, 7.5f},
+    {0.0f, 0.0f, 0.0f, 0.0f},  {0.7f, 0.3f, 0.0f, 0.0f},    {1.4f, 0.64f, 0.0f, 0.0f},
+    {2.0f, 1.0f, 0.0f, 0.0f},  {3.3f, 1.0f, 2.2f, 3.0f},    {5.5f, 1.0f, 5.0f, 7.5f},
     {8.5f, 1.0f, 8.5f, 12.5f}, {12.5f, 1.0f, 12.5f, 19.0f},
 };
 constexpr int kMouthRingCount = static_cast<int>(sizeof(kMouthRings) / sizeof(kMouthRings[0]));
@@ -55,10 +55,16 @@ constexpr int kCavityCount = static_cast<int>(sizeof(kCavity) / sizeof(kCavity[0
 /// The cavity's pole: the back of the mouth.
 constexpr vec3 kCavityPole{0.0f, kStomionY, -41.0f};
 
-float mouthPsi(int m) { return 2.0f * kPi * static_cast<float>(m) / kMouthLoop; }
-bool onMidline(int m) { return m == kMouthTop || m == kMouthBottom; }
+float mouthPsi(int m) {
+  return 2.0f * kPi * static_cast<float>(m) / kMouthLoop;
+}
+bool onMidline(int m) {
+  return m == kMouthTop || m == kMouthBottom;
+}
 /// +1 on the upper lip's half of the loop, −1 on the lower's, 0 at the corner.
-int lipSideOf(int m) { return m < kMouthCorner ? 1 : (m > kMouthCorner ? -1 : 0); }
+int lipSideOf(int m) {
+  return m < kMouthCorner ? 1 : (m > kMouthCorner ? -1 : 0);
+}
 
 /// Front-view position of mouth ring `k` at loop index m (right half: x ≤ 0).
 vec2 mouthRingXY(int k, int m) {
@@ -85,11 +91,12 @@ std::vector<Ring> addOuterRings(HalfMesh& h) {
   for (int k = 0; k < kMouthRingCount; ++k)
     for (int m = kMouthTop; m <= kMouthBottom; ++m) {
       const vec2 xy = mouthRingXY(k, m);
-      rings[static_cast<std::size_t>(k)][m] =
-          h.add(projectFront(xy.x, xy.y), onMidline(m), Part::kSkin, k < kLipRings ? lipSideOf(m) : 0);
+      rings[static_cast<std::size_t>(k)][m] = h.add(projectFront(xy.x, xy.y), onMidline(m),
+                                                    Part::kSkin, k < kLipRings ? lipSideOf(m) : 0);
     }
   // Ring 0's lips coincide: make the lower lip's positions the upper's bit for bit.
-  for (int m = kMouthCorner + 1; m <= kMouthBottom; ++m) h.pos[rings[0][m]] = h.pos[rings[0][kMouthLoop - m]];
+  for (int m = kMouthCorner + 1; m <= kMouthBottom; ++m)
+    h.pos[rings[0][m]] = h.pos[rings[0][kMouthLoop - m]];
   return rings;
 }
 
@@ -104,8 +111,9 @@ std::vector<Ring> addInnerRings(HalfMesh& h, const Ring& lipLine) {
       const vec3& p0 = h.pos[lipLine[upper ? m : kMouthLoop - m]];
       const float sign = upper ? 1.0f : -1.0f;
       const float rise = r.riseMm * std::pow(std::abs(s), 0.5f) * (m == kMouthCorner ? 0.0f : sign);
-      inner[static_cast<std::size_t>(k)][m] = h.add({p0.x * r.widthScale, p0.y + rise, p0.z - r.depthMm},
-                                                    onMidline(m), Part::kLipInner, lipSideOf(m));
+      inner[static_cast<std::size_t>(k)][m] =
+          h.add({p0.x * r.widthScale, p0.y + rise, p0.z - r.depthMm}, onMidline(m), Part::kLipInner,
+                lipSideOf(m));
       h.lipScale.back() = r.widthScale;
     }
   for (int k = 0; k < kCavityCount; ++k)
@@ -135,7 +143,8 @@ Ring buildMouth(HalfMesh& h) {
   std::vector<const Ring*> chain;
   for (auto it = inner.rbegin(); it != inner.rend(); ++it) chain.push_back(&*it);
   for (const Ring& r : outer) chain.push_back(&r);
-  for (int m = kMouthTop; m < kMouthBottom; ++m) h.tri(cavityPole, (*chain[0])[m], (*chain[0])[m + 1], Material::kCavity);
+  for (int m = kMouthTop; m < kMouthBottom; ++m)
+    h.tri(cavityPole, (*chain[0])[m], (*chain[0])[m + 1], Material::kCavity);
   for (std::size_t c = 0; c + 1 < chain.size(); ++c) {
     // The strip's outer ring: cavity rings and the lips' inner ones are negative, ring 0
     // is the lip line.
@@ -143,9 +152,12 @@ Ring buildMouth(HalfMesh& h) {
     for (int m = kMouthTop; m < kMouthBottom; ++m) {
       const std::uint32_t a = (*chain[c])[m], b = (*chain[c + 1])[m];
       const std::uint32_t cc = (*chain[c + 1])[m + 1], d = (*chain[c])[m + 1];
-      if (outerRing <= -kLipInnerCount) h.quad(a, b, cc, d, Material::kCavity);
-      else if (outerRing < kLipRings) h.quad(a, b, cc, d, Material::kLips);
-      else skinQuad(h, a, b, cc, d);
+      if (outerRing <= -kLipInnerCount)
+        h.quad(a, b, cc, d, Material::kCavity);
+      else if (outerRing < kLipRings)
+        h.quad(a, b, cc, d, Material::kLips);
+      else
+        skinQuad(h, a, b, cc, d);
     }
   }
   return outer.back();

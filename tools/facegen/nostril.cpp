@@ -6,9 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <glm/geometric.hpp>
+#include <vector>
 
 #include "sculpt.h"
 #include "skin_stages.h"
@@ -23,13 +22,13 @@ void addNostril(HalfMesh& h) {
   constexpr int kAround = 20;
   constexpr float kCx = kRightNostrilXZ.x, kCz = kRightNostrilXZ.y;  // centre in the floor's (x, z)
   constexpr float kHalfLen = 3.3f, kHalfWid = 1.9f;
-  constexpr float kAngle = 0.45f;             // long axis turned out from the midline
+  constexpr float kAngle = 0.45f;  // long axis turned out from the midline
   auto floorY = [](float x, float z) {
     // Straight down from the nose's inside: the first exit through its floor.
     float y = -36.0f;
     while (headField({x, y, z}) >= 0.0f && y > -48.0f) y -= 0.1f;  // into the nose
     while (headField({x, y, z}) < 0.0f && y > -48.0f) y -= 0.1f;   // out through the floor
-    float lo = y, hi = y + 0.1f;  // f(lo) ≥ 0 > f(hi)
+    float lo = y, hi = y + 0.1f;                                   // f(lo) ≥ 0 > f(hi)
     for (int i = 0; i < 20; ++i) {
       const float m = 0.5f * (lo + hi);
       (headField({x, m, z}) >= 0.0f ? lo : hi) = m;
@@ -78,8 +77,10 @@ void addNostril(HalfMesh& h) {
     // Lower faces point down, the rest away from the lens's middle.
     const vec3 n = glm::cross(h.pos[q] - h.pos[p], h.pos[r] - h.pos[p]);
     const vec3 out = down ? vec3(0.0f, -1.0f, 0.0f) : (h.pos[p] + h.pos[q] + h.pos[r]) / 3.0f - mid;
-    if (glm::dot(n, out) >= 0.0f) h.tri(p, q, r, Material::kCavity);
-    else h.tri(p, r, q, Material::kCavity);
+    if (glm::dot(n, out) >= 0.0f)
+      h.tri(p, q, r, Material::kCavity);
+    else
+      h.tri(p, r, q, Material::kCavity);
   };
   for (int i = 0; i < kAround; ++i) {
     const auto ui = static_cast<std::size_t>(i), uj = static_cast<std::size_t>((i + 1) % kAround);

@@ -1,10 +1,9 @@
 #pragma once
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "face/face.h"
 #include "half_mesh.h"
@@ -35,9 +34,12 @@ struct Grid {
   std::vector<float> thetaRad;  ///< column azimuths
   std::vector<float> phiRad;    ///< the head rows' elevations (before underChinPhi)
   int columns = 0;
-  int rows = 0;                 ///< kNeckRows + phiRad.size()
+  int rows = 0;  ///< kNeckRows + phiRad.size()
   std::vector<std::uint32_t> ids;
   std::uint32_t at(int i, int j) const { return ids[static_cast<std::size_t>(j * columns + i)]; }
+  float theta(int i) const { return thetaRad[static_cast<std::size_t>(i)]; }
+  /// The elevation of row j, one of the head's (j ≥ kNeckRows).
+  float phi(int j) const { return phiRad[static_cast<std::size_t>(j - kNeckRows)]; }
 };
 
 /// The unit vector at azimuth θ about the vertical (0 = +z, −π/2 = −x) and elevation φ.
@@ -73,12 +75,14 @@ std::vector<glm::vec2> mouthOutline();
 
 // --- the eye (eyes.cpp, lids.cpp) -----------------------------------------------------
 
-inline constexpr int kEyeLoop = 32;  ///< vertices per eye loop
+inline constexpr int kEyeLoop = 32;      ///< vertices per eye loop
 inline constexpr int kEyeRingCount = 8;  ///< loops from the lid margin (0) to the orbit's skin
 inline constexpr int kCupRings = 2;      ///< loops of the cup behind the lid margin
 /// The angle ψ of eye-loop index m: counter-clockwise seen from the front, ψ = 0 pointing
 /// to +x (the right eye's inner corner), ψ = π at its outer corner.
-inline float eyeLoopPsi(int m) { return 2.0f * kPi * static_cast<float>(m) / kEyeLoop; }
+inline float eyeLoopPsi(int m) {
+  return 2.0f * kPi * static_cast<float>(m) / kEyeLoop;
+}
 /// The right eye's vertex rings: `rings` from the lid margin outwards over the lids to
 /// the brow and the orbit's skin, `cup` from the margin back round the eyeball.
 struct EyeRings {

@@ -43,9 +43,10 @@ void addTongue(HalfMesh& h) {
       h.tri(a, cc, d, Material::kTongue);
     }
   for (int lo = 0; lo < kLon; ++lo) {
-    h.tri(t[0][static_cast<std::size_t>(lo)], bot, t[0][static_cast<std::size_t>(lo + 1)], Material::kTongue);
-    h.tri(t[kLat - 1][static_cast<std::size_t>(lo)], t[kLat - 1][static_cast<std::size_t>(lo + 1)], top,
+    h.tri(t[0][static_cast<std::size_t>(lo)], bot, t[0][static_cast<std::size_t>(lo + 1)],
           Material::kTongue);
+    h.tri(t[kLat - 1][static_cast<std::size_t>(lo)], t[kLat - 1][static_cast<std::size_t>(lo + 1)],
+          top, Material::kTongue);
   }
 }
 
