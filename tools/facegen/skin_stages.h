@@ -9,8 +9,9 @@
 #include "half_mesh.h"
 #include "sculpt.h"
 
-// The stages that build the skin, in the order buildSkin (mesher.cpp) runs them; each
-// adds to the half mesh and gets what it needs from the stages before it as arguments.
+// The stages that build the skin (buildSkin in mesher.cpp runs them in order) and the
+// files they live in. Each adds to the half mesh (half_mesh.h) and gets what it needs
+// from the stages before it as arguments.
 //
 //   grid.cpp       the (azimuth, elevation) grid cast onto the sculpt, its hairline
 //   neck.cpp       the triangles of the neck's and shoulders' rows below the head's
@@ -34,8 +35,8 @@ struct Grid {
   std::vector<float> thetaRad;  ///< column azimuths
   std::vector<float> phiRad;    ///< the head rows' elevations (before underChinPhi)
   int columns = 0;
-  int rows = 0;  ///< kNeckRows + phiRad.size()
-  std::vector<std::uint32_t> ids;
+  int rows = 0;                    ///< kNeckRows + phiRad.size()
+  std::vector<std::uint32_t> ids;  ///< the vertex of column i, row j at j · columns + i
   std::uint32_t at(int i, int j) const { return ids[static_cast<std::size_t>(j * columns + i)]; }
   float theta(int i) const { return thetaRad[static_cast<std::size_t>(i)]; }
   /// The elevation of row j, one of the head's (j ≥ kNeckRows).
@@ -119,9 +120,10 @@ struct Holes {
 /// and pinches filled so that each hole's edge is one simple loop.
 Holes cutHoles(const HalfMesh& h, const Grid& grid, const std::vector<glm::vec2>& mouth,
                const std::vector<glm::vec2>& eye);
-/// The head's grid quads that stay and the cap round the top pole.
+/// The head's grid quads that stay and the cap round the top pole (grid.cpp).
 void triangulateGrid(HalfMesh& h, const Grid& grid, const Holes& holes, std::uint32_t topPole);
-/// The neck's rows, their seam to the head's lowest row and the cap round the bottom pole.
+/// The neck's rows, their seam to the head's lowest row and the cap round the bottom pole
+/// (neck.cpp).
 void triangulateNeck(HalfMesh& h, const Grid& grid, std::uint32_t bottomPole);
 /// Stitches the mouth's outermost ring into its hole.
 void stitchMouth(HalfMesh& h, const Grid& grid, const Holes& holes, const Ring& mouthOuter);
