@@ -69,7 +69,7 @@ bool acIsShorter(const HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint3
   return glm::length(h.pos[a] - h.pos[c]) <= glm::length(h.pos[b] - h.pos[d]);
 }
 
-std::vector<std::uint32_t> mirrorInto(const HalfMesh& h, face::Face& face) {
+std::vector<std::uint32_t> mirrorSkin(const HalfMesh& h, face::Face& face) {
   // The vertices that triangles use, in order.
   std::vector<std::int64_t> remap(h.pos.size(), -1);
   for (const uvec3& t : h.tris)

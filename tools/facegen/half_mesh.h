@@ -9,7 +9,7 @@
 // The builder that the skin's stages (mesher.cpp) add their vertices and triangles to:
 // the right half of the skin (x ≤ 0) with the midline, and the per-vertex facts the
 // rig needs later (which part a vertex belongs to, which lip, its lid weights). At the
-// end it is mirrored into the whole skin (mirrorInto).
+// end it is mirrored into the whole skin (mirrorSkin).
 
 namespace faceanim::facegen {
 
@@ -72,6 +72,6 @@ bool acIsShorter(const HalfMesh& h, std::uint32_t a, std::uint32_t b, std::uint3
 /// dropped, every vertex off the midline gets a partner at −x (face.mirrorOf), every
 /// triangle a mirrored twin; also the lid weights. Returns, for each vertex of the skin,
 /// the half-mesh vertex it comes from.
-std::vector<std::uint32_t> mirrorInto(const HalfMesh& h, face::Face& face);
+std::vector<std::uint32_t> mirrorSkin(const HalfMesh& h, face::Face& face);
 
 }  // namespace faceanim::facegen

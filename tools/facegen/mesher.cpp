@@ -37,7 +37,7 @@ void buildSkin(face::Face& face) {
   addTongue(h);
   addNostril(h);
   // The whole skin and its per-vertex rig data.
-  const std::vector<std::uint32_t> src = mirrorInto(h, face);
+  const std::vector<std::uint32_t> src = mirrorSkin(h, face);
   assignJawWeights(h, src, face);
 }
 

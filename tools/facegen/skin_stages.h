@@ -142,7 +142,7 @@ void addNostril(HalfMesh& h);
 // --- the mirrored skin's per-vertex rig data (jaw_weights.cpp) --------------------------
 
 /// The jaw weights, regions and vertex tags of `face.skin`, whose vertex i comes from the
-/// half-mesh vertex src[i] (mirrorInto).
+/// half-mesh vertex src[i] (mirrorSkin).
 void assignJawWeights(const HalfMesh& h, const std::vector<std::uint32_t>& src, face::Face& face);
 
 }  // namespace faceanim::facegen
