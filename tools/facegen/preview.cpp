@@ -13,6 +13,7 @@
 
 #include "core/error.h"
 #include "facegen.h"
+#include "sculpt.h"
 
 namespace faceanim::facegen {
 namespace {
@@ -72,7 +73,7 @@ vec3 rotateJaw(const vec3& p, const vec3& pivot, float rad) {
 
 void render(const std::vector<Mesh>& meshes, float yawDeg, int width, int height,
             const std::filesystem::path& file) {
-  const float yaw = yawDeg * 3.14159265f / 180.0f;
+  const float yaw = degToRad(yawDeg);
   const vec3 target{0.0f, -22.0f, -30.0f};
   const float dist = 700.0f;
   const vec3 eye = target + dist * vec3(std::sin(yaw), 0.08f, std::cos(yaw));
@@ -151,7 +152,7 @@ void render(const std::vector<Mesh>& meshes, float yawDeg, int width, int height
 void writePreviews(const face::Face& face, const std::filesystem::path& folder, int width,
                    float jawDeg) {
   std::filesystem::create_directories(folder);
-  const float jawRad = jawDeg * 3.14159265f / 180.0f;
+  const float jawRad = degToRad(jawDeg);
   const vec3 pivot = 0.5f * (face.jaw.jointLeft + face.jaw.jointRight);
   std::vector<vec3> skin = face.skin.positions;
   for (std::size_t i = 0; i < skin.size(); ++i)
