@@ -98,6 +98,8 @@ static_assert(sizeof(kEyeRings) / sizeof(kEyeRings[0]) == kEyeRingCount);
 /// Loops 4, 5 and 6 carry the brow: 4 along its lower edge, 6 along its upper, 5 down its
 /// middle.
 constexpr int kBrowLowerLoop = 4, kBrowMiddleLoop = 5, kBrowUpperLoop = 6;
+/// The loop of the upper lid's crease, which tucks in under the orbit's skin fold.
+constexpr int kLidCreaseLoop = 3;
 
 /// The front-view point of loop k at angle ψ before the brow moves it: between the lid
 /// margin's shape and the outer egg.
@@ -161,8 +163,9 @@ vec3 eyeRingPoint(int k, int m) {
   }
   const vec2 d{xy.x - kRightEyeCentre.x, xy.y - kRightEyeCentre.y};
   const float rho2 = glm::dot(d, d);
-  // The upper lid's crease: the third loop tucks in under the orbit's skin fold.
-  const float lidR = r.lidRadiusMm - (k == 3 && std::sin(psi) > 0.2f ? 0.8f * std::sin(psi) : 0.0f);
+  // The upper lid's crease.
+  const float lidR =
+      r.lidRadiusMm - (k == kLidCreaseLoop && std::sin(psi) > 0.2f ? 0.8f * std::sin(psi) : 0.0f);
   // On the lid sphere; beyond 0.95 of its radius (the corners) the lid keeps going
   // back round the eyeball's side, steeper at the outer corner.
   const float rho = std::sqrt(rho2), rho0 = 0.95f * lidR;
