@@ -1,5 +1,5 @@
-// The tongue: a flattened ellipsoid resting on the floor of the mouth (its right half
-// and the midline), a closed surface of its own inside the mouth cavity.
+// The tongue: a flattened ellipsoid in the lower dental arch on the floor of the mouth (its
+// right half and the midline), a closed surface of its own inside the mouth cavity.
 
 #include <cmath>
 #include <vector>
