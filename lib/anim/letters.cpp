@@ -101,6 +101,16 @@ void readTiming(core::TomlTable& t, TimingModel& timing) {
   t.finish();
 }
 
+/// The [speed] table: every key optional, 0 (or absent) for no limit.
+void readSpeed(core::TomlTable& t, ArticulatorSpeed& speed) {
+  const core::Range range{0.0, 10000.0};
+  t.read("jaw_deg_per_s", speed.jawDegPerSec, range);
+  t.read("tongue_per_s", speed.tonguePerSec, range);
+  t.read("lip_seal_per_s", speed.lipSealPerSec, range);
+  t.read("muscle_per_s", speed.musclePerSec, range);
+  t.finish();
+}
+
 }  // namespace
 
 int RigLimits::find(std::string_view name) const {
@@ -201,6 +211,7 @@ LetterDatabase LetterDatabase::parse(std::string_view text, const std::string& s
   }
 
   if (auto timing = root.table("timing", core::Need::kRequired)) readTiming(*timing, db.timing_);
+  if (auto speed = root.table("speed")) readSpeed(*speed, db.speed_);
 
   root.finish();
   if (diagnostics.hasErrors()) throw core::InputError(std::move(diagnostics));

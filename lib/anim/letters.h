@@ -73,6 +73,20 @@ struct MouthShape {
   core::SourceLoc loc;              ///< where the shape is defined
 };
 
+/// How fast the articulators move between two keyframes (the letter file's [speed]
+/// table): the largest change of a channel per second of keyframe spacing, as a mean over
+/// the move (the smooth in-between's peak is about twice that). A shape further from its
+/// neighbour than the time between them allows is reached only partly — the undershoot
+/// of fast speech (Lindblom 1963) — except on the channels the shape needs (see
+/// keyframeShapes). 0 means no limit; a file without [speed] limits nothing.
+struct ArticulatorSpeed {
+  float jawDegPerSec = 0.0f;     ///< the jaw's turn
+  float tonguePerSec = 0.0f;     ///< tongue tip and back, rig units (0..1) per second
+  float lipSealPerSec = 0.0f;    ///< the lip seal, 0..1 per second
+  float musclePerSec = 0.0f;     ///< each muscle's contraction per second
+  bool operator==(const ArticulatorSpeed&) const = default;
+};
+
 /// What a letter shows on the face.
 struct LetterEntry {
   /// Index into LetterDatabase::shapes(); -1 when the letter keeps the previous shape
@@ -110,6 +124,8 @@ class LetterDatabase {
   /// How long this database's sounds last at rate 1 (its [timing] table), with
   /// closureLetters() as TimingModel::closureLetters. Callers set only the rate.
   const TimingModel& timing() const { return timing_; }
+  /// How fast its articulators move (its [speed] table; all 0 without one).
+  const ArticulatorSpeed& speed() const { return speed_; }
 
   int restShape() const { return rest_; }        ///< the neutral mouth before and after speech
   int shortPauseShape() const { return shortPause_; }  ///< , ; : lips relaxing
@@ -122,6 +138,7 @@ class LetterDatabase {
   std::vector<MouthShape> shapes_;
   std::map<char32_t, LetterEntry> letters_;
   TimingModel timing_;
+  ArticulatorSpeed speed_;
   int rest_ = -1;
   int shortPause_ = -1;
   int longPause_ = -1;

@@ -183,6 +183,20 @@ TEST(Letters, ErrorsNameTheirPlace) {
   EXPECT_THAT(firstError("[shapes.x\njaw_deg = 1\n"), HasSubstr("letters.toml:1:"));
 }
 
+TEST(Letters, SpeedIsOptionalReadAndChecked) {
+  const RigLimits rig = standardRig();
+  EXPECT_EQ(LetterDatabase::parse(minimal(), "t", rig).speed(), ArticulatorSpeed{});
+  const LetterDatabase db = LetterDatabase::parse(
+      minimal("jaw_deg = 1", "[speed]\njaw_deg_per_s = 40\ntongue_per_s = 5\nlip_seal_per_s = 8\nmuscle_per_s = 4\n"), "t",
+      rig);
+  EXPECT_EQ(db.speed(), (ArticulatorSpeed{40.0f, 5.0f, 8.0f, 4.0f}));
+  EXPECT_EQ(firstError(minimal("jaw_deg = 1", "[speed]\njaw_deg_per_s = -1\n")),
+            "letters.toml:51:17: [speed] jaw_deg_per_s = -1 is out of range (0 to 10000)");
+  EXPECT_THAT(firstError(minimal("jaw_deg = 1", "[speed]\njaw_per_s = 1\n")), HasSubstr("unknown key \"jaw_per_s\" in [speed]"));
+  EXPECT_GT(bundled().speed().jawDegPerSec, 0.0f);
+  EXPECT_GT(bundled().speed().musclePerSec, 0.0f);
+}
+
 TEST(Letters, LetterErrors) {
   std::string text = minimal();
   // An unknown shape, a key that is not a Turkish letter, and a missing letter.

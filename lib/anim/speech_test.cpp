@@ -6,6 +6,7 @@
 #include "anim/speech_track.h"
 #include "anim/timeline.h"
 #include "core/error.h"
+#include "core/file_io.h"
 
 #include <gtest/gtest.h>
 
@@ -284,9 +285,22 @@ TEST(SpeechTrack, SoftGKeepsThePreviousVowelAndKeyframesShowTheirShapes) {
 namespace faceanim::anim {
 namespace {
 
+/// The bundled letter database without its [speed] table (no speed limits), for the
+/// tests of what comes before them.
+LetterDatabase lettersWithoutSpeedLimits(const RigLimits& rig) {
+  std::string text = core::readFile(defaultLettersPath());
+  const size_t at = text.find("\n[speed]");
+  EXPECT_NE(at, std::string::npos);
+  const size_t end = text.find("\n[", at + 1);
+  text.erase(at, end == std::string::npos ? std::string::npos : end - at);
+  LetterDatabase db = LetterDatabase::parse(text, "letters.toml", rig);
+  EXPECT_EQ(db.speed(), ArticulatorSpeed{});
+  return db;
+}
+
 TEST(SpeechTrack, ConsonantsTakeOnTheVowelsAroundThem) {
   const RigLimits rig = standardRig();
-  const LetterDatabase letters = LetterDatabase::load(defaultLettersPath(), rig);
+  const LetterDatabase letters = lettersWithoutSpeedLimits(rig);
   const ExpressionDatabase expressions = ExpressionDatabase::load(ExpressionDatabase::defaultPath());
   core::Diagnostics diags;
   const text::Script script = text::parseScript("t.txt", "ana, nu", expressions.catalogue(), diags);
@@ -328,6 +342,59 @@ TEST(SpeechTrack, ConsonantsTakeOnTheVowelsAroundThem) {
       EXPECT_FLOAT_EQ(shapes[k].jawDeg, a.jawDeg);
     }
   }
+}
+
+TEST(SpeechTrack, SpeedLimitsKeepNeededChannelsAndSlowTheRest) {
+  const RigLimits rig = standardRig();
+  const LetterDatabase limited = LetterDatabase::load(defaultLettersPath(), rig);
+  const LetterDatabase free = lettersWithoutSpeedLimits(rig);
+  const ArticulatorSpeed& speed = limited.speed();
+  ASSERT_GT(speed.jawDegPerSec, 0.0f);
+  ASSERT_GT(speed.musclePerSec, 0.0f);
+  const ExpressionDatabase expressions = ExpressionDatabase::load(ExpressionDatabase::defaultPath());
+  core::Diagnostics diags;
+  const text::Script script = text::parseScript("t.txt", "merhaba, tatlı kuzu", expressions.catalogue(), diags);
+  ASSERT_FALSE(diags.hasErrors());
+  const Timeline timeline = buildTimeline(script, limited.timing());
+  const std::vector<MouthShape> slow = keyframeShapes(timeline, limited);
+  const std::vector<MouthShape> fast = keyframeShapes(timeline, free);
+  const auto& keys = timeline.keyframes();
+  ASSERT_EQ(slow.size(), keys.size());
+  bool changed = false;
+  for (size_t k = 0; k < keys.size(); ++k) {
+    const MouthShape& own = limited.shape(limited.findShape(slow[k].name));
+    // Needed channels are exactly what the letter asks for.
+    if (keys[k].kind == KeyKind::kLetter && own.closure) {
+      EXPECT_FLOAT_EQ(slow[k].jawDeg, fast[k].jawDeg) << k;
+      EXPECT_FLOAT_EQ(slow[k].lipSeal, fast[k].lipSeal) << k;
+    }
+    if (keys[k].kind == KeyKind::kLetter && own.tongueTip >= 0.5f) {
+      EXPECT_FLOAT_EQ(slow[k].tongueTip, own.tongueTip) << k;
+    }
+    for (size_t m = 0; m < own.held.size(); ++m) {
+      if (keys[k].kind == KeyKind::kLetter && own.held[m]) {
+        EXPECT_FLOAT_EQ(slow[k].contractions[m], fast[k].contractions[m]) << k << " muscle " << m;
+      }
+    }
+    changed |= slow[k].jawDeg != fast[k].jawDeg;
+    if (k == 0) continue;
+    // Between two keys a channel changes no faster than its rate, unless both keys need
+    // it (then they stay what they are).
+    const double dt = keys[k].timeSec - keys[k - 1].timeSec;
+    const MouthShape& before = limited.shape(limited.findShape(slow[k - 1].name));
+    const bool bothClose = keys[k].kind == KeyKind::kLetter && keys[k - 1].kind == KeyKind::kLetter && own.closure &&
+                           before.closure;
+    if (!bothClose) {
+      EXPECT_LE(std::abs(slow[k].jawDeg - slow[k - 1].jawDeg), static_cast<double>(speed.jawDegPerSec) * dt + 1e-4) << k;
+    }
+    const bool bothTip = keys[k].kind == KeyKind::kLetter && keys[k - 1].kind == KeyKind::kLetter &&
+                         own.tongueTip >= 0.5f && before.tongueTip >= 0.5f;
+    if (!bothTip) {
+      EXPECT_LE(std::abs(slow[k].tongueTip - slow[k - 1].tongueTip), static_cast<double>(speed.tonguePerSec) * dt + 1e-4)
+          << k;
+    }
+  }
+  EXPECT_TRUE(changed);  // the a after the b of "merhaba" opens less than in slow speech
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "anim/life.h"
 #include "anim/speech.h"
@@ -48,9 +49,87 @@ std::vector<int> keyShapes(const Timeline& timeline, const LetterDatabase& lette
   return shapes;
 }
 
+
+/// One channel of every keyframe's shape: its value, and whether the shape needs it
+/// exactly (then it never gives way).
+struct ChannelTrack {
+  std::vector<float> value;
+  std::vector<bool> needed;
+};
+
+/// Moves each non-needed value towards its neighbours until no two consecutive keys
+/// differ by more than ratePerSec · (their time apart): forward and backward passes,
+/// repeated until nothing changes (a few passes; needed keys are fixed points). Where two
+/// needed keys lie too far apart for the rate, they stay as they are.
+void limitChannel(const std::vector<Keyframe>& keys, float ratePerSec, ChannelTrack& c) {
+  if (ratePerSec <= 0.0f || keys.size() < 2) return;
+  auto pull = [&](size_t k, size_t from) {
+    if (c.needed[k]) return false;
+    const float reach = ratePerSec * static_cast<float>(std::abs(keys[k].timeSec - keys[from].timeSec));
+    const float v = std::clamp(c.value[k], c.value[from] - reach, c.value[from] + reach);
+    if (v == c.value[k]) return false;
+    c.value[k] = v;
+    return true;
+  };
+  for (int pass = 0; pass < 8; ++pass) {
+    bool changed = false;
+    for (size_t k = 1; k < keys.size(); ++k) changed |= pull(k, k - 1);
+    for (size_t k = keys.size() - 1; k-- > 0;) changed |= pull(k, k + 1);
+    if (!changed) break;
+  }
+}
+
+/// The articulators' speed limits (LetterDatabase::speed) on the keyframe shapes: the
+/// jaw, the tongue's tip and back, the lip seal and every muscle. A channel is needed by
+/// the letters that make their sound with it: the jaw by the closures (b m p f v: lips
+/// or teeth must meet), the seal by shapes that seal (b m p), the tongue's tip or back
+/// by shapes that put it at 0.5 or more (t d n l r; k g), a muscle by the shapes that
+/// hold it (the press of b m p, the tuck of f v, the rounding of o ö u ü, ş ç c j).
+void limitSpeed(const Timeline& timeline, const LetterDatabase& letters, const std::vector<int>& ids,
+                std::vector<MouthShape>& shapes) {
+  const ArticulatorSpeed& speed = letters.speed();
+  const auto& keys = timeline.keyframes();
+  struct Channel {
+    float MouthShape::*field;
+    float rate;
+  };
+  for (const Channel ch : {Channel{&MouthShape::jawDeg, speed.jawDegPerSec}, Channel{&MouthShape::tongueTip, speed.tonguePerSec},
+                           Channel{&MouthShape::tongueBack, speed.tonguePerSec},
+                           Channel{&MouthShape::lipSeal, speed.lipSealPerSec}}) {
+    if (ch.rate <= 0.0f) continue;
+    ChannelTrack c;
+    for (size_t k = 0; k < keys.size(); ++k) {
+      const MouthShape& own = letters.shape(ids[k]);
+      const bool letter = keys[k].kind == KeyKind::kLetter;
+      bool needed = false;
+      if (ch.field == &MouthShape::jawDeg) needed = letter && own.closure;
+      if (ch.field == &MouthShape::lipSeal) needed = letter && own.lipSeal > 0.0f;
+      if (ch.field == &MouthShape::tongueTip || ch.field == &MouthShape::tongueBack)
+        needed = letter && own.*ch.field >= 0.5f;
+      c.value.push_back(shapes[k].*ch.field);
+      c.needed.push_back(needed);
+    }
+    limitChannel(keys, ch.rate, c);
+    for (size_t k = 0; k < keys.size(); ++k) shapes[k].*ch.field = c.value[k];
+  }
+  if (speed.musclePerSec <= 0.0f) return;
+  const size_t muscles = shapes.empty() ? 0 : shapes.front().contractions.size();
+  for (size_t m = 0; m < muscles; ++m) {
+    ChannelTrack c;
+    for (size_t k = 0; k < keys.size(); ++k) {
+      const MouthShape& own = letters.shape(ids[k]);
+      c.value.push_back(shapes[k].contractions[m]);
+      c.needed.push_back(keys[k].kind == KeyKind::kLetter && m < own.held.size() && own.held[m]);
+    }
+    limitChannel(keys, speed.musclePerSec, c);
+    for (size_t k = 0; k < keys.size(); ++k) shapes[k].contractions[m] = c.value[k];
+  }
+}
+
 }  // namespace
 
-std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDatabase& letters) {
+std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDatabase& letters,
+                                       const std::vector<float>& expressionJawDeg) {
   const std::vector<int> ids = keyShapes(timeline, letters);
   const auto& keys = timeline.keyframes();
   std::vector<MouthShape> shapes;
@@ -91,6 +170,15 @@ std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDat
     for (size_t n : neighbours) jaw += w * letters.shape(ids[n]).jawDeg;
     out.jawDeg = jaw;
   }
+  // The expressions' jaw at each key (speech.h's rule), so that the speed limit sees
+  // the jaw the face really shows there (a pause under SURPRISE drops the jaw).
+  for (size_t k = 0; k < shapes.size() && k < expressionJawDeg.size(); ++k) {
+    MouthShape& shape = shapes[k];
+    if (std::find(shape.held.begin(), shape.held.end(), true) != shape.held.end()) continue;
+    shape.jawDeg = std::max(shape.jawDeg, shape.expressionJawShare * expressionJawDeg[k]);
+    shape.expressionJawShare = 0.0f;
+  }
+  limitSpeed(timeline, letters, ids, shapes);
   return shapes;
 }
 
@@ -101,7 +189,13 @@ SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& l
   TimingModel timing = letters.timing();
   timing.rate = rate;
   const Timeline timeline = buildTimeline(script, timing, alignment);
-  const std::vector<MouthShape> shapes = keyframeShapes(timeline, letters);
+  std::vector<float> expressionJaw;
+  for (const Keyframe& k : timeline.keyframes()) {
+    std::vector<std::pair<std::string, double>> degrees;
+    for (const ExpressionDegree& e : timeline.expressionsAt(k.timeSec)) degrees.emplace_back(e.name, e.degree);
+    expressionJaw.push_back(sumExpressions(expressions, degrees, rig).jawDeg);
+  }
+  const std::vector<MouthShape> shapes = keyframeShapes(timeline, letters, expressionJaw);
   SpeechTrack track;
   track.fps = fps;
   track.durationSec = timeline.durationSec();

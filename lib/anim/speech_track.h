@@ -50,7 +50,18 @@ struct SpeechTrack {
 /// tongue and the lip seal stay the letter's own (a t keeps its tip on the ridge between
 /// two a's). So "ana" keeps the jaw open through the n, as a speaker's does, instead
 /// of snapping shut on every consonant. Each keeps its database name.
-std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDatabase& letters);
+///
+/// Then, with `expressionJawDeg` (the expressions' summed jaw_deg at each keyframe's time,
+/// ExpressionSum::jawDeg), each shape that holds no muscle takes the expressions' jaw in
+/// at its key (jaw = max(jaw_deg, expression_jaw · E_jaw), speech.h's rule) and lets no
+/// more through between keys (expression_jaw 0), so the speed limits see the jaw the face
+/// shows. Last, the articulators' speed limits (LetterDatabase::speed, docs/anim.md
+/// "Articulator speed"): a channel that changes faster between two keys than its rate
+/// allows is pulled towards its neighbour's value, except on the keys that need it (the
+/// jaw of b m p f v, the seal of b m p, the tongue tip or back a shape puts at 0.5 or
+/// more, the muscles a shape holds).
+std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDatabase& letters,
+                                       const std::vector<float>& expressionJawDeg = {});
 
 /// Schedules `script` on the timeline (lib/anim/timeline.h) with the letter database's
 /// timing model (LetterDatabase::timing(): its durations and closure letters) at speaking
