@@ -8,6 +8,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <set>
@@ -27,30 +29,14 @@ namespace {
 
 /// Lip gap below which the lips count as closed (mm).
 constexpr float kClosedGapMm = 1.0f;
-/// The largest distance any skin vertex may travel between two frames at 25 fps (mm).
-/// The lower lip is the fastest articulator: in a bilabial closure after an open vowel
-/// ("aba") it reaches peak speeds of about 200-250 mm/s, i.e. up to 10 mm in one 40 ms
-/// frame. The frames around a release from b m p into an open vowel are where this bound
-/// bites.
-/// KNOWN DEFECT, bound raised from 10 to 13 mm and then to 16.5 mm: since b m p hold their
-/// closure for 50 ms (TimingModel::closureHoldSec) the release into a following "a" takes
-/// 50 ms, and the chin (farther from the jaw joint than the lower lip) travels its 17 mm
-/// (jaw 0.15° -> 8°) in that time. The paper's cosine scheme covers s(40/50) ≈ 0.87 of it
-/// in one frame (12.7 mm, b of "araban"); the smooth default, which must start from the
-/// held closure and arrive at the "a" (an extremum) with zero speed, puts 0.92 of it
-/// into the frame around the middle of the move (16.0 mm). b m p now seal the lips with
-/// the jaw 2.2° (3.4 mm) open (FaceState::lipSeal), which shortens the chin's move, but
-/// the sealed lower lip still travels its whole way (0 -> 8°, and from the closure's
-/// light press to the a's depressor): 15.98 mm at 25 fps with the smooth default, in the
-/// b -> a of "merhaba". What is left is the 50 ms release itself (a longer release, or
-/// the lip starting to part within the hold, would bring it back towards 10 mm).
-constexpr float kMaxStepMm = 16.5f;
-/// The largest distance a tongue vertex may travel between two frames at 25 fps (mm).
-/// The tongue's tip crosses the mouth from the floor, where an open vowel's jaw carries
-/// it, to the alveolar ridge within one consonant (t after a: ~26 mm in 65 ms), so one
-/// 40 ms frame takes a large share of it. The bound catches a tongue that jumps (a
-/// missing keyframe, a weight of the wrong sign) rather than a measured human speed.
-constexpr float kMaxTongueStepMm = 20.0f;
+/// The largest distance any vertex of the skin (lips, tongue and all) may travel between
+/// two frames at 25 fps (mm). The lower lip is the fastest articulator: in a bilabial
+/// release into an open vowel ("aba") it reaches peak speeds of about 200-250 mm/s, i.e.
+/// up to 10 mm in one 40 ms frame. The articulators' speed limits of the letter database
+/// ([speed]: the jaw, the tongue, the lip seal; docs/anim.md, "Articulator speed") keep
+/// every release within it: a vowel after b m p opens only as far as the time allows,
+/// and a tongue that must reach the ridge on the next t starts rising in the vowel before.
+constexpr float kMaxStepMm = 10.0f;
 /// Lips-material vertices below this height (mm, the origin is at the eyes) are the mouth.
 constexpr float kBelowNoseMm = -45.0f;
 
@@ -346,42 +332,40 @@ TEST(Shapes, EveryBmpOfThePapersExampleShowsClosedLipsAtCommonFrameRates) {
   }
 }
 
-TEST(Shapes, NoVertexJumpsBetweenFramesOfThePapersExample) {
+TEST(Shapes, NoVertexJumpsBetweenFramesOfAnyExample) {
   const Fixture& fx = fixture();
-  core::Diagnostics diags;
-  const text::Script script =
-      text::loadScript(core::sourceDir() / "examples" / "paper.txt", fx.expressions.catalogue(), diags);
-  ASSERT_FALSE(diags.hasErrors());
-  const anim::SpeechTrack track = anim::buildSpeechTrack(script, fx.letters, fx.expressions, fx.rig, 25.0);
-  ASSERT_GT(track.frames.size(), 20u);
-  // The tongue is measured on its own (an articulator inside the mouth, faster than
-  // the lips and mostly hidden by them): kMaxTongueStepMm.
-  std::vector<bool> tongue(fx.face.skin.positions.size(), false);
-  for (size_t t = 0; t < fx.face.skin.triangles.size(); ++t)
-    if (fx.face.skin.materials[t] == face::Material::kTongue)
-      for (int k = 0; k < 3; ++k) tongue[fx.face.skin.triangles[t][k]] = true;
-  deform::Pose prev = fx.deformer->deform(track.frames[0].state);
-  struct Worst {
-    float mm = 0.0f;
-    size_t frame = 0, vertex = 0;
-  };
-  Worst skin, tip;
-  for (size_t i = 1; i < track.frames.size(); ++i) {
-    deform::Pose cur = fx.deformer->deform(track.frames[i].state);
-    for (size_t v = 0; v < cur.skinPositions.size(); ++v) {
-      const float d = glm::length(cur.skinPositions[v] - prev.skinPositions[v]);
-      Worst& w = tongue[v] ? tip : skin;
-      if (d > w.mm) w = {d, i + 1, v};
+  std::vector<std::filesystem::path> texts;
+  for (const auto& dir : {core::sourceDir() / "examples", core::sourceDir() / "examples" / "expressions"})
+    for (const auto& e : std::filesystem::directory_iterator(dir))
+      if (e.path().extension() == ".txt") texts.push_back(e.path());
+  texts.push_back(core::sourceDir() / "tests" / "e2e" / "data" / "one_minute.txt");
+  std::sort(texts.begin(), texts.end());
+  ASSERT_GE(texts.size(), 12u);
+  for (const auto& path : texts) {
+    core::Diagnostics diags;
+    const text::Script script = text::loadScript(path, fx.expressions.catalogue(), diags);
+    ASSERT_FALSE(diags.hasErrors()) << path;
+    const anim::SpeechTrack track = anim::buildSpeechTrack(script, fx.letters, fx.expressions, fx.rig, 25.0);
+    ASSERT_GT(track.frames.size(), 20u);
+    deform::Pose prev = fx.deformer->deform(track.frames[0].state);
+    float worst = 0.0f;
+    size_t worstFrame = 0, worstVertex = 0;
+    for (size_t i = 1; i < track.frames.size(); ++i) {
+      deform::Pose cur = fx.deformer->deform(track.frames[i].state);
+      for (size_t v = 0; v < cur.skinPositions.size(); ++v) {
+        const float d = glm::length(cur.skinPositions[v] - prev.skinPositions[v]);
+        if (d > worst) std::tie(worst, worstFrame, worstVertex) = std::tuple{d, i + 1, v};
+      }
+      prev = std::move(cur);
     }
-    prev = std::move(cur);
+    const glm::vec3 at = fx.face.skin.positions[worstVertex];
+    EXPECT_LE(worst, kMaxStepMm) << path.filename() << ": frame " << worstFrame << " ("
+                                 << track.frames[worstFrame - 1].letter << "), vertex " << worstVertex << " at rest ("
+                                 << at.x << ", " << at.y << ", " << at.z << ")";
+    RecordProperty("max_vertex_step_mm_" + path.stem().string(), std::to_string(worst));
+    std::printf("%s: largest vertex step %.2f mm (frame %zu, %s)\n", path.filename().c_str(), static_cast<double>(worst), worstFrame,
+                track.frames[worstFrame - 1].letter.c_str());
   }
-  for (const auto& [w, bound, what] : {std::tuple{skin, kMaxStepMm, "skin"}, std::tuple{tip, kMaxTongueStepMm, "tongue"}}) {
-    const glm::vec3 at = fx.face.skin.positions[w.vertex];
-    EXPECT_LT(w.mm, bound) << what << " at frame " << w.frame << " (" << track.frames[w.frame - 1].letter << "), vertex "
-                           << w.vertex << " at rest (" << at.x << ", " << at.y << ", " << at.z << ")";
-  }
-  RecordProperty("max_vertex_step_mm", std::to_string(skin.mm));
-  RecordProperty("max_tongue_step_mm", std::to_string(tip.mm));
 }
 
 }  // namespace
