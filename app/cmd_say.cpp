@@ -29,6 +29,7 @@
 #include "output/frame_dir.h"
 #include "output/frame_writer.h"
 #include "output/image_writer.h"
+#include "output/mesh_sequence.h"
 #include "output/sidecar.h"
 #include "render/renderer.h"
 #include "render/scene.h"
@@ -62,6 +63,7 @@ struct SayOptions {
   std::uint64_t seed = anim::kDefaultLifeSeed;
   bool still = false;
   std::string interpolation = "smooth";
+  std::string exportObj;  ///< --export-obj DIR: an OBJ per frame and states.json
 };
 
 /// "A-B" (1-based, inclusive) or "N", within 1..count.
@@ -161,12 +163,16 @@ void runSay(const SayOptions& o) {
   settings["seed"] = o.seed;
   settings["still"] = o.still;
   settings["interpolation"] = std::string(anim::interpolationName(track.interpolation));
+  if (!o.exportObj.empty()) settings["export_obj"] = true;  // absent without: timing.json as before
 
   const fs::path dir = o.outDir;
   const output::ExistingOutput policy = o.resume      ? output::ExistingOutput::kResume
                                         : o.overwrite ? output::ExistingOutput::kOverwrite
                                                       : output::ExistingOutput::kRefuse;
+  const fs::path meshDir = o.exportObj;
+  if (!o.exportObj.empty()) output::prepareMeshDir(meshDir, policy);  // refuses before anything is written
   const std::set<int> existing = output::prepareOutputDir(dir, policy, settings, frameCount);
+  if (!o.exportObj.empty()) output::writeSequenceMtl(meshDir);
 
   std::vector<int> todo;
   for (int i = first; i <= last; ++i) {
@@ -197,6 +203,7 @@ void runSay(const SayOptions& o) {
           break;
         }
         deformer.deform(track.frames[static_cast<size_t>(i - 1)].state, pose);
+        if (!o.exportObj.empty()) output::writeMeshFrame(meshDir, i, frameCount, in.face, pose);
         renderer.setPose(pose);
         core::Image image = writer.takeSpare();  // a written frame's buffer, when one is free
         renderer.render(image);
@@ -206,10 +213,12 @@ void runSay(const SayOptions& o) {
       writer.finish();
     } catch (...) {
       output::removeOurTempFiles(dir);
+      if (!o.exportObj.empty()) output::removeOurTempFiles(meshDir);
       throw;
     }
     if (interrupted || cli::InterruptGuard::requested()) {
       output::removeOurTempFiles(dir);
+      if (!o.exportObj.empty()) output::removeOurTempFiles(meshDir);
       progress.stage("interrupted");
       throw core::Error(core::ExitCode::kInterrupted,
                         fmt::format("interrupted: {} holds only complete frames; run the same command "
@@ -235,6 +244,7 @@ void runSay(const SayOptions& o) {
   }
   sidecar.settings = settings;
   sidecar.format = format;
+  if (!o.exportObj.empty()) output::writeStates(meshDir, in.face, track);
   output::writeSidecar(dir / output::kSidecarName, track, sidecar);
   output::removeRunRecord(dir);
   // The frames this run rendered (a --frames or --resume run renders only some).
@@ -279,6 +289,9 @@ void addSayCommand(CLI::App& app, int& status) {
   cmd->add_option("--seed", opts->seed,
                   "seed of the blinks, gaze and head motion: the same seed gives the same motion (default 1)");
   cmd->add_flag("--still", opts->still, "no blinks, gaze or head motion: only the text's own motion");
+  cmd->add_option("--export-obj", opts->exportObj,
+                  "also write DIR/frame_00001.obj … (the frames' numbers and --frames range, one DIR/face.mtl) "
+                  "and DIR/states.json, the face state of every frame");
   cmd->add_flag("--quiet", opts->quiet, "no progress output");
   cmd->add_flag("--overwrite", opts->overwrite, "replace the frames of an earlier run in the folder");
   cmd->add_flag("--resume", opts->resume,

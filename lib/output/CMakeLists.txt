@@ -24,3 +24,6 @@ target_sources(faceanim_output PRIVATE audio_writer.cpp)
 target_link_libraries(faceanim_output PRIVATE PkgConfig::SNDFILE)
 faceanim_add_test(faceanim_audio_writer_test audio_writer_test.cpp)
 target_link_libraries(faceanim_audio_writer_test PRIVATE faceanim_output PkgConfig::SNDFILE)
+
+# The mesh sequence and face states of `say --export-obj`.
+target_sources(faceanim_output PRIVATE mesh_sequence.cpp)
