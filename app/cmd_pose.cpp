@@ -15,7 +15,9 @@
 //      steps 1-2; --jaw DEGREES (0..jaw.maxOpenDeg, else an error), --gaze X,Y (degrees, within
 //      deform::kMaxGazeYawDeg / kMaxGazePitchDeg, else an error) and --head YAW,PITCH,ROLL
 //      (degrees, each within ±deform::kMaxHeadDeg, else an error); --tongue TIP,BACK (0..1
-//      each, else an error), replacing the letter's tongue.
+//      each, else an error), replacing the letter's tongue; --lip-seal SEAL (0..1, else an
+//      error), replacing the letter's (a frame of `say --export-obj`'s states.json is
+//      reproduced by these options).
 // A new source of muscle values slots in as another step in buildState() below.
 
 #include <fmt/format.h>
@@ -59,6 +61,7 @@ struct PoseOptions {
   std::string lids;                      ///< UPPER,LOWER
   std::string head;                      ///< YAW,PITCH,ROLL
   std::string tongue;                    ///< TIP,BACK
+  std::optional<float> lipSeal;          ///< --lip-seal 0..1
   std::string exportObj;
   std::string image;
   std::string scene;
@@ -214,6 +217,11 @@ core::FaceState buildState(const face::Face& face, const PoseOptions& o) {
       throw core::InputError(fmt::format("--tongue: error: {},{} is outside 0..1", t, b));
     state.tongue = {t, b};
   }
+  if (o.lipSeal) {
+    if (!(*o.lipSeal >= 0.0f && *o.lipSeal <= 1.0f))
+      throw core::InputError(fmt::format("--lip-seal: error: {} is outside 0..1", *o.lipSeal));
+    state.lipSeal = *o.lipSeal;
+  }
   return state;
 }
 
@@ -272,6 +280,9 @@ void addPoseCommand(CLI::App& app, int& status) {
                   "TIP,BACK: the tongue, 0..1 each (tip 1 on the alveolar ridge, back 1 against the "
                   "palate), replacing the letter's")
       ->type_name("TIP,BACK");
+  cmd->add_option("--lip-seal", o->lipSeal,
+                  "SEAL: the lips pressed together, 0..1 (1 sealed however far the jaw opens, as on "
+                  "b m p), replacing the letter's");
   cmd->add_option("--gaze", o->gaze, "X,Y: where both eyes look, degrees right and up")
       ->type_name("X,Y");
   cmd->add_option("--head", o->head,
