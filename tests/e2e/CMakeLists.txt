@@ -40,3 +40,11 @@ target_link_libraries(faceanim_audio_sync_test PRIVATE faceanim_core nlohmann_js
 target_compile_definitions(faceanim_audio_sync_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(faceanim_audio_sync_test faceanim)
+
+# `say --export-obj`: the OBJ sequence loads, equals `pose` for the same state, and
+# states.json names every muscle.
+faceanim_add_test(faceanim_mesh_sequence_test mesh_sequence_test.cpp LABELS e2e)
+target_link_libraries(faceanim_mesh_sequence_test PRIVATE faceanim_face nlohmann_json::nlohmann_json)
+target_compile_definitions(faceanim_mesh_sequence_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(faceanim_mesh_sequence_test faceanim)
