@@ -17,6 +17,7 @@
 #include "audio/speech_audio.h"
 #include "core/error.h"
 #include "core/utf8.h"
+#include "output/cues.h"
 #include "text/script.h"
 
 namespace faceanim::app {
@@ -33,6 +34,7 @@ struct PlanOptions {
   bool audio = false;
   std::string voice = "tr";
   std::string interpolation = "smooth";
+  std::string cues;  ///< --cues FILE: Rhubarb mouth cues (.tsv or .json)
 };
 
 anim::Interpolation interpolationOf(const PlanOptions& o) {
@@ -179,6 +181,8 @@ void printTable(const anim::Timeline& tl, const PlanOptions& o) {
 }
 
 void runPlan(const PlanOptions& o, int& status) {
+  if (!o.cues.empty() && !output::cueFormatOf(o.cues))
+    throw core::InputError(fmt::format("faceanim plan: error: --cues {}: expected a .tsv or .json file", o.cues));
   core::Diagnostics diags;
   const text::Script script = loadInputScript(o.input, o.expressions, diags);
   if (diags.hasErrors()) {
@@ -189,10 +193,9 @@ void runPlan(const PlanOptions& o, int& status) {
   }
   // The letter database's timing, with its closure letters (checked against the paper's
   // rig; plan loads no face).
-  anim::TimingModel timing =
-      anim::LetterDatabase::load(o.letters.empty() ? anim::defaultLettersPath() : std::filesystem::path(o.letters),
-                                 anim::standardRig())
-          .timing();
+  const anim::LetterDatabase letters = anim::LetterDatabase::load(
+      o.letters.empty() ? anim::defaultLettersPath() : std::filesystem::path(o.letters), anim::standardRig());
+  anim::TimingModel timing = letters.timing();
   timing.rate = o.rate;
   // --audio: the schedule `say --audio` renders, timed by espeak-ng's voice.
   std::vector<anim::SoundSpan> alignment;
@@ -204,6 +207,7 @@ void runPlan(const PlanOptions& o, int& status) {
     alignment = std::move(speech.letters);
   }
   const anim::Timeline tl = anim::buildTimeline(script, timing, alignment);
+  if (!o.cues.empty()) output::writeCues(o.cues, output::mouthCues(tl, letters), tl.durationSec());
   if (o.json) {
     printJson(tl, o);
   } else {
@@ -260,6 +264,8 @@ void addPlanCommand(CLI::App& app, int& status) {
                   "letter database, for its durations and closure letters (default: data/letters.toml)");
   cmd->add_flag("--audio", opts->audio, "time the letters by espeak-ng's voice, as say --audio does");
   cmd->add_option("--voice", opts->voice, "espeak-ng voice for --audio (default tr)")->needs("--audio");
+  cmd->add_option("--cues", opts->cues,
+                  "also write the mouth cues to FILE in Rhubarb Lip Sync's format: .tsv or .json (docs/cues.md)");
   // main() sets the exit-code table as the footer string; this text comes before it.
   cmd->footer([] {
     return "Parse an input text like 'faceanim check' and print its keyframe schedule: one\n"

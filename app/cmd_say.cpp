@@ -21,6 +21,7 @@
 #include "cli/interrupt.h"
 #include "cli/progress.h"
 #include "output/audio_writer.h"
+#include "output/cues.h"
 #include "app/speech_common.h"
 #include "core/error.h"
 #include "core/paths.h"
@@ -64,6 +65,7 @@ struct SayOptions {
   bool still = false;
   std::string interpolation = "smooth";
   std::string exportObj;  ///< --export-obj DIR: an OBJ per frame and states.json
+  std::string cues;  ///< --cues FILE: Rhubarb mouth cues (.tsv or .json)
 };
 
 /// "A-B" (1-based, inclusive) or "N", within 1..count.
@@ -93,6 +95,8 @@ void runSay(const SayOptions& o) {
     throw core::InputError("faceanim say: error: --resume and --overwrite exclude each other");
   if (!(o.fps >= 1.0 && o.fps <= 240.0))
     throw core::InputError(fmt::format("faceanim say: error: --fps {} is out of range [1, 240]", o.fps));
+  if (!o.cues.empty() && !output::cueFormatOf(o.cues))
+    throw core::InputError(fmt::format("faceanim say: error: --cues {}: expected a .tsv or .json file", o.cues));
   const output::ImageFormat format = o.format == "exr" ? output::ImageFormat::kExr : output::ImageFormat::kPng;
 
   // Everything that can be wrong with the input is found before anything is written.
@@ -246,6 +250,13 @@ void runSay(const SayOptions& o) {
   sidecar.format = format;
   if (!o.exportObj.empty()) output::writeStates(meshDir, in.face, track);
   output::writeSidecar(dir / output::kSidecarName, track, sidecar);
+  if (!o.cues.empty()) {
+    // From the timeline, so a --frames run's cues still cover the whole text.
+    const anim::Timeline timeline =
+        anim::buildTimeline(script, timing, speech ? speech->letters : std::vector<anim::SoundSpan>{});
+    output::writeCues(o.cues, output::mouthCues(timeline, in.letters), timeline.durationSec(),
+                      speech ? fs::absolute(dir / output::kAudioName).string() : std::string());
+  }
   output::removeRunRecord(dir);
   // The frames this run rendered (a --frames or --resume run renders only some).
   progress.stage(fmt::format("wrote {} and {} frames ({}{})", (dir / output::kSidecarName).string(),
@@ -292,6 +303,8 @@ void addSayCommand(CLI::App& app, int& status) {
   cmd->add_option("--export-obj", opts->exportObj,
                   "also write DIR/frame_00001.obj … (the frames' numbers and --frames range, one DIR/face.mtl) "
                   "and DIR/states.json, the face state of every frame");
+  cmd->add_option("--cues", opts->cues,
+                  "also write the mouth cues to FILE in Rhubarb Lip Sync's format: .tsv or .json (docs/cues.md)");
   cmd->add_flag("--quiet", opts->quiet, "no progress output");
   cmd->add_flag("--overwrite", opts->overwrite, "replace the frames of an earlier run in the folder");
   cmd->add_flag("--resume", opts->resume,

@@ -27,3 +27,8 @@ target_link_libraries(faceanim_audio_writer_test PRIVATE faceanim_output PkgConf
 
 # The mesh sequence and face states of `say --export-obj`.
 target_sources(faceanim_output PRIVATE mesh_sequence.cpp)
+
+# Mouth cues in Rhubarb Lip Sync's TSV and JSON, for `say` and `plan --cues`.
+target_sources(faceanim_output PRIVATE cues.cpp)
+faceanim_add_test(faceanim_cues_test cues_test.cpp)
+target_link_libraries(faceanim_cues_test PRIVATE faceanim_output faceanim_text)

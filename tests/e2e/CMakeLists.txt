@@ -48,3 +48,10 @@ target_link_libraries(faceanim_mesh_sequence_test PRIVATE faceanim_face nlohmann
 target_compile_definitions(faceanim_mesh_sequence_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(faceanim_mesh_sequence_test faceanim)
+
+# `plan --cues` and `say --cues`: Rhubarb Lip Sync's TSV and JSON mouth cues.
+faceanim_add_test(faceanim_cues_e2e_test cues_test.cpp LABELS e2e)
+target_link_libraries(faceanim_cues_e2e_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(faceanim_cues_e2e_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(faceanim_cues_e2e_test faceanim)

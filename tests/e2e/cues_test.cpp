@@ -1,0 +1,142 @@
+// End-to-end tests of `plan --cues` and `say --cues`: Rhubarb Lip Sync's TSV and JSON
+// mouth cues (docs/cues.md), checked as a consumer of Rhubarb's output reads them.
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+const std::string kBin = FACEANIM_BIN;
+const fs::path kSource = FACEANIM_SOURCE_ROOT;
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+fs::path tmp(const std::string& name) {
+  const fs::path dir = fs::temp_directory_path() / ("faceanim_cues_e2e_" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir / name;
+}
+
+struct CliRun {
+  int code = -1;
+  std::string err;
+};
+
+/// Runs faceanim with `args` (already shell-quoted) from the source root.
+CliRun faceanim(const std::string& args) {
+  const fs::path err = tmp("stderr");
+  const std::string cmd =
+      "cd '" + kSource.string() + "' && " + kBin + " " + args + " >/dev/null 2>" + err.string();
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(err)};
+}
+
+/// Checks Rhubarb's JSON: its fields, cues sorted and contiguous from 0 to the duration,
+/// shapes A-H and X, X first and last; returns the cues' values.
+std::string checkJson(const nlohmann::json& j, double durationSec) {
+  EXPECT_TRUE(j["metadata"].contains("soundFile"));
+  EXPECT_NEAR(j["metadata"]["duration"].get<double>(), durationSec, 0.005 + 1e-9);
+  const nlohmann::json& cues = j["mouthCues"];
+  std::string values;
+  double at = 0.0;
+  for (const nlohmann::json& c : cues) {
+    EXPECT_EQ(c.size(), 3u);
+    EXPECT_DOUBLE_EQ(c["start"].get<double>(), at);
+    EXPECT_LT(c["start"].get<double>(), c["end"].get<double>());
+    at = c["end"].get<double>();
+    values += c["value"].get<std::string>();
+  }
+  EXPECT_DOUBLE_EQ(at, j["metadata"]["duration"].get<double>());
+  EXPECT_EQ(values.find_first_not_of("ABCDEFGHX"), std::string::npos) << values;
+  EXPECT_EQ(values.front(), 'X');
+  EXPECT_EQ(values.back(), 'X');
+  return values;
+}
+
+TEST(PlanCues, JsonAndTsvOfThePaperExample) {
+  const fs::path json = tmp("paper.json");
+  const fs::path tsv = tmp("paper.tsv");
+  const fs::path plan = tmp("plan.json");
+  ASSERT_EQ(faceanim("plan examples/paper.txt --cues " + json.string()).code, 0);
+  ASSERT_EQ(faceanim("plan examples/paper.txt --cues " + tsv.string()).code, 0);
+  ASSERT_EQ(std::system(("cd '" + kSource.string() + "' && " + kBin + " plan examples/paper.txt --json >" +
+                         plan.string()).c_str()),
+            0);
+  const double duration = nlohmann::json::parse(slurp(plan))["duration_s"];
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  const std::string values = checkJson(j, duration);
+  EXPECT_GT(values.size(), 10u);
+  EXPECT_EQ(j["metadata"]["soundFile"], "");  // plan makes no audio
+  // The TSV: the same cue starts, then the end with X.
+  std::istringstream lines(slurp(tsv));
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(lines, line)) {
+    const std::size_t tab = line.find('\t');
+    ASSERT_NE(tab, std::string::npos) << line;
+    EXPECT_EQ(line.size(), tab + 2) << line;
+    const double t = std::stod(line.substr(0, tab));
+    if (n < j["mouthCues"].size()) {
+      EXPECT_DOUBLE_EQ(t, j["mouthCues"][n]["start"].get<double>());
+      EXPECT_EQ(line.substr(tab + 1), j["mouthCues"][n]["value"].get<std::string>());
+    } else {
+      EXPECT_DOUBLE_EQ(t, j["metadata"]["duration"].get<double>());
+      EXPECT_EQ(line.substr(tab + 1), "X");
+    }
+    ++n;
+  }
+  EXPECT_EQ(n, j["mouthCues"].size() + 1);
+}
+
+TEST(PlanCues, AnotherExtensionIsAUsageError) {
+  const fs::path bad = tmp("cues.txt");
+  const CliRun r = faceanim("plan examples/paper.txt --cues " + bad.string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_THAT(r.err, HasSubstr(".tsv or .json"));
+  EXPECT_FALSE(fs::exists(bad));
+}
+
+TEST(SayCues, CoverTheWholeTextWithFrames) {
+  const fs::path dir = tmp("say");
+  const fs::path json = tmp("say_cues.json");
+  const fs::path plan = tmp("say_plan.json");
+  fs::remove_all(dir);
+  ASSERT_EQ(faceanim("say examples/paper.txt -o " + dir.string() +
+                     " --size 32x24 --spp 1 --frames 1-2 --quiet --cues " + json.string())
+                .code,
+            0);
+  const nlohmann::json timing = nlohmann::json::parse(slurp(dir / "timing.json"));
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  checkJson(j, timing["duration_s"].get<double>());
+  // The same cues as plan's for the same text.
+  ASSERT_EQ(faceanim("plan examples/paper.txt --cues " + plan.string()).code, 0);
+  EXPECT_EQ(j, nlohmann::json::parse(slurp(plan)));
+  // A bad extension stops say before it renders anything.
+  const fs::path dir2 = tmp("say2");
+  fs::remove_all(dir2);
+  const CliRun r = faceanim("say examples/paper.txt -o " + dir2.string() + " --quiet --cues " + tmp("c.xml").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_FALSE(fs::exists(dir2 / "timing.json"));
+  fs::remove_all(fs::temp_directory_path() / ("faceanim_cues_e2e_" + std::to_string(::getpid())));
+}
+
+}  // namespace
