@@ -328,6 +328,57 @@ TEST(Renderer, TransparentBackgroundHasZeroAlpha) {
   EXPECT_FLOAT_EQ(img.at(16, 16)[3], 1.0f);
 }
 
+TEST(Renderer, TransparentAlphaIsCoverageAndColourIsPremultiplied) {
+  // Lit by an even ambient only, every sample that hits the sphere is albedo · ambient =
+  // 0.5 · 0.4 = 0.2: a pixel's colour is then 0.2 · alpha exactly when alpha is the share
+  // of its 16 samples that hit (premultiplied coverage). The sphere (r 50 at 500 mm, 20°
+  // over 33 px) covers a disc of radius 33/2 · tan(asin 0.1) / tan 10° = 9.41 px.
+  const face::Face f = sphereFace();
+  Scene s = lambertScene({0.0f, 0.0f, 1.0f});
+  s.lights.clear();
+  s.ambient.sky = s.ambient.ground = glm::vec3(0.4f);
+  s.background.transparent = true;
+  Renderer r(f, s);
+  Image img;
+  r.render(img);
+  const float radiusPx = 16.5f * std::tan(std::asin(0.1f)) / std::tan(10.0f * 3.14159265f / 180.0f);
+  int fractional = 0;
+  float covered = 0.0f;
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) {
+      const float* px = img.at(x, y);
+      const float a = px[3];
+      covered += a;
+      EXPECT_NEAR(a * 16.0f, std::round(a * 16.0f), 1e-4f) << x << "," << y;  // k of 16 samples
+      for (int c = 0; c < 3; ++c) EXPECT_NEAR(px[c], 0.2f * a, 1e-6f) << x << "," << y;
+      const float d = std::hypot(static_cast<float>(x) + 0.5f - 16.5f, static_cast<float>(y) + 0.5f - 16.5f);
+      if (d < radiusPx - 0.75f) {
+        EXPECT_EQ(a, 1.0f) << x << "," << y;
+      } else if (d > radiusPx + 0.75f) {
+        EXPECT_EQ(a, 0.0f) << x << "," << y;
+      }
+      if (a > 0.0f && a < 1.0f) ++fractional;
+    }
+  }
+  EXPECT_GT(fractional, 20);  // the silhouette's pixels, about 2π · 9.4 of them
+  const float discPx = 3.14159265f * radiusPx * radiusPx;
+  EXPECT_NEAR(covered, discPx, 0.02f * discPx);
+
+  // Over an opaque background the same pixels are composited: alpha 1 everywhere.
+  s.background.transparent = false;
+  s.background.colour = glm::vec3(1.0f);
+  r.setScene(s);
+  Image opaque;
+  r.render(opaque);
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) {
+      const float a = img.at(x, y)[3];
+      EXPECT_EQ(opaque.at(x, y)[3], 1.0f);
+      EXPECT_NEAR(opaque.at(x, y)[0], img.at(x, y)[0] + (1.0f - a), 1e-6f);
+    }
+  }
+}
+
 TEST(Renderer, PoseMovesTheEyes) {
   const face::Face f = fixtures::makeTestFace();
   Scene s = defaultScene();

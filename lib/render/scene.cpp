@@ -227,6 +227,7 @@ void applyOverrides(Scene& scene, const Overrides& o) {
     checkInt("--threads", *o.threads, 0, kMaxThreads);
     scene.threads = *o.threads;
   }
+  if (o.transparentBackground) scene.background.transparent = true;
 }
 
 }  // namespace faceanim::render

@@ -121,12 +121,16 @@ Scene loadScene(const std::filesystem::path& path);
 /// The same from text; `sourceName` names it in messages.
 Scene parseScene(std::string_view text, const std::string& sourceName);
 
-/// Command-line settings applied over a scene after loading (--size, --spp, --threads).
+/// Command-line settings applied over a scene after loading (--size, --spp, --threads,
+/// --alpha).
 struct Overrides {
   std::optional<int> width;
   std::optional<int> height;
   std::optional<int> spp;
   std::optional<int> threads;
+  /// --alpha: the background is transparent (alpha = coverage) whatever the scene file
+  /// says; false leaves the scene's own `background.transparent`.
+  bool transparentBackground = false;
 };
 
 struct Size {

@@ -220,5 +220,20 @@ TEST(Overrides, Apply) {
   EXPECT_THROW(applyOverrides(s, o), core::InputError);
 }
 
+TEST(Overrides, AlphaMakesTheBackgroundTransparent) {
+  Scene s = defaultScene();
+  ASSERT_FALSE(s.background.transparent);  // scenes/portrait.toml
+  applyOverrides(s, Overrides{});
+  EXPECT_FALSE(s.background.transparent);  // without --alpha the scene decides
+  Overrides o;
+  o.transparentBackground = true;
+  applyOverrides(s, o);
+  EXPECT_TRUE(s.background.transparent);
+  Scene t = defaultScene();
+  t.background.transparent = true;  // a transparent scene stays so without --alpha
+  applyOverrides(t, Overrides{});
+  EXPECT_TRUE(t.background.transparent);
+}
+
 }  // namespace
 }  // namespace faceanim::render
