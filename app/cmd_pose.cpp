@@ -68,6 +68,7 @@ struct PoseOptions {
   std::string size;
   std::optional<int> spp;
   std::optional<int> threads;
+  bool alpha = false;
 };
 
 std::optional<float> parseFloat(std::string_view s) {
@@ -244,6 +245,7 @@ void runPose(const PoseOptions& o) {
     }
     ov.spp = o.spp;
     ov.threads = o.threads;
+    ov.transparentBackground = o.alpha;
     render::applyOverrides(scene, ov);
     render::Renderer renderer(face, scene);
     const core::Image image = renderer.render(pose);
@@ -297,6 +299,9 @@ void addPoseCommand(CLI::App& app, int& status) {
   cmd->add_option("--size", o->size, "Image size WxH, overriding the scene")->type_name("WxH");
   cmd->add_option("--spp", o->spp, "Samples per pixel, overriding the scene");
   cmd->add_option("--threads", o->threads, "Render threads (0: all cores)");
+  cmd->add_flag("--alpha", o->alpha,
+                "Transparent background whatever the scene: RGBA, alpha = the face's coverage "
+                "(PNG straight, EXR premultiplied)");
   cmd->callback([o, &status] {
     runPose(*o);
     status = 0;

@@ -119,6 +119,7 @@ void runSay(const SayOptions& o) {
   }
   ov.spp = o.spp;
   ov.threads = o.threads;
+  ov.transparentBackground = o.alpha;
   render::applyOverrides(scene, ov);
 
   anim::TimingModel timing = in.letters.timing();
@@ -285,7 +286,9 @@ void addSayCommand(CLI::App& app, int& status) {
   cmd->add_option("--spp", opts->spp, "samples per pixel, overrides the scene");
   cmd->add_option("--format", opts->format, "png (8-bit sRGB) or exr (linear half float)")
       ->check(CLI::IsMember({"png", "exr"}));
-  cmd->add_flag("--alpha", opts->alpha, "write an alpha channel (transparent background)");
+  cmd->add_flag("--alpha", opts->alpha,
+                "transparent background whatever the scene: RGBA, alpha = the face's coverage "
+                "(PNG straight, EXR premultiplied)");
   cmd->add_option("--frames", opts->frames,
                   "render only frames A-B (1-based, inclusive), same names and pixels as a full run");
   cmd->add_option("--threads", opts->threads, "render threads (default: all cores)");
