@@ -152,6 +152,10 @@ void writeImage(const std::filesystem::path& path, const core::Image& image,
     spec = OIIO::ImageSpec(image.width, image.height, channels, OIIO::TypeDesc::HALF);
     spec.attribute("oiio:ColorSpace", "Linear");
     spec.attribute("compression", "zip");
+    // The colour goes out premultiplied, as rendered: OpenEXR defines RGB as
+    // premultiplied by A, and OIIO reads it so. No attribute says it: OIIO 2.4's EXR
+    // writer drops "oiio:UnassociatedAlpha" (and every other "oiio:" hint but a few),
+    // and OpenEXR has no header field for it.
     // Converting to half here is far cheaper than handing OIIO floats (docs/render.md, "Frames").
     halves.resize(count * static_cast<std::size_t>(channels));
     const float* src = image.pixels.data();

@@ -112,6 +112,34 @@ TEST(WriteImage, ExrIsHalfFloatLinear) {
   EXPECT_FLOAT_EQ(px[1], 0.5f);
 }
 
+TEST(WriteImage, ExrAlphaIsPremultiplied) {
+  const fs::path dir = tempDir("exralpha");
+  const fs::path file = dir / "a.exr";
+  core::Image img;
+  img.resize(2, 1);
+  // Premultiplied: half-covered pure white, then nothing.
+  img.at(0, 0)[0] = img.at(0, 0)[1] = img.at(0, 0)[2] = 0.5f;
+  img.at(0, 0)[3] = 0.5f;
+  WriteOptions o;
+  o.alpha = true;
+  writeImage(file, img, o);
+  // Read as stored: OIIO would keep unassociated data unassociated here, so equal
+  // values mean the file holds premultiplied colour and says nothing else.
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);
+  auto in = OIIO::ImageInput::open(file.string(), &config);
+  ASSERT_TRUE(in);
+  EXPECT_EQ(in->spec().nchannels, 4);
+  EXPECT_EQ(in->spec().alpha_channel, 3);
+  EXPECT_EQ(in->spec().channelnames[3], "A");
+  EXPECT_EQ(in->spec().get_int_attribute("oiio:UnassociatedAlpha", 0), 0);
+  std::vector<float> px(8);
+  ASSERT_TRUE(in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, px.data()));
+  EXPECT_FLOAT_EQ(px[0], 0.5f);
+  EXPECT_FLOAT_EQ(px[3], 0.5f);
+  for (int c = 4; c < 8; ++c) EXPECT_EQ(px[static_cast<std::size_t>(c)], 0.0f);
+}
+
 TEST(WriteImage, UnwritableFolderIsIoErrorAndLeavesNothing) {
   const fs::path dir = tempDir("ro");
   fs::permissions(dir, fs::perms::owner_read | fs::perms::owner_exec);
