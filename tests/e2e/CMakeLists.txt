@@ -55,3 +55,11 @@ target_link_libraries(faceanim_cues_e2e_test PRIVATE nlohmann_json::nlohmann_jso
 target_compile_definitions(faceanim_cues_e2e_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(faceanim_cues_e2e_test faceanim)
+
+# --alpha end to end (say, pose): coverage alpha, straight PNG against premultiplied EXR,
+# opaque RGB without it.
+faceanim_add_test(faceanim_alpha_test alpha_test.cpp LABELS e2e)
+target_link_libraries(faceanim_alpha_test PRIVATE OpenImageIO::OpenImageIO)
+target_compile_definitions(faceanim_alpha_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(faceanim_alpha_test faceanim)
