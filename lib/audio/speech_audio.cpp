@@ -18,28 +18,6 @@ namespace faceanim::audio {
 
 namespace {
 
-/// The capital of a Turkish lower-case letter (i → İ, ı → I); others unchanged.
-char32_t turkishUpper(char32_t c) {
-  switch (c) {
-    case U'i':
-      return U'\u0130';
-    case U'ı':
-      return U'I';
-    case U'ç':
-      return U'\u00C7';
-    case U'ğ':
-      return U'\u011E';
-    case U'ö':
-      return U'\u00D6';
-    case U'ş':
-      return U'\u015E';
-    case U'ü':
-      return U'\u00DC';
-    default:
-      return c >= U'a' && c <= U'z' ? c - U'a' + U'A' : c;
-  }
-}
-
 /// The input's own spelling of a letter when it is one Turkish letter (either case, or
 /// â î û); 0 when the letter comes from something else (digits, "x" read "ks").
 char32_t sourceSpelling(const text::Item& item, bool alone) {
@@ -94,7 +72,7 @@ SpokenText spokenText(const text::Script& script) {
         const bool alone = !(i > 0 && sameSource(i - 1)) && !sameSource(i + 1);
         char32_t c = sourceSpelling(item, alone);
         if (c == 0) c = item.letter;
-        if (sentenceStart && text::turkishLower(c) == c) c = turkishUpper(item.letter);
+        if (sentenceStart && text::turkishLower(c) == c) c = text::turkishUpper(item.letter);
         sentenceStart = false;
         put(c);
         out.letters.push_back(item.letter);

@@ -96,6 +96,27 @@ char32_t turkishLower(char32_t c) {
   return l.empty() ? c : l[0];
 }
 
+char32_t turkishUpper(char32_t c) {
+  switch (c) {
+    case U'i':
+      return U'\u0130';
+    case U'ı':
+      return U'I';
+    case U'ç':
+      return U'\u00C7';
+    case U'ğ':
+      return U'\u011E';
+    case U'ö':
+      return U'\u00D6';
+    case U'ş':
+      return U'\u015E';
+    case U'ü':
+      return U'\u00DC';
+    default:
+      return c >= U'a' && c <= U'z' ? c - U'a' + U'A' : c;
+  }
+}
+
 CharInfo classify(char32_t c) {
   if (auto l = lookup(kLetters, c); !l.empty()) return {CharClass::kLetter, l};
   if (auto l = lookup(kCircumflex, c); !l.empty()) return {CharClass::kCircumflex, l};

@@ -47,6 +47,10 @@ CharInfo classify(char32_t c);
 /// Ç → ç, ...); any other character unchanged.
 char32_t turkishLower(char32_t c);
 
+/// The capital of a Turkish lower-case letter (Turkish rules: i → İ, ı → I, ç → Ç, ...);
+/// any other character unchanged.
+char32_t turkishUpper(char32_t c);
+
 /// Composes a letter with a following combining mark as Turkish text written in
 /// decomposed form (NFD) needs: c/s + cedilla → ç/ş, g + breve → ğ, o/u + diaeresis →
 /// ö/ü, I/i + dot above → i, a/i/u + circumflex → a/i/u. Returns 0 when the pair is not

@@ -20,6 +20,13 @@ TEST(Turkish, HasTwentyNineLettersAndEightVowels) {
   EXPECT_FALSE(isTurkishLetter(U'x'));
 }
 
+TEST(Turkish, UpperCaseIsTheInverseOfLowerForEveryLetter) {
+  EXPECT_EQ(turkishUpper(U'i'), U'İ');
+  EXPECT_EQ(turkishUpper(U'ı'), U'I');
+  EXPECT_EQ(turkishUpper(U'-'), U'-');
+  for (char32_t c : kTurkishLetters) EXPECT_EQ(turkishLower(turkishUpper(c)), c);
+}
+
 TEST(Turkish, LowerCaseFollowsTurkishRules) {
   EXPECT_EQ(turkishLower(U'I'), U'ı');
   EXPECT_EQ(turkishLower(U'İ'), U'i');
