@@ -1,6 +1,7 @@
 #include "core/file_io.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -15,7 +16,10 @@ namespace fs = std::filesystem;
 class FileIo : public testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / "faceanim_file_io_test";
+    // One folder per test and process: ctest runs the tests of this fixture at once.
+    dir_ = fs::temp_directory_path() /
+           ("faceanim_file_io_" + std::to_string(::getpid()) + "_" +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }

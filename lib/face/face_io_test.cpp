@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -241,7 +242,8 @@ TEST(FaceIo, CollectsAllErrorsOfAFile) {
 
 TEST(FaceIo, WriteThenLoadRoundTripsExactly) {
   const Face f = parseFace(rig(), "rig.toml", kObj, "face.obj");
-  const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("faceanim_face_io_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   writeFace(f, dir);
   const Face g = loadFace(dir);
@@ -273,7 +275,8 @@ TEST(FaceIo, SkinZonesAreReadOrEstimatedFromTheEyes) {
     EXPECT_EQ(g.skinZones[i].flush, estimated[i].flush);
   }
   // Written and read back exactly.
-  const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_zones_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("faceanim_face_io_zones_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   writeFace(f, dir);
   const Face h = loadFace(dir);
@@ -314,7 +317,8 @@ TEST(FaceIo, HeadIsReadOrEstimatedFromTheEyes) {
   EXPECT_NEAR(g.head.pivot.y, -100.8f, 1e-3f);
   EXPECT_NEAR(g.head.pivot.z, -88.2f, 1e-3f);
   // Written and read back exactly.
-  const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_head_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("faceanim_face_io_head_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   writeFace(f, dir);
   const Face h = loadFace(dir);
@@ -356,7 +360,8 @@ TEST(FaceIo, TheTongueAndTheLipSealAreReadWrittenAndChecked) {
   EXPECT_EQ(f.tongueTipWeights, (std::vector<float>{0.0f, 0.0f, 1.0f, 0.5f}));
   EXPECT_EQ(f.tongueBackWeights, (std::vector<float>{0.0f, 0.0f, 0.25f, 1.0f}));
   EXPECT_EQ(f.lipSealWeights, (std::vector<float>{0.0f, 0.0f, 0.0f, 1.0f}));
-  const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_tongue_test";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("faceanim_face_io_tongue_test_" + std::to_string(::getpid()));
   std::filesystem::remove_all(dir);
   writeFace(f, dir);
   const Face g = loadFace(dir);
@@ -389,7 +394,8 @@ TEST(FaceIo, TheTongueAndTheLipSealAreReadWrittenAndChecked) {
 
 TEST(FaceIo, MissingFilesAreIoErrors) {
   EXPECT_THROW(loadFace("/nonexistent/rig.toml"), core::IoError);
-  const auto dir = std::filesystem::temp_directory_path() / "faceanim_face_io_empty";
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("faceanim_face_io_empty_" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   EXPECT_THROW(loadFace(dir), core::IoError);
   std::filesystem::remove_all(dir);

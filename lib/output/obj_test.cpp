@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -89,7 +90,8 @@ TEST(Obj, EmptyPartsAreLeftOut) {
 }
 
 TEST(Obj, WritesObjAndMtlAtomically) {
-  const fs::path dir = fs::temp_directory_path() / "faceanim_obj_test";
+  const fs::path dir =
+      fs::temp_directory_path() / ("faceanim_obj_test_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   const face::Face f = testFace();

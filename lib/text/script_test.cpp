@@ -1,6 +1,7 @@
 #include "text/script.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -190,7 +191,8 @@ TEST(Script, LabelsNameLettersAndPauses) {
 }
 
 TEST(Script, LoadScriptRejectsFilesOverTheLimitBeforeReading) {
-  const std::filesystem::path p = std::filesystem::temp_directory_path() / "faceanim_big_input.txt";
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("faceanim_big_input_" + std::to_string(::getpid()) + ".txt");
   {
     std::ofstream out(p, std::ios::binary);
     out << std::string(kMaxInputBytes + 10, 'a');
@@ -207,7 +209,8 @@ TEST(Script, LoadScriptRejectsFilesOverTheLimitBeforeReading) {
 }
 
 TEST(Script, LoadScriptReadsAFile) {
-  const std::filesystem::path p = std::filesystem::temp_directory_path() / "faceanim_small_input.txt";
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("faceanim_small_input_" + std::to_string(::getpid()) + ".txt");
   std::ofstream(p, std::ios::binary) << "\\b{SMILE 2}selam";
   core::Diagnostics diags;
   const Script s = loadScript(p, testCatalogue(), diags);
