@@ -54,9 +54,10 @@ void readMuscles(core::TomlTable& t, std::vector<MuscleValue>& out) {
       continue;
     }
     const bool lid = name == kExpressionUpperLidKey || name == kExpressionLowerLidKey;
-    const core::Range range = name == kExpressionJawKey ? core::Range{0.0, kMaxExpressionJawDeg}
-                              : lid                     ? core::Range{-1.0, 1.0}
-                                                        : core::Range{kMinContraction, kMaxContraction};
+    const core::Range range = name == kExpressionJawKey
+                                  ? core::Range{0.0, static_cast<double>(kMaxExpressionJawDeg)}
+                              : lid ? core::Range{-1.0, 1.0}
+                                    : core::Range{kMinContraction, kMaxContraction};
     float v = 0.0f;
     if (doc.read(*e.node, t.label(name), v, range)) out.push_back({name, v, doc.loc(e.node->source())});
   }

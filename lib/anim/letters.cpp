@@ -28,7 +28,7 @@ void readMuscles(core::TomlTable& t, const RigLimits& rig, const std::vector<std
     }
     const MuscleLimit& lim = rig.muscles[static_cast<size_t>(index)];
     t.document().read(*e.node, t.label(e.name()), shape.contractions[static_cast<size_t>(index)],
-                      {lim.minValue, lim.maxValue});
+                      {static_cast<double>(lim.minValue), static_cast<double>(lim.maxValue)});
   }
   t.finish();
 }
@@ -43,7 +43,7 @@ MouthShape parseShape(core::TomlTable& t, const RigLimits& rig, const core::Toml
   std::vector<std::string> muscleNames;
   for (const MuscleLimit& m : rig.muscles) muscleNames.push_back(m.name);
 
-  t.require("jaw_deg", shape.jawDeg, {0.0, rig.maxJawDeg});
+  t.require("jaw_deg", shape.jawDeg, {0.0, static_cast<double>(rig.maxJawDeg)});
   if (auto muscles = t.table("muscles")) readMuscles(*muscles, rig, muscleNames, shape);
   if (const toml::array* hold = t.array("hold", "muscle names")) {
     for (std::size_t i = 0; i < hold->size(); ++i) {
