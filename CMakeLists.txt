@@ -22,10 +22,19 @@ set(FACEANIM_SOURCE_SCENES_DIR ${CMAKE_CURRENT_SOURCE_DIR}/scenes)
 enable_testing()
 
 if(FACEANIM_FUZZ)
-  # The fuzz build is a clang build of the text front end and its fuzz target only.
+  # The fuzz build is a clang build of the readers of user files and their fuzz targets
+  # only: the text front end, the face and OBJ loaders (lib/face), and in tests/fuzz the
+  # letter and expression readers of lib/anim and the scene reader of lib/render, each
+  # without the rest of its library. No GoogleTest here: the libraries' unit tests are
+  # declared as object libraries that nothing builds.
+  function(faceanim_add_test name)
+    cmake_parse_arguments(ARG "" "" "LABELS" ${ARGN})
+    add_library(${name} OBJECT EXCLUDE_FROM_ALL ${ARG_UNPARSED_ARGUMENTS})
+  endfunction()
   include(FaceanimDependencies)
   add_subdirectory(lib/core)
   add_subdirectory(lib/text)
+  add_subdirectory(lib/face)
   add_subdirectory(tests/fuzz)
   return()
 endif()
