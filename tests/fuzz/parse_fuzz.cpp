@@ -3,10 +3,10 @@
 
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
 #include <string>
 
 #include "core/diagnostics.h"
+#include "fuzz_check.h"
 #include "text/script.h"
 #include "text/turkish.h"
 
@@ -19,23 +19,23 @@ const faceanim::text::ExpressionCatalogue& catalogue() {
   return cat;
 }
 
-void check(bool ok) {
-  if (!ok) std::abort();
-}
-
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace faceanim;
+  using fuzz::check;
   core::Diagnostics diags;
-  const std::string bytes(reinterpret_cast<const char*>(data), size);
-  const text::Script script = text::parseScript("fuzz.txt", bytes, catalogue(), diags);
+  const text::Script script = text::parseScript(
+      "fuzz.txt", std::string(reinterpret_cast<const char*>(data), size), catalogue(), diags);
 
-  // Every message formats, with its caret inside or just past its line.
+  // Every message has a text and a location in the file; the first few format (each
+  // formatting decodes its whole source line, so formatting all of them would make the
+  // fuzzer spend its time in the formatter rather than the parser).
+  int formatted = 0;
   for (const core::Diagnostic& d : diags.all()) {
     check(!d.message.empty());
-    check(d.loc.line >= 0 && d.loc.column >= 0);
-    check(!core::format(d).empty());
+    check(d.loc.file == "fuzz.txt" && d.loc.line >= 0 && d.loc.column >= 0);
+    if (formatted++ < 4) check(!core::format(d).empty());
   }
   check(diags.errorCount() <= text::kMaxErrorsPerFile + 2);
   if (diags.hasErrors()) return 0;
