@@ -186,12 +186,12 @@ void runSay(const SayOptions& o) {
     if (existing.count(i) && fs::exists(p, ec)) continue;
     todo.push_back(i);
   }
-  progress.stage(fmt::format("rendering {} of {} frames ({}x{}, {} spp, {:.2f} s at {} fps) into {}",
-                             todo.size(), frameCount, scene.width, scene.height, scene.spp,
-                             track.durationSec, o.fps, dir.string()));
-
   {
+    // From here on Ctrl-C stops between tiles (a second one at once: cli/interrupt.h).
     cli::InterruptGuard guard;
+    progress.stage(fmt::format(
+        "rendering {} of {} frames ({}x{}, {} spp, {:.2f} s at {} fps) into {}", todo.size(),
+        frameCount, scene.width, scene.height, scene.spp, track.durationSec, o.fps, dir.string()));
     const deform::Deformer deformer(in.face);
     render::Renderer renderer(in.face, scene);
     output::WriteOptions wo;
@@ -211,7 +211,10 @@ void runSay(const SayOptions& o) {
         if (!o.exportObj.empty()) output::writeMeshFrame(meshDir, i, frameCount, in.face, pose);
         renderer.setPose(pose);
         core::Image image = writer.takeSpare();  // a written frame's buffer, when one is free
-        renderer.render(image);
+        if (!renderer.render(image, [] { return cli::InterruptGuard::requested(); })) {
+          interrupted = true;  // an incomplete frame: never written
+          break;
+        }
         writer.submit(dir / output::frameFileName(i, frameCount, ext), std::move(image));
         progress.frameDone();
       }

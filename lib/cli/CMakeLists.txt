@@ -8,3 +8,6 @@ target_link_libraries(faceanim_cli PRIVATE faceanim_options fmt::fmt)
 
 faceanim_add_test(faceanim_progress_test progress_test.cpp)
 target_link_libraries(faceanim_progress_test PRIVATE faceanim_cli)
+
+faceanim_add_test(faceanim_interrupt_test interrupt_test.cpp)
+target_link_libraries(faceanim_interrupt_test PRIVATE faceanim_cli)

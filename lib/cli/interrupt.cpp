@@ -1,5 +1,7 @@
 #include "cli/interrupt.h"
 
+#include <unistd.h>
+
 #include <atomic>
 #include <csignal>
 
@@ -7,10 +9,23 @@ namespace faceanim::cli {
 namespace {
 
 std::atomic<int> gSignal{0};
+static_assert(std::atomic<int>::is_always_lock_free, "the signal handler needs a lock-free flag");
 struct sigaction gOldInt {};
 struct sigaction gOldTerm {};
 
-extern "C" void onSignal(int sig) { gSignal.store(sig); }
+constexpr char kAgain[] =
+    "faceanim: interrupted again: stopping at once (temporary files are left for the next run to "
+    "remove)\n";
+
+extern "C" void onSignal(int sig) {
+  int none = 0;
+  if (gSignal.compare_exchange_strong(none, sig)) return;  // the first: stop between tiles
+  // The second: the user will not wait for the clean-up. Only write(2) and _exit(2),
+  // which are async-signal-safe; partial files exist only under temporary names.
+  const ssize_t ignored = ::write(STDERR_FILENO, kAgain, sizeof kAgain - 1);
+  (void)ignored;
+  ::_exit(InterruptGuard::kExitCode);
+}
 
 }  // namespace
 

@@ -63,16 +63,22 @@ void Renderer::setPose(const deform::Pose& pose) {
 }
 
 void Renderer::render(Image& out) {
+  render(out, {});
+}
+
+bool Renderer::render(Image& out, const std::function<bool()>& cancelled) {
   if (out.width != scene_.width || out.height != scene_.height) {
     out.resize(scene_.width, scene_.height);
   }
   impl_->patterns.prepare(scene_.spp);
   const Integrator integrator(scene_, *impl_->geometry, impl_->patterns);
+  bool complete = false;
   impl_->arenaFor(scene_.threads).execute([&] {
     impl_->occlusion.update(*impl_->geometry, impl_->patterns, scene_.ambient.occlusionMm);
-    impl_->tiles.render(scene_, impl_->patterns, integrator, out);
+    complete = impl_->tiles.render(scene_, impl_->patterns, integrator, out, cancelled);
   });
   Device::get().check("tracing rays");
+  return complete;
 }
 
 Image Renderer::render(const deform::Pose& pose) {

@@ -1,9 +1,9 @@
 #pragma once
 
+#include <functional>
+#include <glm/vec3.hpp>
 #include <memory>
 #include <optional>
-
-#include <glm/vec3.hpp>
 
 #include "core/image.h"
 #include "deform/pose.h"
@@ -44,6 +44,12 @@ class Renderer {
 
   /// Renders the current pose into `out` (resized to scene.width × scene.height).
   void render(Image& out);
+
+  /// The same, asking `cancelled` before each tile (from the render threads, so it must
+  /// be thread-safe, e.g. read an atomic flag): once it returns true the remaining tiles
+  /// are skipped and render returns false, leaving `out` incomplete. True when every
+  /// tile was rendered, with the same bits as render(out).
+  bool render(Image& out, const std::function<bool()>& cancelled);
 
   /// setPose(pose), then render into a new image.
   Image render(const deform::Pose& pose);

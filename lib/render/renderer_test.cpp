@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <glm/geometric.hpp>
@@ -13,6 +14,7 @@
 #include "deform/normals.h"
 #include "render/brdf.h"
 #include "render/terminator.h"
+#include "render/tiles.h"
 #include "tests/fixtures/test_face.h"
 
 namespace faceanim::render {
@@ -315,6 +317,40 @@ TEST(Renderer, SameBitsWhateverTheThreadCount) {
   two.render(b);
   ASSERT_EQ(a.pixels.size(), b.pixels.size());
   EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)), 0);
+}
+
+TEST(Renderer, CancelStopsBetweenTilesAndReportsAnIncompleteFrame) {
+  const face::Face f = fixtures::makeTestFace();
+  Scene s = defaultScene();
+  s.width = 64;  // 4 × 3 tiles of 16 × 16
+  s.height = 48;
+  s.spp = 1;
+  s.threads = 1;  // one thread: the tiles are asked for in turn
+  Renderer r(f, s);
+  Image whole;
+  r.render(whole);
+
+  // Never cancelled: every tile, the same bits as render(out).
+  std::atomic<int> asked{0};
+  Image same;
+  EXPECT_TRUE(r.render(same, [&] {
+    ++asked;
+    return false;
+  }));
+  EXPECT_EQ(asked.load(), 12);
+  ASSERT_EQ(same.pixels.size(), whole.pixels.size());
+  EXPECT_EQ(
+      std::memcmp(same.pixels.data(), whole.pixels.data(), whole.pixels.size() * sizeof(float)), 0);
+
+  // Cancelled before the fourth tile: three tiles rendered, then nothing more is asked.
+  asked = 0;
+  Image part;
+  EXPECT_FALSE(r.render(part, [&] { return ++asked > 3; }));
+  EXPECT_EQ(asked.load(), 4);
+  int rendered = 0;  // tiles holding any non-zero value (the background is opaque)
+  for (int ty = 0; ty < 3; ++ty)
+    for (int tx = 0; tx < 4; ++tx) rendered += part.at(tx * kTileSize, ty * kTileSize)[3] != 0.0f;
+  EXPECT_EQ(rendered, 3);
 }
 
 TEST(Renderer, TransparentBackgroundHasZeroAlpha) {

@@ -4,20 +4,33 @@
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
+#include <atomic>
 #include <limits>
 
 #include "render/device.h"
 
 namespace faceanim::render {
 
-void TileRenderer::render(const Scene& scene, const SamplePatterns& patterns,
-                          const Integrator& integrator, core::Image& out) {
+bool TileRenderer::render(const Scene& scene, const SamplePatterns& patterns,
+                          const Integrator& integrator, core::Image& out,
+                          const std::function<bool()>& cancelled) {
   const CameraRays cam(scene.camera, scene.width, scene.height);
   const int tilesX = (scene.width + kTileSize - 1) / kTileSize;
   const int tilesY = (scene.height + kTileSize - 1) / kTileSize;
-  tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& r) {
-    for (int t = r.begin(); t != r.end(); ++t) renderTile(scene, cam, patterns, integrator, t, tilesX, out);
-  });
+  std::atomic<bool> stopped{false};
+  tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1),
+                    [&](const tbb::blocked_range<int>& r) {
+                      for (int t = r.begin(); t != r.end(); ++t) {
+                        // Between tiles: a tile takes milliseconds, a large frame many seconds.
+                        if (stopped.load(std::memory_order_relaxed)) return;
+                        if (cancelled && cancelled()) {
+                          stopped.store(true, std::memory_order_relaxed);
+                          return;
+                        }
+                        renderTile(scene, cam, patterns, integrator, t, tilesX, out);
+                      }
+                    });
+  return !stopped.load();
 }
 
 void TileRenderer::renderTile(const Scene& scene, const CameraRays& cam, const SamplePatterns& patterns,

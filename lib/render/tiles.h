@@ -5,8 +5,10 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
-#include "render/camera.h"
+#include <functional>
+
 #include "core/image.h"
+#include "render/camera.h"
 #include "render/integrator.h"
 #include "render/sampling.h"
 #include "render/scene.h"
@@ -20,9 +22,11 @@ class TileRenderer {
  public:
   /// Renders every tile of `out` (scene.width × scene.height, already sized) with
   /// `integrator`, in parallel in the caller's task arena. Each pixel's samples depend
-  /// only on the pixel, so the bits do not depend on the threads.
-  void render(const Scene& scene, const SamplePatterns& patterns, const Integrator& integrator,
-              core::Image& out);
+  /// only on the pixel, so the bits do not depend on the threads. When `cancelled` is
+  /// given and returns true before a tile starts, the remaining tiles are skipped and
+  /// render returns false (`out` is then incomplete); otherwise it returns true.
+  bool render(const Scene& scene, const SamplePatterns& patterns, const Integrator& integrator,
+              core::Image& out, const std::function<bool()>& cancelled = {});
 
  private:
   void renderTile(const Scene& scene, const CameraRays& cam, const SamplePatterns& patterns,

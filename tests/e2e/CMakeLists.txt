@@ -63,3 +63,10 @@ target_link_libraries(faceanim_alpha_test PRIVATE OpenImageIO::OpenImageIO)
 target_compile_definitions(faceanim_alpha_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(faceanim_alpha_test faceanim)
+
+# Ctrl-C during a heavy frame: stops between tiles, a second signal at once, nothing left
+# under a final name.
+faceanim_add_test(faceanim_interrupt_e2e_test interrupt_test.cpp LABELS e2e)
+target_compile_definitions(faceanim_interrupt_e2e_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(faceanim_interrupt_e2e_test faceanim)
