@@ -26,3 +26,7 @@ target_sources(faceanim_anim PRIVATE life.cpp)
 target_link_libraries(faceanim_anim PUBLIC glm::glm)
 faceanim_add_test(faceanim_life_test life_test.cpp)
 target_link_libraries(faceanim_life_test PRIVATE faceanim_anim)
+
+# SpeechFrames: frames on demand, memory bounded by the text (a counted heap).
+faceanim_add_test(faceanim_speech_frames_test speech_frames_test.cpp)
+target_link_libraries(faceanim_speech_frames_test PRIVATE faceanim_anim faceanim_counting_allocator)

@@ -182,60 +182,90 @@ std::vector<MouthShape> keyframeShapes(const Timeline& timeline, const LetterDat
   return shapes;
 }
 
-SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& letters,
-                             const ExpressionDatabase& expressions, const RigLimits& rig, double fps,
-                             double rate, const std::vector<SoundSpan>& alignment, const LifeOptions& life,
-                             Interpolation interpolation) {
+SpeechFrames::SpeechFrames(const text::Script& script, const LetterDatabase& letters,
+                           const ExpressionDatabase& expressions, const RigLimits& rig, double fps,
+                           double rate, const std::vector<SoundSpan>& alignment,
+                           const LifeOptions& life, Interpolation interpolation)
+    : expressions_(expressions), rig_(rig), fps_(fps), interpolation_(interpolation) {
   TimingModel timing = letters.timing();
   timing.rate = rate;
-  const Timeline timeline = buildTimeline(script, timing, alignment);
+  timeline_ = buildTimeline(script, timing, alignment);
   std::vector<float> expressionJaw;
-  for (const Keyframe& k : timeline.keyframes()) {
+  expressionJaw.reserve(timeline_.keyframes().size());
+  for (const Keyframe& k : timeline_.keyframes()) {
     std::vector<std::pair<std::string, double>> degrees;
-    for (const ExpressionDegree& e : timeline.expressionsAt(k.timeSec)) degrees.emplace_back(e.name, e.degree);
+    for (const ExpressionDegree& e : timeline_.expressionsAt(k.timeSec))
+      degrees.emplace_back(e.name, e.degree);
     expressionJaw.push_back(sumExpressions(expressions, degrees, rig).jawDeg);
   }
-  const std::vector<MouthShape> shapes = keyframeShapes(timeline, letters, expressionJaw);
+  shapes_ = keyframeShapes(timeline_, letters, expressionJaw);
+  count_ = frameCount(timeline_, fps);
+  if (life.enabled) {
+    // addLife's plan: drawn once from the timeline and the seed.
+    const UpperLidAt upperLid = [&](double t) {
+      std::vector<std::pair<std::string, double>> degrees;
+      for (const ExpressionDegree& e : timeline_.expressionsAt(t))
+        degrees.emplace_back(e.name, e.degree);
+      return sumExpressions(expressions, degrees, rig).upperLid;
+    };
+    life_ = planLife(timeline_, life.seed, upperLid);
+  }
+}
+
+SpeechFrame SpeechFrames::frame(int index) const {
+  if (index < 0 || index >= count_)
+    throw core::InternalError(fmt::format("frame {} of a text with {} frames", index, count_));
+  const FrameSample s = sampleFrame(timeline_, index, fps_, interpolation_);
+  const auto& keys = timeline_.keyframes();
+  SpeechFrame f;
+  f.timeSec = s.timeSec;
+  for (const ExpressionDegree& e : s.expressions) f.expressions.emplace_back(e.name, e.degree);
+  const ExpressionSum sum = sumExpressions(expressions_, f.expressions, rig_);
+  if (interpolation_ == Interpolation::kCosine) {
+    const MouthShape& from = shapes_[static_cast<size_t>(s.fromKey)];
+    const MouthShape& to = shapes_[static_cast<size_t>(s.toKey)];
+    f.state = composeFrame(from, to, static_cast<float>(s.s), sum, rig_);
+  } else {
+    // The frame's interval and one key on each side: all the monotone spline reads.
+    const size_t first = static_cast<size_t>(std::max(s.fromKey - 1, 0));
+    const size_t last = std::min(static_cast<size_t>(s.toKey) + 1, keys.size() - 1);
+    std::vector<const MouthShape*> window;
+    std::vector<double> windowSec;
+    for (size_t k = first; k <= last; ++k) {
+      window.push_back(&shapes_[k]);
+      windowSec.push_back(keys[k].timeSec);
+    }
+    f.state =
+        smoothFrame(window, windowSec, static_cast<size_t>(s.fromKey) - first, s.u, sum, rig_);
+  }
+  const Keyframe& owner = keys[static_cast<size_t>(s.ownerKey)];
+  f.letter = owner.label;
+  f.kind = kindName(owner);
+  f.shape = shapes_[static_cast<size_t>(s.ownerKey)].name;  // coarticulation keeps the name
+  f.source =
+      owner.loc.line > 0 ? fmt::format("{}:{}", owner.loc.line, owner.loc.column) : std::string();
+  f.keyframe = s.isKeyframe;
+  f.fraction = s.s;
+  if (life_) {
+    const LifeSample l = sampleLife(*life_, f.timeSec);
+    applyLife(l, f.state);
+    f.blink = l.blink;
+  }
+  return f;
+}
+
+SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& letters,
+                             const ExpressionDatabase& expressions, const RigLimits& rig,
+                             double fps, double rate, const std::vector<SoundSpan>& alignment,
+                             const LifeOptions& life, Interpolation interpolation) {
+  const SpeechFrames frames(script, letters, expressions, rig, fps, rate, alignment, life,
+                            interpolation);
   SpeechTrack track;
   track.fps = fps;
-  track.durationSec = timeline.durationSec();
+  track.durationSec = frames.durationSec();
   track.interpolation = interpolation;
-  const std::vector<FrameSample> samples = sampleFrames(timeline, fps, interpolation);
-  const auto& keys = timeline.keyframes();
-  track.frames.reserve(samples.size());
-  std::vector<const MouthShape*> window;
-  std::vector<double> windowSec;
-  for (const FrameSample& s : samples) {
-    SpeechFrame f;
-    f.timeSec = s.timeSec;
-    for (const ExpressionDegree& e : s.expressions) f.expressions.emplace_back(e.name, e.degree);
-    const ExpressionSum sum = sumExpressions(expressions, f.expressions, rig);
-    if (interpolation == Interpolation::kCosine) {
-      const MouthShape& from = shapes[static_cast<size_t>(s.fromKey)];
-      const MouthShape& to = shapes[static_cast<size_t>(s.toKey)];
-      f.state = composeFrame(from, to, static_cast<float>(s.s), sum, rig);
-    } else {
-      // The frame's interval and one key on each side: all the monotone spline reads.
-      const size_t first = static_cast<size_t>(std::max(s.fromKey - 1, 0));
-      const size_t last = std::min(static_cast<size_t>(s.toKey) + 1, keys.size() - 1);
-      window.clear();
-      windowSec.clear();
-      for (size_t k = first; k <= last; ++k) {
-        window.push_back(&shapes[k]);
-        windowSec.push_back(keys[k].timeSec);
-      }
-      f.state = smoothFrame(window, windowSec, static_cast<size_t>(s.fromKey) - first, s.u, sum, rig);
-    }
-    const Keyframe& owner = timeline.keyframes()[static_cast<size_t>(s.ownerKey)];
-    f.letter = owner.label;
-    f.kind = kindName(owner);
-    f.shape = shapes[static_cast<size_t>(s.ownerKey)].name;  // coarticulation keeps the name
-    f.source = owner.loc.line > 0 ? fmt::format("{}:{}", owner.loc.line, owner.loc.column) : std::string();
-    f.keyframe = s.isKeyframe;
-    f.fraction = s.s;
-    track.frames.push_back(std::move(f));
-  }
-  addLife(track, timeline, expressions, rig, life);
+  track.frames.reserve(static_cast<size_t>(frames.count()));
+  for (int i = 0; i < frames.count(); ++i) track.frames.push_back(frames.frame(i));
   return track;
 }
 

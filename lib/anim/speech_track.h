@@ -1,6 +1,7 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,7 +35,8 @@ struct SpeechFrame {
   std::vector<std::pair<std::string, double>> expressions;
 };
 
-/// A whole text as frames at a fixed rate.
+/// A whole text as frames at a fixed rate, all of them in memory (SpeechFrames computes
+/// them one at a time instead).
 struct SpeechTrack {
   double fps = 25.0;
   double durationSec = 0.0;
@@ -79,5 +81,39 @@ SpeechTrack buildSpeechTrack(const text::Script& script, const LetterDatabase& l
                              const std::vector<SoundSpan>& alignment = {},
                              const LifeOptions& life = {},
                              Interpolation interpolation = Interpolation::kSmooth);
+
+/// The frames of buildSpeechTrack computed on demand: frame(i) is bit for bit
+/// buildSpeechTrack(…).frames[i], but nothing per frame is stored. What it keeps grows
+/// with the text (the timeline's keyframes and their shapes), not with the number of
+/// frames, so a `say --frames` shard computes only the states it renders, and the
+/// sidecar is written frame by frame (output/sidecar.h). `expressions` and `rig` must
+/// outlive it.
+class SpeechFrames {
+ public:
+  SpeechFrames(const text::Script& script, const LetterDatabase& letters,
+               const ExpressionDatabase& expressions, const RigLimits& rig, double fps,
+               double rate = 1.0, const std::vector<SoundSpan>& alignment = {},
+               const LifeOptions& life = {}, Interpolation interpolation = Interpolation::kSmooth);
+
+  double fps() const { return fps_; }
+  double durationSec() const { return timeline_.durationSec(); }
+  Interpolation interpolation() const { return interpolation_; }
+  /// The number of frames: frameCount(timeline, fps).
+  int count() const { return count_; }
+  /// Frame `index` (0-based, < count()), computed from the keyframes around it.
+  SpeechFrame frame(int index) const;
+  /// The timeline the frames sample.
+  const Timeline& timeline() const { return timeline_; }
+
+ private:
+  const ExpressionDatabase& expressions_;
+  const RigLimits& rig_;
+  double fps_;
+  Interpolation interpolation_;
+  Timeline timeline_;
+  std::vector<MouthShape> shapes_;  ///< keyframeShapes: one per keyframe
+  std::optional<LifePlan> life_;    ///< the blinks, gaze and head motion, when enabled
+  int count_ = 0;
+};
 
 }  // namespace faceanim::anim
