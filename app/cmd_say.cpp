@@ -135,12 +135,13 @@ void runSay(const SayOptions& o) {
     if (!o.quiet) warnings.print(std::cerr);
   }
   progress.stage("planning the timeline");
-  const anim::SpeechTrack track =
-      anim::buildSpeechTrack(script, in.letters, in.expressions, in.rig, o.fps, o.rate,
-                             speech ? speech->letters : std::vector<anim::SoundSpan>{},
-                             anim::LifeOptions{!o.still, o.seed},
-                             anim::parseInterpolation(o.interpolation).value_or(anim::Interpolation::kSmooth));
-  const int frameCount = static_cast<int>(track.frames.size());
+  // Frames on demand: only the rendered ones and, one at a time, the sidecar's.
+  const anim::SpeechFrames track(
+      script, in.letters, in.expressions, in.rig, o.fps, o.rate,
+      speech ? speech->letters : std::vector<anim::SoundSpan>{},
+      anim::LifeOptions{!o.still, o.seed},
+      anim::parseInterpolation(o.interpolation).value_or(anim::Interpolation::kSmooth));
+  const int frameCount = track.count();
   if (frameCount == 0) throw core::InputError(fmt::format("{}: error: nothing to say", o.input));
   const auto [first, last] = o.frames.empty() ? std::pair{1, frameCount} : parseFrameRange(o.frames, frameCount);
 
@@ -167,7 +168,7 @@ void runSay(const SayOptions& o) {
   // The blinks, gaze and head motion (anim/life.h): shards must agree on them.
   settings["seed"] = o.seed;
   settings["still"] = o.still;
-  settings["interpolation"] = std::string(anim::interpolationName(track.interpolation));
+  settings["interpolation"] = std::string(anim::interpolationName(track.interpolation()));
   if (!o.exportObj.empty()) settings["export_obj"] = true;  // absent without: timing.json as before
 
   const fs::path dir = o.outDir;
@@ -189,9 +190,10 @@ void runSay(const SayOptions& o) {
   {
     // From here on Ctrl-C stops between tiles (a second one at once: cli/interrupt.h).
     cli::InterruptGuard guard;
-    progress.stage(fmt::format(
-        "rendering {} of {} frames ({}x{}, {} spp, {:.2f} s at {} fps) into {}", todo.size(),
-        frameCount, scene.width, scene.height, scene.spp, track.durationSec, o.fps, dir.string()));
+    progress.stage(
+        fmt::format("rendering {} of {} frames ({}x{}, {} spp, {:.2f} s at {} fps) into {}",
+                    todo.size(), frameCount, scene.width, scene.height, scene.spp,
+                    track.durationSec(), o.fps, dir.string()));
     const deform::Deformer deformer(in.face);
     render::Renderer renderer(in.face, scene);
     output::WriteOptions wo;
@@ -207,7 +209,7 @@ void runSay(const SayOptions& o) {
           interrupted = true;
           break;
         }
-        deformer.deform(track.frames[static_cast<size_t>(i - 1)].state, pose);
+        deformer.deform(track.frame(i - 1).state, pose);
         if (!o.exportObj.empty()) output::writeMeshFrame(meshDir, i, frameCount, in.face, pose);
         renderer.setPose(pose);
         core::Image image = writer.takeSpare();  // a written frame's buffer, when one is free
@@ -252,8 +254,10 @@ void runSay(const SayOptions& o) {
   }
   sidecar.settings = settings;
   sidecar.format = format;
-  if (!o.exportObj.empty()) output::writeStates(meshDir, in.face, track);
-  output::writeSidecar(dir / output::kSidecarName, track, sidecar);
+  const output::FrameAt frameAt = [&](int i) { return track.frame(i); };
+  if (!o.exportObj.empty()) output::writeStates(meshDir, in.face, frameCount, o.fps, frameAt);
+  output::writeSidecar(dir / output::kSidecarName, frameCount, o.fps, track.durationSec(), frameAt,
+                       sidecar);
   if (!o.cues.empty()) {
     // From the timeline, so a --frames run's cues still cover the whole text.
     const anim::Timeline timeline =

@@ -13,6 +13,8 @@ target_sources(faceanim_output PRIVATE sidecar.cpp frame_dir.cpp)
 target_link_libraries(faceanim_output PUBLIC fmt::fmt)
 faceanim_add_test(faceanim_frame_dir_test frame_dir_test.cpp)
 target_link_libraries(faceanim_frame_dir_test PRIVATE faceanim_output)
+faceanim_add_test(faceanim_sidecar_test sidecar_test.cpp)
+target_link_libraries(faceanim_sidecar_test PRIVATE faceanim_output faceanim_counting_allocator)
 
 # OBJ export of a deformed face, for `faceanim pose --export-obj` (helper "deform").
 target_sources(faceanim_output PRIVATE obj.cpp)

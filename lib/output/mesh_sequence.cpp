@@ -74,33 +74,56 @@ void writeMeshFrame(const fs::path& dir, int index1Based, int frameCount, const 
                             objText(face, pose, std::string(kSequenceMtlName)));
 }
 
+namespace {
+
+/// One frame's entry in states.json's frames[] (`index` 1-based, of `count`).
+nlohmann::json stateJson(const face::Face& face, const std::vector<std::string>& names,
+                         const anim::SpeechFrame& f, int index, int count) {
+  const core::FaceState s = deform::clampState(face, f.state);
+  nlohmann::json muscles = nlohmann::json::object();
+  for (size_t m = 0; m < names.size(); ++m)
+    muscles[names[m]] = m < s.contractions.size() ? s.contractions[m] : 0.0f;
+  return {
+      {"index", index},
+      {"file", frameFileName(index, count, "obj")},
+      {"time_s", f.timeSec},
+      {"muscles", std::move(muscles)},
+      {"jaw_deg", s.jawDeg},
+      {"gaze", {{"yaw_deg", s.gazeDeg.x}, {"pitch_deg", s.gazeDeg.y}}},
+      {"lids", {{"right", lidsJson(s.lids[0])}, {"left", lidsJson(s.lids[1])}}},
+      {"head", {{"yaw_deg", s.headDeg.x}, {"pitch_deg", s.headDeg.y}, {"roll_deg", s.headDeg.z}}},
+      {"tongue", {{"tip", s.tongue.tip}, {"back", s.tongue.back}}},
+      {"lip_seal", s.lipSeal}};
+}
+
+/// Everything of states.json but its frames.
+nlohmann::json statesHead(const face::Face& face, const std::vector<std::string>& names, int count,
+                          double fps) {
+  return {{"version", kStatesVersion},
+          {"fps", fps},
+          {"frame_count", count},
+          {"face", face.name},
+          {"muscles", names}};
+}
+
+}  // namespace
+
 nlohmann::json statesJson(const face::Face& face, const anim::SpeechTrack& track) {
   const std::vector<std::string> names = face.muscleNames();
   const int count = static_cast<int>(track.frames.size());
+  nlohmann::json doc = statesHead(face, names, count, track.fps);
   nlohmann::json frames = nlohmann::json::array();
-  for (int i = 1; i <= count; ++i) {
-    const anim::SpeechFrame& f = track.frames[static_cast<size_t>(i - 1)];
-    const core::FaceState s = deform::clampState(face, f.state);
-    nlohmann::json muscles = nlohmann::json::object();
-    for (size_t m = 0; m < names.size(); ++m)
-      muscles[names[m]] = m < s.contractions.size() ? s.contractions[m] : 0.0f;
-    frames.push_back({{"index", i},
-                      {"file", frameFileName(i, count, "obj")},
-                      {"time_s", f.timeSec},
-                      {"muscles", std::move(muscles)},
-                      {"jaw_deg", s.jawDeg},
-                      {"gaze", {{"yaw_deg", s.gazeDeg.x}, {"pitch_deg", s.gazeDeg.y}}},
-                      {"lids", {{"right", lidsJson(s.lids[0])}, {"left", lidsJson(s.lids[1])}}},
-                      {"head", {{"yaw_deg", s.headDeg.x}, {"pitch_deg", s.headDeg.y}, {"roll_deg", s.headDeg.z}}},
-                      {"tongue", {{"tip", s.tongue.tip}, {"back", s.tongue.back}}},
-                      {"lip_seal", s.lipSeal}});
-  }
-  return {{"version", kStatesVersion}, {"fps", track.fps},      {"frame_count", count},
-          {"face", face.name},         {"muscles", names},      {"frames", std::move(frames)}};
+  for (int i = 1; i <= count; ++i)
+    frames.push_back(stateJson(face, names, track.frames[static_cast<size_t>(i - 1)], i, count));
+  doc["frames"] = std::move(frames);
+  return doc;
 }
 
-void writeStates(const fs::path& dir, const face::Face& face, const anim::SpeechTrack& track) {
-  writeJsonAtomically(dir / kStatesName, statesJson(face, track));
+void writeStates(const fs::path& dir, const face::Face& face, int count, double fps,
+                 const FrameAt& frameAt) {
+  const std::vector<std::string> names = face.muscleNames();
+  writeJsonStreamed(dir / kStatesName, statesHead(face, names, count, fps), "frames", count,
+                    [&](int i) { return stateJson(face, names, frameAt(i), i + 1, count); });
 }
 
 }  // namespace faceanim::output

@@ -11,6 +11,7 @@
 #include "deform/pose.h"
 #include "face/face.h"
 #include "output/frame_dir.h"
+#include "output/sidecar.h"
 
 namespace faceanim::output {
 
@@ -48,7 +49,9 @@ void writeMeshFrame(const std::filesystem::path& dir, int index1Based, int frame
 /// state), as floats converted exactly: `faceanim pose` given them deforms the same mesh.
 nlohmann::json statesJson(const face::Face& face, const anim::SpeechTrack& track);
 
-/// writeJsonAtomically(dir / states.json, statesJson(face, track)).
-void writeStates(const std::filesystem::path& dir, const face::Face& face, const anim::SpeechTrack& track);
+/// Writes dir/states.json: the bytes of statesJson for the `count` frames `frameAt`
+/// gives (at `fps`), streamed one frame at a time (writeJsonStreamed).
+void writeStates(const std::filesystem::path& dir, const face::Face& face, int count, double fps,
+                 const FrameAt& frameAt);
 
 }  // namespace faceanim::output

@@ -1,9 +1,11 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -39,7 +41,42 @@ nlohmann::json toJson(const anim::SpeechTrack& track, const Sidecar& sidecar);
 /// rename, so a reader never sees half a file. core::IoError on failure.
 void writeJsonAtomically(const std::filesystem::path& path, const nlohmann::json& doc);
 
-/// writeJsonAtomically(path, toJson(track, sidecar)).
+/// One frame's entry in frames[] (toJson's): `index` is 1-based, of `count` frames.
+nlohmann::json frameJson(const anim::SpeechFrame& frame, int index, int count, ImageFormat format);
+
+/// Gives frame `index` (0-based) of a track, for streaming writers.
+using FrameAt = std::function<anim::SpeechFrame(int index)>;
+
+/// Writes the bytes of `doc` with one array member, doc[arrayKey], given item by item:
+/// exactly (doc with doc[arrayKey] = [item(0), …, item(count − 1)]).dump(1, '\t') + '\n',
+/// but only one item is in memory at a time, and the text goes to `sink` in pieces of
+/// about 1 MiB (so the document is never held whole). `doc` must be an object; its
+/// member arrayKey, if any, is replaced.
+void streamJson(const nlohmann::json& doc, std::string_view arrayKey, int count,
+                const std::function<nlohmann::json(int index)>& item,
+                const std::function<void(std::string_view bytes)>& sink);
+
+/// streamJson into `path` through a temporary file and a rename (writeJsonAtomically's
+/// bytes and guarantees, every write, the flush and the close checked; core::IoError
+/// on failure, the temporary removed).
+void writeJsonStreamed(const std::filesystem::path& path, const nlohmann::json& doc,
+                       std::string_view arrayKey, int count,
+                       const std::function<nlohmann::json(int index)>& item);
+
+/// Streams a track's sidecar: the bytes of toJson (and writeJsonAtomically) for `count`
+/// frames given by `frameAt`, of a track at `fps` lasting `durationSec`, written to
+/// `sink` piece by piece (streamJson).
+void streamSidecar(int count, double fps, double durationSec, const FrameAt& frameAt,
+                   const Sidecar& sidecar, const std::function<void(std::string_view bytes)>& sink);
+
+/// Writes the sidecar to `path` through a temporary file and a rename, streamed
+/// (streamSidecar): the same bytes as writeJsonAtomically(path, toJson(…)) in memory
+/// that does not grow with the number of frames. core::IoError on failure (every
+/// write, the flush and the close are checked; the temporary is removed).
+void writeSidecar(const std::filesystem::path& path, int count, double fps, double durationSec,
+                  const FrameAt& frameAt, const Sidecar& sidecar);
+
+/// writeSidecar for a track held in memory.
 void writeSidecar(const std::filesystem::path& path, const anim::SpeechTrack& track,
                   const Sidecar& sidecar);
 
