@@ -79,16 +79,25 @@ std::vector<DecodedChar> decodeStrict(const SourceBuffer& src, core::Diagnostics
       ++i;
       ++column;
     }
-    std::string hex;
-    const std::size_t shown = std::min<std::size_t>(i - start, 4);
-    for (std::size_t k = 0; k < shown; ++k) {
-      hex += fmt::format("{}0x{:02X}", k ? " " : "", static_cast<unsigned char>(s[start + k]));
+    core::Diagnostic d;
+    d.severity = core::Severity::Error;
+    d.loc = src.loc(line, startColumn);
+    d.kind = "invalid-utf8";
+    if (diags.keeps(d.severity, d.kind)) {
+      std::string hex;
+      const std::size_t shown = std::min<std::size_t>(i - start, 4);
+      for (std::size_t k = 0; k < shown; ++k) {
+        hex += fmt::format("{}0x{:02X}", k ? " " : "", static_cast<unsigned char>(s[start + k]));
+      }
+      if (i - start > shown) hex += " ...";
+      d.message =
+          fmt::format("invalid UTF-8 at byte offset {} ({}); save the file as UTF-8", start, hex);
+      core::Excerpt e = src.excerpt(line, start, static_cast<int>(i - start));
+      d.lineText = std::move(e.text);
+      d.excerptColumn = e.column;
+      d.caretWidth = e.width;
     }
-    if (i - start > shown) hex += " ...";
-    diags.error(src.loc(line, startColumn),
-                fmt::format("invalid UTF-8 at byte offset {} ({}); save the file as UTF-8",
-                            start, hex),
-                src.lineText(line), static_cast<int>(i - start));
+    diags.add(std::move(d));
     if (diags.errorCount() - errorsBefore >= kMaxErrorsPerFile) break;
   }
   return out;

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "core/utf8.h"
+
 namespace faceanim::text {
 namespace {
 
@@ -76,12 +78,35 @@ TEST(LooksLikeText, MostlyControlBytesMeansBinary) {
   EXPECT_TRUE(checkLooksLikeText(ok, diags));
 }
 
-TEST(SourceBuffer, LineTextIsSafeForTerminals) {
+TEST(SourceBuffer, LineTextIsRawAndTheExcerptSafeForTerminals) {
   const SourceBuffer src("t.txt", "a\x01\xff" "b\r\nsecond");
-  EXPECT_EQ(src.lineText(1), "a\uFFFD\uFFFDb");
+  EXPECT_EQ(src.lineText(1),
+            "a\x01\xff"
+            "b");
+  const core::Excerpt e = src.excerpt(1, 3, 1);  // the b
+  EXPECT_EQ(e.text, "a<U+0001>\uFFFDb");
+  EXPECT_EQ(e.column, 11);
   EXPECT_EQ(src.lineText(2), "second");
   EXPECT_EQ(src.lineText(3), "");
   EXPECT_EQ(src.lineCount(), 2);
+  EXPECT_EQ(src.excerpt(2, 9, 1).column, 4);  // a byte offset on line 2: the o
+}
+
+TEST(DecodeStrict, ManyInvalidBytesGiveAShortExcerptEach) {
+  // Invalid bytes every other character of one long line: the errors are capped, and
+  // each kept one shows a window of the line, not the whole line.
+  std::string line;
+  for (int i = 0; i < 5000; ++i) line += "a\xff";
+  const SourceBuffer src("t.txt", line);
+  core::Diagnostics diags;
+  decodeStrict(src, diags);
+  EXPECT_EQ(diags.errorCount(), kMaxErrorsPerFile);
+  ASSERT_EQ(diags.all().size(), static_cast<std::size_t>(core::kMaxDiagnosticsPerKind));
+  for (const core::Diagnostic& d : diags.all()) {
+    EXPECT_LE(core::decodeLossy(d.lineText).size(),
+              static_cast<std::size_t>(core::kMaxExcerptColumns) + 2);
+  }
+  EXPECT_EQ(diags.all().back().moreLikeThis, kMaxErrorsPerFile - core::kMaxDiagnosticsPerKind);
 }
 
 }  // namespace

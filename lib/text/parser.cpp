@@ -39,8 +39,11 @@ class Parser {
  private:
   bool tooManyErrors() const { return diags_.errorCount() - errorsBefore_ >= kMaxErrorsPerFile; }
   bool lineEnd(std::size_t k) const { return k >= chars_.size() || chars_[k].c == U'\n'; }
+  /// A space inside a tag: any character that is a space in text (tab, U+00A0,
+  /// U+2000–U+200A, U+202F, U+205F, U+3000, ...) except the line break that ends it.
   bool blank(std::size_t k) const {
-    return k < chars_.size() && (chars_[k].c == U' ' || chars_[k].c == U'\t');
+    return k < chars_.size() && chars_[k].valid && chars_[k].c != U'\n' &&
+           classify(chars_[k].c).cls == CharClass::kSpace;
   }
   void skipBlanks(std::size_t& k) const {
     while (blank(k)) ++k;
@@ -48,8 +51,22 @@ class Parser {
   core::SourceLoc locAt(std::size_t k) const;
   std::string textOf(std::size_t begin, std::size_t end) const;
   bool letterAt(std::size_t k) const;
-  void error(std::size_t k, int width, const std::string& message);
-  void warning(std::size_t k, int width, const std::string& message);
+  std::size_t byteAt(std::size_t k) const {
+    return k < chars_.size() ? chars_[k].byteOffset : src_.bytes().size();
+  }
+  /// Reports at chars_[k]; `kind` names the sort of message, so that repeats are
+  /// capped (core::Diagnostics) and their excerpt is not even made.
+  void report(core::Severity severity, std::size_t k, int width, const char* kind,
+              std::string message);
+  void error(std::size_t k, int width, const char* kind, std::string message) {
+    report(core::Severity::Error, k, width, kind, std::move(message));
+  }
+  void warning(std::size_t k, int width, const char* kind, std::string message) {
+    report(core::Severity::Warning, k, width, kind, std::move(message));
+  }
+  /// Says `reading` (Turkish words separated by single spaces) as letters whose source
+  /// is chars_[begin, end).
+  void speak(std::string_view reading, std::size_t begin, std::size_t end);
 
   void parseLetter(std::size_t& i, const CharInfo& info);
   void parseDigits(std::size_t& i);
@@ -87,14 +104,20 @@ bool Parser::letterAt(std::size_t k) const {
          c == CharClass::kDigit;
 }
 
-void Parser::error(std::size_t k, int width, const std::string& message) {
-  const core::SourceLoc loc = locAt(k);
-  diags_.error(loc, message, src_.lineText(loc.line), std::max(1, width));
-}
-
-void Parser::warning(std::size_t k, int width, const std::string& message) {
-  const core::SourceLoc loc = locAt(k);
-  diags_.warning(loc, message, src_.lineText(loc.line), std::max(1, width));
+void Parser::report(core::Severity severity, std::size_t k, int width, const char* kind,
+                    std::string message) {
+  core::Diagnostic d;
+  d.severity = severity;
+  d.loc = locAt(k);
+  d.kind = kind;
+  if (diags_.keeps(severity, d.kind)) {
+    d.message = std::move(message);
+    core::Excerpt e = src_.excerpt(d.loc.line, byteAt(k), std::max(1, width));
+    d.lineText = std::move(e.text);
+    d.excerptColumn = e.column;
+    d.caretWidth = e.width;
+  }
+  diags_.add(std::move(d));
 }
 
 void Parser::run() {
@@ -156,28 +179,29 @@ void Parser::run() {
         ++i;
         break;
       case CharClass::kCombining:
-        warning(i, 1, fmt::format("combining mark {} is not read and is ignored",
-                                  codePointName(d.c)));
+        warning(i, 1, "combining-mark",
+                fmt::format("combining mark {} is not read and is ignored", codePointName(d.c)));
         ++i;
         break;
       case CharClass::kBackslash:
         parseTag(i);
         break;
       case CharClass::kBrace:
-        error(i, 1, d.c == U'{'
-                        ? "unexpected '{' outside a tag; a tag starts with \\b or \\e, as in "
-                          "\\b{SMILE 2}"
-                        : "unexpected '}' outside a tag; a tag looks like \\b{SMILE 2}");
+        error(i, 1, "stray-brace",
+              d.c == U'{' ? "unexpected '{' outside a tag; a tag starts with \\b or \\e, as in "
+                            "\\b{SMILE 2}"
+                          : "unexpected '}' outside a tag; a tag looks like \\b{SMILE 2}");
         ++i;
         break;
       case CharClass::kControl:
-        error(i, 1, fmt::format("control character {} is not allowed in text",
-                                codePointName(d.c)));
+        error(i, 1, "control-character",
+              fmt::format("control character {} is not allowed in text", codePointName(d.c)));
         ++i;
         break;
       case CharClass::kSymbol:
-        warning(i, 1, fmt::format("'{}' ({}) is not spoken; it is read as a short pause",
-                                  textOf(i, i + 1), codePointName(d.c)));
+        warning(i, 1, "symbol",
+                fmt::format("'{}' ({}) is not spoken; it is read as a short pause",
+                            core::forTerminal(textOf(i, i + 1)), codePointName(d.c)));
         target_.pause(PauseKind::kShort, locAt(i), textOf(i, i + 1));
         ++i;
         break;
@@ -207,11 +231,24 @@ void Parser::parseLetter(std::size_t& i, const CharInfo& info) {
   if (cls == CharClass::kForeign) {
     std::string reading;
     for (char32_t c : letters) core::appendUtf8(reading, c);
-    warning(i, 1, fmt::format("'{}' is not a Turkish letter; it is read as '{}'", source, reading));
+    warning(i, 1, "foreign-letter",
+            fmt::format("'{}' is not a Turkish letter; it is read as '{}'", source, reading));
   }
   for (char32_t c : letters) target_.letter(c, loc, source);
   ++letterCount_;
   i += len;
+}
+
+void Parser::speak(std::string_view reading, std::size_t begin, std::size_t end) {
+  const core::SourceLoc loc = locAt(begin);
+  const std::string source = textOf(begin, end);
+  for (char32_t c : core::decodeLossy(reading)) {
+    if (c == U' ') {
+      target_.wordBreak(loc);
+    } else {
+      target_.letter(c, loc, source);
+    }
+  }
 }
 
 void Parser::parseDigits(std::size_t& i) {
@@ -219,37 +256,59 @@ void Parser::parseDigits(std::size_t& i) {
   const auto digitAt = [&](std::size_t k) {
     return k < chars_.size() && chars_[k].c >= U'0' && chars_[k].c <= U'9';
   };
-  const auto takeDigits = [&](std::string& into) {
-    while (digitAt(i)) into += static_cast<char>(chars_[i++].c);
+  std::string digits;               // the integer part's digits, without the dots
+  std::vector<std::size_t> places;  // where each of them is in chars_
+  const auto takeDigit = [&](std::string& into, std::size_t k) {
+    into += static_cast<char>(chars_[k].c);
+    places.push_back(k);
   };
-  std::string digits;
-  takeDigits(digits);
+  while (digitAt(i)) takeDigit(digits, i++);
   // Turkish writes thousands with dots: "1.000", "12.500.000". A dot followed by exactly
   // three digits after a group of one to three digits (no leading zero) joins the groups;
   // any other dot is punctuation ("3.5" reads "üç", a pause, "beş").
   if (digits.size() <= 3 && digits.front() != '0') {
     while (i < chars_.size() && chars_[i].c == U'.' && digitAt(i + 1) && digitAt(i + 2) &&
            digitAt(i + 3) && !digitAt(i + 4)) {
-      for (std::size_t k = i + 1; k <= i + 3; ++k) digits += static_cast<char>(chars_[k].c);
+      for (std::size_t k = i + 1; k <= i + 3; ++k) takeDigit(digits, k);
       i += 4;
     }
   }
+  const std::size_t integerEnd = i;
+  const std::size_t integerDigits = places.size();
   // A decimal comma: "3,5" reads "üç virgül beş" (the fraction's digits as a number, a
   // leading zero digit by digit: "3,05" → "üç virgül sıfır beş").
   std::string fraction;
+  const std::size_t comma = i;
   if (i + 1 < chars_.size() && chars_[i].c == U',' && digitAt(i + 1)) {
     ++i;
-    takeDigits(fraction);
+    while (digitAt(i)) takeDigit(fraction, i++);
   }
-  const core::SourceLoc loc = locAt(start);
-  const std::string source = textOf(start, i);
-  std::string reading = spellNumber(digits);
-  if (!fraction.empty()) reading += " virgül " + spellNumber(fraction);
-  for (char32_t c : core::decodeLossy(reading)) {
-    if (c == U' ') {
-      target_.wordBreak(loc);
-    } else {
-      target_.letter(c, loc, source);
+  if (readsAsNumber(digits) && (fraction.empty() || readsAsNumber(fraction))) {
+    // At most 18 digits each side: every letter's source is the whole number ("1.000,5").
+    std::string reading = spellNumber(digits);
+    if (!fraction.empty()) reading += " virgül " + spellNumber(fraction);
+    speak(reading, start, i);
+  } else {
+    // Digit by digit (a leading zero or a long run): each digit is its own word with its
+    // own place, so a letter's source is one digit and never the whole run.
+    const auto part = [&](std::string_view ds, std::size_t firstPlace, std::size_t partBegin,
+                          std::size_t partEnd) {
+      if (readsAsNumber(ds)) {
+        speak(spellNumber(ds), partBegin, partEnd);
+        return;
+      }
+      for (std::size_t n = 0; n < ds.size(); ++n) {
+        const std::size_t k = places[firstPlace + n];
+        if (n > 0) target_.wordBreak(locAt(k));
+        speak(spellNumber(ds.substr(n, 1)), k, k + 1);
+      }
+    };
+    part(digits, 0, start, integerEnd);
+    if (!fraction.empty()) {
+      target_.wordBreak(locAt(comma));
+      speak("virgül", comma, comma + 1);
+      target_.wordBreak(locAt(comma + 1));
+      part(fraction, integerDigits, comma + 1, i);
     }
   }
   ++letterCount_;
@@ -258,15 +317,17 @@ void Parser::parseDigits(std::size_t& i) {
 void Parser::parseTag(std::size_t& i) {
   const std::size_t start = i;
   if (lineEnd(i + 1)) {
-    error(start, 1, "a lone '\\' at the end of a line; a tag is \\b{NAME level} or \\e{NAME level}");
+    error(start, 1, "tag-syntax",
+          "a lone '\\' at the end of a line; a tag is \\b{NAME level} or \\e{NAME level}");
     ++i;
     return;
   }
   const char32_t kind = chars_[i + 1].c;
   if (kind != U'b' && kind != U'e') {
-    error(start, 2, fmt::format("unknown escape '\\{}'; a tag is \\b{{NAME level}} (begin) or "
-                                "\\e{{NAME level}} (end)",
-                                textOf(i + 1, i + 2)));
+    error(start, 2, "tag-syntax",
+          fmt::format("unknown escape '\\{}'; a tag is \\b{{NAME level}} (begin) or "
+                      "\\e{{NAME level}} (end)",
+                      core::forTerminal(textOf(i + 1, i + 2))));
     i += 2;
     return;
   }
@@ -274,7 +335,8 @@ void Parser::parseTag(std::size_t& i) {
   const char* tagName = begin ? "\\b" : "\\e";
   std::size_t k = i + 2;
   if (lineEnd(k) || chars_[k].c != U'{') {
-    error(k, 1, fmt::format("expected '{{' after '{}', as in {}{{SMILE 2}}", tagName, tagName));
+    error(k, 1, "tag-syntax",
+          fmt::format("expected '{{' after '{}', as in {}{{SMILE 2}}", tagName, tagName));
     i += 2;
     return;
   }
@@ -296,22 +358,24 @@ void Parser::parseTag(std::size_t& i) {
 
   const bool closed = !lineEnd(k) && chars_[k].c == U'}';
   if (name.empty()) {
-    error(k, 1, closed ? fmt::format("missing expression name and level in {}{{}}; write, for "
-                                     "example, {}{{SMILE 2}}",
-                                     tagName, tagName)
-                       : fmt::format("expected an expression name after '{}{{'", tagName));
+    error(k, 1, "tag-syntax",
+          closed ? fmt::format("missing expression name and level in {}{{}}; write, for "
+                               "example, {}{{SMILE 2}}",
+                               tagName, tagName)
+                 : fmt::format("expected an expression name after '{}{{'", tagName));
   } else if (!closed) {
     if (lineEnd(k)) {
-      error(k, 1, levelText.empty()
-                      ? fmt::format("tag is not closed: expected a level and '}}', as in {}{{{} 2}}",
-                                    tagName, name)
-                      : "tag is not closed: expected '}' (a tag ends on the line where it starts)");
+      error(k, 1, "tag-syntax",
+            levelText.empty()
+                ? fmt::format("tag is not closed: expected a level and '}}', as in {}{{{} 2}}",
+                              tagName, core::forTerminal(name))
+                : "tag is not closed: expected '}' (a tag ends on the line where it starts)");
     } else {
       std::size_t e = k;
       while (tokenChar(e)) ++e;
-      error(k, static_cast<int>(std::max<std::size_t>(1, e - k)),
+      error(k, static_cast<int>(std::max<std::size_t>(1, e - k)), "tag-syntax",
             fmt::format("expected '}}' after the level, found '{}'; a tag holds a name and a level",
-                        textOf(k, std::max(e, k + 1))));
+                        core::forTerminal(textOf(k, std::max(e, k + 1)))));
     }
   }
   if (name.empty() || !closed) {
@@ -333,23 +397,27 @@ void Parser::checkTag(std::size_t start, std::size_t close, bool begin, std::siz
   for (const ExpressionInfo& e : catalogue_) {
     if (equalsIgnoreCase(e.name, name)) expr = &e;
   }
+  // What the messages quote of the user's text: escaped, and cut when very long.
+  const std::string shownName = core::forTerminal(name);
+  const std::string shownLevel = core::forTerminal(levelText);
   const int nameWidth = static_cast<int>(core::decodeLossy(name).size());
   if (!expr) {
     const std::string suggestion = suggestName(name, catalogue_);
     if (!suggestion.empty()) {
-      error(nameStart, nameWidth,
-            fmt::format("unknown expression \"{}\" (did you mean \"{}\"?)", name, suggestion));
+      error(nameStart, nameWidth, "unknown-expression",
+            fmt::format("unknown expression \"{}\" (did you mean \"{}\"?)", shownName, suggestion));
     } else {
       std::string known;
       for (const ExpressionInfo& e : catalogue_) known += (known.empty() ? "" : ", ") + e.name;
-      error(nameStart, nameWidth,
-            fmt::format("unknown expression \"{}\"; the expressions are {}", name,
+      error(nameStart, nameWidth, "unknown-expression",
+            fmt::format("unknown expression \"{}\"; the expressions are {}", shownName,
                         known.empty() ? "(none)" : known));
     }
   }
   if (levelText.empty()) {
-    error(close, 1, fmt::format("missing level in {}{{{}}}; write, for example, {}{{{} 2}}",
-                                tagName, name, tagName, expr ? expr->name : name));
+    error(close, 1, "tag-level",
+          fmt::format("missing level in {}{{{}}}; write, for example, {}{{{} 2}}", tagName,
+                      shownName, tagName, expr ? expr->name : shownName));
     return;
   }
   const int levelWidth = static_cast<int>(core::decodeLossy(levelText).size());
@@ -360,9 +428,9 @@ void Parser::checkTag(std::size_t start, std::size_t close, bool begin, std::siz
     return c >= '0' && c <= '9';
   });
   if (!integer) {
-    error(levelStart, levelWidth,
+    error(levelStart, levelWidth, "tag-level",
           fmt::format("level \"{}\" is not a whole number; write, for example, {}{{{} 2}}",
-                      levelText, tagName, expr ? expr->name : name));
+                      shownLevel, tagName, expr ? expr->name : shownName));
     return;
   }
   long long level = 0;
@@ -373,26 +441,25 @@ void Parser::checkTag(std::size_t start, std::size_t close, bool begin, std::siz
   if (!expr) return;
   if (begin) {
     if (level == -1) {
-      error(levelStart, levelWidth,
+      error(levelStart, levelWidth, "tag-level",
             fmt::format("level -1 only works with \\e, to remove an expression: \\e{{{} -1}}",
                         expr->name));
       return;
     }
     if (level < 1 || level > expr->degrees) {
-      error(levelStart, levelWidth,
-            fmt::format("level {} is out of range: {} has degrees 1 to {}", levelText,
-                        expr->name, expr->degrees));
+      error(levelStart, levelWidth, "tag-level",
+            fmt::format("level {} is out of range: {} has degrees 1 to {}", shownLevel, expr->name,
+                        expr->degrees));
       return;
     }
   } else if (level != -1 && (level < 1 || level > expr->degrees)) {
-    error(levelStart, levelWidth,
+    error(levelStart, levelWidth, "tag-level",
           fmt::format("level {} is out of range: \\e lowers {} by 1 to {}, or removes it with -1",
-                      levelText, expr->name, expr->degrees));
+                      shownLevel, expr->name, expr->degrees));
     return;
   }
-  const core::SourceLoc loc = locAt(start);
-  const std::string lineText = src_.lineText(loc.line);
-  const SourceSpan span{loc, static_cast<int>(close - start + 1), lineText};
+  // The span points into the file; the target makes an excerpt only if it reports.
+  const SourceSpan span{locAt(start), static_cast<int>(close - start + 1), &src_, byteAt(start)};
   if (begin) {
     target_.beginExpression(*expr, static_cast<int>(level), span);
   } else {

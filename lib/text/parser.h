@@ -23,8 +23,15 @@ using ExpressionCatalogue = std::vector<ExpressionInfo>;
 /// Where a tag or other multi-character construct sits, for messages with a caret.
 struct SourceSpan {
   core::SourceLoc loc;
-  int width = 1;            ///< characters the caret underline covers
-  std::string_view lineText;  ///< the whole source line (valid during the callback only)
+  int width = 1;                         ///< characters the caret underline covers
+  const SourceBuffer* source = nullptr;  ///< the file (valid during the callback only)
+  std::size_t byteOffset = 0;            ///< where the span starts in source->bytes()
+
+  /// The span's line cut to a window around it, for a diagnostic; empty without a
+  /// source. Costs a few hundred bytes' work whatever the line's length.
+  core::Excerpt excerpt() const {
+    return source ? source->excerpt(loc.line, byteOffset, width) : core::Excerpt{};
+  }
 };
 
 /// The pause lengths of punctuation (design.md, "Input text").

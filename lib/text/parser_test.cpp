@@ -73,21 +73,17 @@ const BadInput kBadInputs[] = {
      "a level",
      7},
     {"level not a number", "\\b{SMILE two} a",
-     "t.txt:1:10: error: level \"two\" is not a whole number; write, for example, \\b{SMILE 2}",
-     3},
+     "t.txt:1:10: error: level \"two\" is not a whole number; write, for example, \\b{SMILE 2}", 3},
     {"level a fraction", "\\b{SMILE 2.5} a",
-     "t.txt:1:10: error: level \"2.5\" is not a whole number; write, for example, \\b{SMILE 2}",
-     3},
+     "t.txt:1:10: error: level \"2.5\" is not a whole number; write, for example, \\b{SMILE 2}", 3},
     {"level too high", "\\b{SMILE 9} a",
      "t.txt:1:10: error: level 9 is out of range: SMILE has degrees 1 to 5", 1},
     {"level zero", "\\b{SMILE 0} a",
      "t.txt:1:10: error: level 0 is out of range: SMILE has degrees 1 to 5", 1},
     {"level huge", "\\b{SMILE 99999999999999999999} a",
-     "t.txt:1:10: error: level 99999999999999999999 is out of range: SMILE has degrees 1 to 5",
-     20},
+     "t.txt:1:10: error: level 99999999999999999999 is out of range: SMILE has degrees 1 to 5", 20},
     {"begin with -1", "\\b{SMILE -1} a",
-     "t.txt:1:10: error: level -1 only works with \\e, to remove an expression: \\e{SMILE -1}",
-     2},
+     "t.txt:1:10: error: level -1 only works with \\e, to remove an expression: \\e{SMILE -1}", 2},
     {"end with 0", "a \\e{SMILE 0}",
      "t.txt:1:12: error: level 0 is out of range: \\e lowers SMILE by 1 to 5, or removes it "
      "with -1",
@@ -115,11 +111,13 @@ const BadInput kBadInputs[] = {
      "\\b{SMILE 2}",
      1},
     {"empty file", "", "t.txt:1:1: error: file is empty: there is nothing to say", 1},
-    {"only spaces", "  \n\t\n", "t.txt:1:1: error: there is nothing to say: the text has no letters",
-     1},
+    {"only spaces", "  \n\t\n",
+     "t.txt:1:1: error: there is nothing to say: the text has no letters", 1},
     {"only tags and punctuation", "\\b{SMILE 1} ... !",
      "t.txt:1:1: error: there is nothing to say: the text has no letters", 1},
-    {"invalid UTF-8", "merhaba\ndün\xfc" "ya",
+    {"invalid UTF-8",
+     "merhaba\ndün\xfc"
+     "ya",
      "t.txt:2:4: error: invalid UTF-8 at byte offset 12 (0xFC); save the file as UTF-8", 1},
     {"Latin-1 text", "g\xfcn",
      "t.txt:1:2: error: invalid UTF-8 at byte offset 1 (0xFC); save the file as UTF-8", 1},
@@ -132,7 +130,8 @@ const BadInput kBadInputs[] = {
      "characters); faceanim reads UTF-8 text",
      1},
     {"one control character", "merhaba dünya, nasılsın\x07 bugün?",
-     "t.txt:1:24: error: control character U+0007 is not allowed in text", 1},
+     "t.txt:1:24: error: control character U+0007 is not allowed in text",
+     8},  // the underline covers the character's escape, <U+0007>
     {"end of an inactive expression", "merhaba \\e{SMILE 1}",
      "t.txt:1:9: warning: SMILE is not active here, so there is nothing to end; the tag is "
      "ignored",
@@ -207,6 +206,62 @@ TEST(Parser, RejectsAFileOverTheSizeLimit) {
 TEST(Parser, AcceptsBlanksInsideTags) {
   const core::Diagnostics diags = parse("\\b{  smile\t3 } a");
   EXPECT_EQ(diags.all().size(), 0u);
+}
+
+TEST(Parser, UnicodeSpacesAreSpacesInsideTags) {
+  // A word processor's no-break space between name and level is a space, not part of
+  // the name ("unknown expression \"SMILE 3\"").
+  for (const char* space :
+       {"\u00A0", "\u2000", "\u2001", "\u2002", "\u2003", "\u2004", "\u2005", "\u2006", "\u2007",
+        "\u2008", "\u2009", "\u200A", "\u202F", "\u205F", "\u3000"}) {
+    core::Diagnostics diags;
+    const Script s =
+        parseScript("t.txt", std::string("\\b{") + space + "SMILE" + space + "3" + space + "} a",
+                    testCatalogue(), diags);
+    EXPECT_TRUE(diags.all().empty()) << (diags.all().empty() ? "" : core::format(diags.all()[0]));
+    ASSERT_FALSE(s.items.empty());
+    EXPECT_EQ(s.items[0].kind, ItemKind::kExpression);
+    EXPECT_EQ(s.items[0].expression.name, "SMILE");
+    EXPECT_EQ(s.items[0].expression.degreeAfter, 3);
+  }
+}
+
+TEST(Parser, EscapesBidiAndControlCharactersInEchoedLinesAndNames) {
+  // U+202E in a name: the message names it instead of reversing the terminal's line.
+  const core::Diagnostics named = parse("\\b{SM\u202EILE 2} a }");
+  ASSERT_EQ(named.errorCount(), 2);
+  EXPECT_EQ(named.all()[0].message.rfind("unknown expression \"SM<U+202E>ILE\"", 0), 0u)
+      << named.all()[0].message;
+  const std::string first = core::format(named.all()[0]);
+  EXPECT_EQ(first.substr(first.find('\n')),
+            "\n  \\b{SM<U+202E>ILE 2} a }\n"
+            "     ^" +
+                std::string(12, '~') + "\n");  // the name's 6 characters, 13 columns
+  // The caret after the escape still lands under the '}' it reports.
+  EXPECT_EQ(core::format(named.all()[1]),
+            "t.txt:1:16: error: unexpected '}' outside a tag; a tag looks like \\b{SMILE 2}\n"
+            "  \\b{SM<U+202E>ILE 2} a }\n"
+            "  " +
+                std::string(22, ' ') + "^\n");
+  const core::Diagnostics control = parse("merhaba \x07 dünya }");
+  ASSERT_EQ(control.errorCount(), 2);
+  EXPECT_EQ(control.all()[0].message, "control character U+0007 is not allowed in text");
+  EXPECT_EQ(core::format(control.all()[0]),
+            "t.txt:1:9: error: control character U+0007 is not allowed in text\n"
+            "  merhaba <U+0007> dünya }\n"
+            "          ^" +
+                std::string(7, '~') + "\n");
+  EXPECT_EQ(core::format(control.all()[1]),
+            "t.txt:1:17: error: unexpected '}' outside a tag; a tag looks like \\b{SMILE 2}\n"
+            "  merhaba <U+0007> dünya }\n"
+            "  " +
+                std::string(23, ' ') + "^\n");
+  // A bidi symbol in the text is a warning whose message and line are escaped too.
+  const core::Diagnostics symbol = parse("a\u2066b");
+  ASSERT_EQ(symbol.warningCount(), 1);
+  EXPECT_EQ(symbol.all()[0].message,
+            "'<U+2066>' (U+2066) is not spoken; it is read as a short pause");
+  EXPECT_EQ(symbol.all()[0].lineText, "a<U+2066>b");
 }
 
 TEST(SuggestName, FindsLikelyTyposOnly) {

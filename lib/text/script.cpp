@@ -42,17 +42,9 @@ ScriptBuilder::ScriptBuilder(std::string fileName, core::Diagnostics& diags) : d
   script_.fileName = std::move(fileName);
 }
 
-int ScriptBuilder::lastSoundIndex() const {
-  for (std::size_t k = script_.items.size(); k-- > 0;) {
-    const ItemKind kind = script_.items[k].kind;
-    if (kind == ItemKind::kLetter || kind == ItemKind::kPause) return static_cast<int>(k);
-  }
-  return -1;
-}
-
 void ScriptBuilder::letter(char32_t c, const core::SourceLoc& loc, std::string_view sourceText) {
   if (pendingWordBreak_) {
-    const int last = lastSoundIndex();
+    const int last = lastSound_;
     if (last >= 0 && script_.items[static_cast<std::size_t>(last)].kind == ItemKind::kLetter) {
       Item wb;
       wb.kind = ItemKind::kWordBreak;
@@ -70,12 +62,13 @@ void ScriptBuilder::letter(char32_t c, const core::SourceLoc& loc, std::string_v
   it.letter = c;
   it.sourceText = std::string(sourceText);
   it.loc = loc;
+  lastSound_ = static_cast<int>(script_.items.size());
   script_.items.push_back(std::move(it));
 }
 
 void ScriptBuilder::pause(PauseKind kind, const core::SourceLoc& loc, std::string_view sourceText) {
   pendingWordBreak_ = false;
-  const int last = lastSoundIndex();
+  const int last = lastSound_;
   if (last >= 0 && script_.items[static_cast<std::size_t>(last)].kind == ItemKind::kPause) {
     // Merge with the pause before ("?!", "..."): the longer one wins.
     Item& prev = script_.items[static_cast<std::size_t>(last)];
@@ -88,12 +81,28 @@ void ScriptBuilder::pause(PauseKind kind, const core::SourceLoc& loc, std::strin
   it.pause = kind;
   it.sourceText = std::string(sourceText);
   it.loc = loc;
+  lastSound_ = static_cast<int>(script_.items.size());
   script_.items.push_back(std::move(it));
 }
 
 void ScriptBuilder::wordBreak(const core::SourceLoc& loc) {
   if (!pendingWordBreak_) pendingWordBreakLoc_ = loc;
   pendingWordBreak_ = true;
+}
+
+void ScriptBuilder::warn(const SourceSpan& span, const char* kind, std::string message) {
+  core::Diagnostic d;
+  d.severity = core::Severity::Warning;
+  d.loc = span.loc;
+  d.kind = kind;
+  if (diags_.keeps(d.severity, d.kind)) {
+    d.message = std::move(message);
+    core::Excerpt e = span.excerpt();
+    d.lineText = std::move(e.text);
+    d.excerptColumn = e.column;
+    d.caretWidth = e.width;
+  }
+  diags_.add(std::move(d));
 }
 
 void ScriptBuilder::emitChange(const ExpressionInfo& expr, bool begin, int level, int before,
@@ -116,11 +125,9 @@ void ScriptBuilder::beginExpression(const ExpressionInfo& expr, int level, const
   const int before = found == active_.end() ? 0 : found->second;
   int after = before + level;
   if (after > expr.degrees) {
-    diags_.warning(span.loc,
-                   fmt::format("raising {} by {} from {} would pass its maximum degree {}; it "
-                               "stays at {}",
-                               expr.name, level, before, expr.degrees, expr.degrees),
-                   std::string(span.lineText), span.width);
+    warn(span, "expression-past-maximum",
+         fmt::format("raising {} by {} from {} would pass its maximum degree {}; it stays at {}",
+                     expr.name, level, before, expr.degrees, expr.degrees));
     after = expr.degrees;
   }
   emitChange(expr, true, level, before, after, span);
@@ -129,20 +136,17 @@ void ScriptBuilder::beginExpression(const ExpressionInfo& expr, int level, const
 void ScriptBuilder::endExpression(const ExpressionInfo& expr, int level, const SourceSpan& span) {
   const auto found = active_.find(expr.name);
   if (found == active_.end()) {
-    diags_.warning(span.loc,
-                   fmt::format("{} is not active here, so there is nothing to end; the tag is "
-                               "ignored",
-                               expr.name),
-                   std::string(span.lineText), span.width);
+    warn(span, "expression-not-active",
+         fmt::format("{} is not active here, so there is nothing to end; the tag is ignored",
+                     expr.name));
     return;
   }
   const int before = found->second;
   int after = level == -1 ? 0 : before - level;
   if (after < 0) {
-    diags_.warning(span.loc,
-                   fmt::format("lowering {} by {} from {} goes below 0; it is removed", expr.name,
-                               level, before),
-                   std::string(span.lineText), span.width);
+    warn(span, "expression-below-zero",
+         fmt::format("lowering {} by {} from {} goes below 0; it is removed", expr.name, level,
+                     before));
     after = 0;
   }
   emitChange(expr, false, level, before, after, span);
@@ -155,11 +159,8 @@ Script parseScript(std::string fileName, std::string bytes, const ExpressionCata
   ScriptBuilder builder(std::move(fileName), local);
   parseText(src, catalogue, builder, local);
   // Report in file order, as a compiler does (the UTF-8 check runs before the parse).
-  std::vector<core::Diagnostic> list = local.all();
-  std::stable_sort(list.begin(), list.end(), [](const core::Diagnostic& a, const core::Diagnostic& b) {
-    return a.loc.line != b.loc.line ? a.loc.line < b.loc.line : a.loc.column < b.loc.column;
-  });
-  for (core::Diagnostic& d : list) diags.add(std::move(d));
+  local.sortByLocation();
+  diags.append(std::move(local));
   return builder.take();
 }
 

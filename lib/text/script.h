@@ -74,12 +74,13 @@ class ScriptBuilder : public ParserTarget {
  private:
   void emitChange(const ExpressionInfo& expr, bool begin, int level, int before, int after,
                   const SourceSpan& span);
-  /// Index of the last letter or pause item, or -1.
-  int lastSoundIndex() const;
+  /// A warning at a tag; its excerpt is made only when it is kept.
+  void warn(const SourceSpan& span, const char* kind, std::string message);
 
   Script script_;
   core::Diagnostics& diags_;
   std::map<std::string, int> active_;
+  int lastSound_ = -1;  ///< index of the last letter or pause item, or -1
   bool pendingWordBreak_ = false;
   core::SourceLoc pendingWordBreakLoc_;
 };

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "core/error.h"
 #include "core/utf8.h"
@@ -182,6 +183,106 @@ TEST(Script, LoneCarriageReturnsEndLines) {
   ASSERT_EQ(diags.errorCount(), 1);
   EXPECT_EQ(diags.all()[0].loc.str(), "t.txt:2:6");
   EXPECT_EQ(diags.all()[0].lineText, "b \\b{SMIL 1}");
+}
+
+// Inputs that once took memory or time quadratic in their length (issue 13). Each is
+// large enough that a quadratic cost would show as a copy of the input per letter or per
+// message; the tests measure what is deterministic: what each item holds, how many
+// diagnostics are kept and printed, and the size of what is printed.
+
+std::string printed(const core::Diagnostics& diags) {
+  std::ostringstream out;
+  diags.print(out);
+  return out.str();
+}
+
+int countOf(const std::string& haystack, const std::string& needle) {
+  int n = 0;
+  for (auto p = haystack.find(needle); p != std::string::npos; p = haystack.find(needle, p + 1))
+    ++n;
+  return n;
+}
+
+TEST(Linear, ALetterOfALongDigitRunHoldsItsDigitNotTheRun) {
+  const int n = 20000;
+  const Script s = parseOk(std::string(static_cast<std::size_t>(n), '7'));
+  // Digit by digit: "yedi yedi ...", each digit's letters from that digit alone.
+  EXPECT_EQ(s.letterCount(), 4 * n);
+  int letters = 0;
+  for (const Item& it : s.items) {
+    if (it.kind != ItemKind::kLetter) continue;
+    EXPECT_EQ(it.sourceText, "7");
+    EXPECT_EQ(it.loc.column, 1 + letters / 4);
+    ++letters;
+    if (::testing::Test::HasFailure()) break;
+  }
+  // The same for a long fraction, and a leading zero; a number keeps its whole text.
+  const Script f = parseOk("3," + std::string(100, '5'));
+  EXPECT_EQ(f.items[0].sourceText, "3");
+  EXPECT_EQ(f.items[3].sourceText, ",");  // v of virgül, after the word break
+  EXPECT_EQ(f.items.back().sourceText, "5");
+  EXPECT_EQ(f.items.back().loc.column, 102);
+  const Script z = parseOk("007");
+  EXPECT_EQ(compact(z), "sıfır|sıfır|yedi");
+  EXPECT_EQ(z.items.back().sourceText, "7");
+  EXPECT_EQ(z.items.back().loc.column, 3);
+  EXPECT_EQ(parseOk("3,05").items[0].sourceText, "3");
+  EXPECT_EQ(parseOk("12.500.000").items.back().sourceText, "12.500.000");
+}
+
+TEST(Linear, RepeatedWarningsOnOneLongLineAreCappedAndCut) {
+  const int n = 16384;  // 16 KiB of q on one line
+  core::Diagnostics diags;
+  const Script s = parseOk(std::string(static_cast<std::size_t>(n), 'q'), &diags);
+  EXPECT_EQ(s.letterCount(), n);
+  EXPECT_EQ(diags.warningCount(), n);
+  ASSERT_EQ(diags.all().size(), static_cast<std::size_t>(core::kMaxDiagnosticsPerKind));
+  for (const core::Diagnostic& d : diags.all()) {
+    EXPECT_LE(core::decodeLossy(d.lineText).size(),
+              static_cast<std::size_t>(core::kMaxExcerptColumns) + 2);
+  }
+  const std::string out = printed(diags);
+  EXPECT_EQ(countOf(out, ": warning: "), core::kMaxDiagnosticsPerKind);
+  EXPECT_EQ(countOf(out, "t.txt: note: \u2026 and 16,364 more warnings like this\n"), 1);
+  EXPECT_LT(out.size(), static_cast<std::size_t>(n) / 2);  // smaller than the input
+}
+
+TEST(Linear, ManyTagsOnOneLineGiveShortCappedWarnings) {
+  // 20,000 tags on one line after one letter: each \e ends an expression that is not
+  // active, a warning from the builder made without copying the line.
+  const int n = 20000;
+  std::string text = "a";
+  for (int i = 0; i < n; ++i) text += "\\e{FEAR 1}";
+  core::Diagnostics diags;
+  const Script s = parseOk(text, &diags);
+  EXPECT_EQ(s.letterCount(), 1);
+  EXPECT_EQ(diags.warningCount(), n);
+  ASSERT_EQ(diags.all().size(), static_cast<std::size_t>(core::kMaxDiagnosticsPerKind));
+  EXPECT_EQ(diags.all()[1].loc.column, 2 + 10);
+  EXPECT_EQ(diags.all()[1].caretWidth, 10);
+  const std::string out = printed(diags);
+  EXPECT_EQ(countOf(out, ": warning: FEAR is not active here"), core::kMaxDiagnosticsPerKind);
+  EXPECT_LT(out.size(), 10000u);
+  // Valid tags between pauses merge the pauses: the items stay one per tag.
+  std::string paused = "a";
+  for (int i = 0; i < n; ++i) paused += ".\\b{SMILE 1}\\e{SMILE 1}";
+  const Script p = parseOk(paused);
+  EXPECT_EQ(p.items.size(), 2u + 2u * static_cast<std::size_t>(n));
+}
+
+TEST(Linear, ALetterWithManyCombiningMarks) {
+  const int n = 20000;
+  std::string text = "a";
+  for (int i = 0; i < n; ++i) text += "\u0301";
+  core::Diagnostics diags;
+  const Script s = parseOk(text, &diags);
+  EXPECT_EQ(compact(s), "a");
+  EXPECT_EQ(diags.warningCount(), n);
+  ASSERT_EQ(diags.all().size(), static_cast<std::size_t>(core::kMaxDiagnosticsPerKind));
+  EXPECT_EQ(diags.all().back().moreLikeThis, n - core::kMaxDiagnosticsPerKind);
+  const std::string out = printed(diags);
+  EXPECT_EQ(countOf(out, ": warning: combining mark U+0301"), core::kMaxDiagnosticsPerKind);
+  EXPECT_LT(out.size(), 20000u);
 }
 
 TEST(Script, LabelsNameLettersAndPauses) {

@@ -2,11 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <system_error>
 
 #include "core/error.h"
 #include "core/file_io.h"
-#include "core/utf8.h"
 
 namespace faceanim::text {
 
@@ -18,18 +18,21 @@ SourceBuffer::SourceBuffer(std::string fileName, std::string bytes)
   }
 }
 
-std::string SourceBuffer::lineText(int line) const {
+std::string_view SourceBuffer::lineView(int line) const {
   if (line < 1 || line > lineCount()) return {};
   const std::size_t begin = lineStarts_[static_cast<std::size_t>(line - 1)];
   std::size_t end = line < lineCount() ? lineStarts_[static_cast<std::size_t>(line)] - 1
                                        : bytes_.size();
   if (end > begin && bytes_[end - 1] == '\r') --end;
-  std::string out;
-  for (char32_t c : core::decodeLossy(std::string_view(bytes_).substr(begin, end - begin))) {
-    const bool control = (c < 0x20 && c != U'\t') || (c >= 0x7F && c < 0xA0);
-    core::appendUtf8(out, control ? U'\uFFFD' : c);
-  }
-  return out;
+  return std::string_view(bytes_).substr(begin, end - begin);
+}
+
+core::Excerpt SourceBuffer::excerpt(int line, std::size_t byteOffset, int width) const {
+  const std::string_view text = lineView(line);
+  if (text.empty()) return {};
+  const std::size_t begin = lineStarts_[static_cast<std::size_t>(line - 1)];
+  const std::size_t caret = byteOffset < begin ? 0 : byteOffset - begin;
+  return core::makeExcerpt(text, std::min(caret, text.size()), width);
 }
 
 std::string readInputFile(const std::filesystem::path& path, core::Diagnostics& diags,

@@ -35,10 +35,15 @@ class SourceBuffer {
   const std::string& fileName() const { return fileName_; }
   std::string_view bytes() const { return bytes_; }
 
-  /// The text of a 1-based line without its line break, made safe for a terminal:
-  /// invalid UTF-8 and control characters (except tab) become U+FFFD, one per byte or
-  /// character, so columns still line up under the caret. Empty for a line past the end.
-  std::string lineText(int line) const;
+  /// The bytes of a 1-based line without its line break, as the file has them (a
+  /// Diagnostic's raw lineText: core::Diagnostics cuts it to an excerpt and escapes it).
+  /// Empty for a line past the end.
+  std::string lineText(int line) const { return std::string(lineView(line)); }
+
+  /// The excerpt of a 1-based line shown under a message about the character that
+  /// starts at byte `byteOffset` of the file (a position on that line, or its end),
+  /// covering `width` characters: core::makeExcerpt, reading only the bytes it shows.
+  core::Excerpt excerpt(int line, std::size_t byteOffset, int width) const;
 
   /// The location of a 1-based line and column (columns count code points).
   core::SourceLoc loc(int line, int column) const { return {fileName_, line, column}; }
@@ -46,6 +51,8 @@ class SourceBuffer {
   int lineCount() const { return static_cast<int>(lineStarts_.size()); }
 
  private:
+  std::string_view lineView(int line) const;
+
   std::string fileName_;
   std::string bytes_;
   std::vector<std::size_t> lineStarts_;

@@ -123,7 +123,8 @@ CharInfo classify(char32_t c) {
   if (auto l = lookup(kForeign, c); !l.empty()) return {CharClass::kForeign, l};
   switch (c) {
     case U' ': case U'\t': case U'\n': case U'\r': case U'\f': case U'\v':
-    case U'\u00A0': case U'\u2028': case U'\u2029': case U'\u202F': case U'\u3000':
+    case U'\u00A0': case U'\u2028': case U'\u2029': case U'\u202F': case U'\u205F':
+    case U'\u3000':
       return {CharClass::kSpace, {}};
     case U',': case U';': case U':': case U'(': case U')': case U'[': case U']':
     case U'\u2013': case U'\u2014':
@@ -171,10 +172,14 @@ char32_t composeWithMark(char32_t base, char32_t mark) {
   }
 }
 
+bool readsAsNumber(std::string_view digits) {
+  const bool leadingZero = digits.size() > 1 && digits.front() == '0';
+  return !digits.empty() && !leadingZero && digits.size() <= 18;
+}
+
 std::string spellNumber(std::string_view digits) {
   std::string out;
-  const bool leadingZero = digits.size() > 1 && digits.front() == '0';
-  if (digits.empty() || leadingZero || digits.size() > 18) {
+  if (!readsAsNumber(digits)) {
     for (char d : digits) appendWord(out, kOnes[static_cast<std::size_t>(d - '0')]);
     return out;
   }

@@ -57,6 +57,10 @@ char32_t turkishUpper(char32_t c);
 /// one of these. `base` is the original character (either case).
 char32_t composeWithMark(char32_t base, char32_t mark);
 
+/// Whether spellNumber reads a run of ASCII digits as one number (1 to 18 digits, no
+/// leading zero) rather than digit by digit.
+bool readsAsNumber(std::string_view digits);
+
 /// Reads a run of ASCII digits as Turkish words separated by single spaces:
 /// "12" → "on iki", "1984" → "bin dokuz yüz seksen dört", "100" → "yüz",
 /// "1000" → "bin". A run with a leading zero ("007") or longer than 18 digits is read
