@@ -212,6 +212,24 @@ TEST(CheckCommand, WarningsAloneExitZero) {
   EXPECT_THAT(r.out, HasSubstr(": ok: 5 letters, 0 pauses, 0 expression changes, 2 warnings"));
 }
 
+TEST(CheckCommand, RepeatedWarningsAreCappedAndLongLinesCut) {
+  // 16 KiB of q on one line once wrote 404 MB to stderr (every warning echoed the line).
+  const CliRun r = faceanim("check " + writeFile("q.txt", std::string(16384, 'q')).string());
+  EXPECT_EQ(r.code, 0);
+  EXPECT_THAT(r.out, HasSubstr(": ok: 16384 letters, 0 pauses, 0 expression changes, 16384 warnings"));
+  EXPECT_THAT(r.err, HasSubstr("q.txt: note: \u2026 and 16,364 more warnings like this\n"));
+  EXPECT_LT(r.err.size(), 8192u);
+}
+
+TEST(CheckCommand, BidiAndControlCharactersAreEscaped) {
+  const CliRun r = faceanim("check " + writeFile("bidi.txt", "abc \u202E} \x1b[31m").string());
+  EXPECT_EQ(r.code, 1);
+  EXPECT_EQ(r.err.find("\u202E"), std::string::npos);
+  EXPECT_EQ(r.err.find('\x1b'), std::string::npos);
+  // The caret under the '}' counts the escape's 8 columns.
+  EXPECT_THAT(r.err, HasSubstr("\n  abc <U+202E>} <U+001B>[31m\n" + std::string(14, ' ') + "^\n"));
+}
+
 TEST(CheckCommand, MissingFileExitsTwo) {
   const CliRun r = faceanim("check /nonexistent/input.txt");
   EXPECT_EQ(r.code, 2);
