@@ -1,11 +1,14 @@
 #include "core/file_io.h"
 
+#include <fcntl.h>
 #include <fmt/format.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <cstdint>
 #include <cstring>
 #include <memory>
 #include <system_error>
@@ -48,6 +51,34 @@ std::string readUpTo(const std::filesystem::path& path, std::size_t limit) {
   return bytes;
 }
 
+/// What a file that is not a regular one is, for "it is a character device".
+const char* kindOf(mode_t mode) {
+  if (S_ISDIR(mode)) return "a directory";
+  if (S_ISFIFO(mode)) return "a FIFO (named pipe)";
+  if (S_ISCHR(mode)) return "a character device";
+  if (S_ISBLK(mode)) return "a block device";
+  if (S_ISSOCK(mode)) return "a socket";
+  return "not a regular file";
+}
+
+[[noreturn]] void refuseKind(const std::filesystem::path& path, mode_t mode) {
+  const std::string reason = S_ISDIR(mode) ? "it is a directory"
+                                           : fmt::format("it is {} (a data file must be a regular file)", kindOf(mode));
+  throw IoError(fmt::format("cannot read {}: {}", path.string(), reason), path, reason);
+}
+
+[[noreturn]] void tooLarge(const std::filesystem::path& path, std::string_view size, std::size_t maxBytes,
+                           std::string_view what) {
+  throw InputError(SourceLoc{path.string(), 1, 1},
+                   fmt::format("file is too large: {}; faceanim reads at most {} bytes ({}) of {}", size,
+                               maxBytes, sizeText(maxBytes), what));
+}
+
+struct FdCloser {
+  int fd;
+  ~FdCloser() { ::close(fd); }
+};
+
 void removeQuietly(const std::filesystem::path& p) {
   std::error_code ignored;
   std::filesystem::remove(p, ignored);
@@ -61,6 +92,45 @@ std::string readFile(const std::filesystem::path& path) {
 
 std::string readFile(const std::filesystem::path& path, std::size_t maxBytes) {
   return readUpTo(path, maxBytes + 1);
+}
+
+std::string readDataFile(const std::filesystem::path& path, std::size_t maxBytes, std::string_view what) {
+  // Look before opening: opening some devices has effects of its own.
+  struct stat st {};
+  if (::stat(path.c_str(), &st) != 0) fail("read", path, errno);
+  if (!S_ISREG(st.st_mode)) refuseKind(path, st.st_mode);
+  // O_NONBLOCK: should the path have become a FIFO since, the open does not wait.
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_NOCTTY | O_CLOEXEC);
+  if (fd < 0) fail("read", path, errno);
+  const FdCloser closer{fd};
+  if (::fstat(fd, &st) != 0) fail("read", path, errno);
+  if (!S_ISREG(st.st_mode)) refuseKind(path, st.st_mode);
+  if (static_cast<std::uintmax_t>(st.st_size) > maxBytes) {
+    tooLarge(path, fmt::format("{} bytes", st.st_size), maxBytes, what);
+  }
+  // A file that grows while it is read stops one byte past the limit.
+  std::string bytes;
+  bytes.reserve(static_cast<std::size_t>(st.st_size));
+  char chunk[65536];
+  while (bytes.size() <= maxBytes) {
+    const std::size_t want = std::min(sizeof chunk, maxBytes + 1 - bytes.size());
+    const ssize_t got = ::read(fd, chunk, want);
+    if (got < 0) {
+      if (errno == EINTR) continue;
+      fail("read", path, errno);
+    }
+    if (got == 0) break;
+    bytes.append(chunk, static_cast<std::size_t>(got));
+  }
+  if (bytes.size() > maxBytes) tooLarge(path, fmt::format("more than {} bytes", maxBytes), maxBytes, what);
+  return bytes;
+}
+
+std::string sizeText(std::size_t bytes) {
+  constexpr std::size_t kKiB = 1024, kMiB = kKiB * 1024;
+  if (bytes >= kMiB && bytes % kMiB == 0) return fmt::format("{} MiB", bytes / kMiB);
+  if (bytes >= kKiB && bytes % kKiB == 0) return fmt::format("{} KiB", bytes / kKiB);
+  return fmt::format("{} bytes", bytes);
 }
 
 std::filesystem::path temporaryPathFor(const std::filesystem::path& path) {

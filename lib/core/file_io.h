@@ -17,6 +17,19 @@ std::string readFile(const std::filesystem::path& path);
 /// large without reading all of an endless pipe or device. Errors as readFile.
 std::string readFile(const std::filesystem::path& path, std::size_t maxBytes);
 
+/// The whole of a data file (a scene, a database, a rig, an OBJ), read once. Only a
+/// regular file is read, so that /dev/zero or a pipe nobody writes to can neither
+/// exhaust memory nor hang: a directory is core::IoError "cannot read PATH: it is a
+/// directory", a FIFO, device or socket "cannot read PATH: it is a character device (a
+/// data file must be a regular file)" and so on, the FIFO never opened for reading in a
+/// way that waits. A file of more than `maxBytes` is core::InputError
+/// "PATH:1:1: error: file is too large: N bytes; faceanim reads at most M bytes (LIMIT)
+/// of WHAT" (`what`: "a scene file", ...), found from its size before it is read.
+std::string readDataFile(const std::filesystem::path& path, std::size_t maxBytes, std::string_view what);
+
+/// A size as the limits are documented: "1 MiB", "256 MiB", "512 KiB" or "1000 bytes".
+std::string sizeText(std::size_t bytes);
+
 /// ".NAME.PID.tmp" in the folder of `path`: the temporary writeFileAtomically writes.
 std::filesystem::path temporaryPathFor(const std::filesystem::path& path);
 
