@@ -152,7 +152,8 @@ ExpressionDatabase ExpressionDatabase::parse(std::string_view tomlText, const st
 
 ExpressionDatabase ExpressionDatabase::load(const std::filesystem::path& path) {
   core::Diagnostics diags;
-  ExpressionDatabase db = parse(core::readFile(path), path.string(), diags);
+  ExpressionDatabase db =
+      parse(core::readDataFile(path, kMaxExpressionsBytes, "an expression database"), path.string(), diags);
   if (diags.hasErrors()) throw core::InputError(std::move(diags));
   return db;
 }

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -19,6 +20,10 @@ namespace faceanim::anim {
 inline constexpr std::string_view kExpressionJawKey = "jaw_deg";
 /// The largest jaw opening an expression table may ask for, degrees.
 inline constexpr float kMaxExpressionJawDeg = 30.0f;
+
+/// The largest expression database faceanim reads: 1 MiB (data/expressions.toml is
+/// 11 KB). A larger one is a located "file is too large" error.
+inline constexpr std::size_t kMaxExpressionsBytes = std::size_t{1} << 20;
 /// The keys of an expression table that set the eyelids of both eyes instead of a
 /// muscle, −1..1 as core::FaceState::Lids ("upper_lid = 0.8": the raised lids of
 /// SURPRISE, AU5; "lower_lid = 0.6": the narrowed eyes of HAPPINESS, AU6/AU7;
@@ -81,8 +86,9 @@ class ExpressionDatabase {
   static ExpressionDatabase parse(std::string_view tomlText, const std::string& fileName,
                                   core::Diagnostics& diags);
 
-  /// Reads and parses a file: core::IoError when it cannot be read, core::InputError
-  /// carrying all the diagnostics when it is invalid.
+  /// Reads and parses a file: core::IoError when it cannot be read or is not a regular
+  /// file, core::InputError carrying all the diagnostics when it is invalid or larger
+  /// than kMaxExpressionsBytes.
   static ExpressionDatabase load(const std::filesystem::path& path);
 
   /// core::dataDir() / "expressions.toml".

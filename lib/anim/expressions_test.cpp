@@ -1,6 +1,11 @@
 #include "anim/expressions.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "core/error.h"
 
@@ -148,7 +153,7 @@ INSTANTIATE_TEST_SUITE_P(
     Expressions, BadDatabases,
     ::testing::Values(
         BadDatabase{"syntax", "version = \n",
-                    "e.toml:1:11: Error while parsing key-value pair: expected value, saw '\\n'"},
+                    "e.toml:1:11: invalid TOML in key-value pair: expected value, saw '\\n'"},
         BadDatabase{"unknown key", kHead + "degree = 5\n[SMILE.min]\n[SMILE.max]\n",
                     "e.toml:4:1: unknown key \"degree\" in [SMILE] (did you mean \"degrees\"?)"},
         BadDatabase{"wrong type", kHead + "degrees = \"5\"\n[SMILE.min]\n[SMILE.max]\n",
@@ -186,6 +191,17 @@ INSTANTIATE_TEST_SUITE_P(
 
 TEST(ExpressionDatabase, LoadThrowsTypedErrors) {
   EXPECT_THROW(ExpressionDatabase::load("/nonexistent/expressions.toml"), core::IoError);
+  EXPECT_THROW(ExpressionDatabase::load("/dev/zero"), core::IoError);  // was std::bad_alloc
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("faceanim_expressions_test_" + std::to_string(::getpid()) + "_big.toml");
+  std::ofstream(p, std::ios::binary) << std::string(kMaxExpressionsBytes + 1, '#');
+  try {
+    ExpressionDatabase::load(p);
+    ADD_FAILURE();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(p.string() + ":1:1: error: file is too large: ", 0), 0u) << e.what();
+  }
+  std::filesystem::remove(p);
 }
 
 }  // namespace

@@ -139,7 +139,7 @@ RigLimits standardRig() {
 }
 
 LetterDatabase LetterDatabase::load(const std::filesystem::path& path, const RigLimits& rig) {
-  return parse(core::readFile(path), path.string(), rig);
+  return parse(core::readDataFile(path, kMaxLettersBytes, "a letter database"), path.string(), rig);
 }
 
 LetterDatabase LetterDatabase::parse(std::string_view text, const std::string& sourceName,

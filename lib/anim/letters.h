@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <map>
 #include <optional>
@@ -95,13 +96,17 @@ struct LetterEntry {
   core::SourceLoc loc;
 };
 
+/// The largest letter database faceanim reads: 1 MiB (data/letters.toml is 17 KB).
+inline constexpr std::size_t kMaxLettersBytes = std::size_t{1} << 20;
+
 /// The letter database (data/letters.toml; its header documents the format).
 class LetterDatabase {
  public:
   /// Reads and validates a letter file against a rig. Every problem (unknown key,
   /// unknown muscle, shape or letter, wrong type, value out of range, a missing letter
   /// or [timing] key) is collected and thrown together as core::InputError with
-  /// file:line:column; a file that cannot be read is a core::IoError.
+  /// file:line:column, as is a file over kMaxLettersBytes; a file that cannot be read
+  /// or is not a regular file is a core::IoError.
   static LetterDatabase load(const std::filesystem::path& path, const RigLimits& rig);
   /// The same from text; `sourceName` names it in messages.
   static LetterDatabase parse(std::string_view text, const std::string& sourceName,

@@ -2,6 +2,11 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "core/error.h"
 #include "core/utf8.h"
@@ -256,6 +261,20 @@ TEST(Letters, TimingErrors) {
 
 TEST(Letters, MissingFileIsAnIoError) {
   EXPECT_THROW(LetterDatabase::load("/nonexistent/letters.toml", standardRig()), core::IoError);
+}
+
+TEST(Letters, ADeviceIsRefusedAndAHugeFileIsALocatedError) {
+  EXPECT_THROW(LetterDatabase::load("/dev/zero", standardRig()), core::IoError);  // was std::bad_alloc
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("faceanim_letters_test_" + std::to_string(::getpid()) + "_big.toml");
+  std::ofstream(p, std::ios::binary) << std::string(kMaxLettersBytes + 1, '#');
+  try {
+    LetterDatabase::load(p, standardRig());
+    ADD_FAILURE();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(p.string() + ":1:1: error: file is too large: ", 0), 0u) << e.what();
+  }
+  std::filesystem::remove(p);
 }
 
 }  // namespace

@@ -34,7 +34,7 @@ struct Token {
 class TokenReader {
  public:
   explicit TokenReader(const std::filesystem::path& file) : file_(file.string()) {
-    text_ = core::readFile(file);
+    text_ = core::readDataFile(file, kMaxWatersFileBytes, "a Waters face file");
     int line = 1, column = 1;
     size_t i = 0;
     while (i < text_.size()) {

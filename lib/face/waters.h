@@ -1,11 +1,17 @@
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 
 #include "core/diagnostics.h"
 #include "face/face.h"
 
 namespace faceanim::face {
+
+/// The largest file of Waters' face faceanim reads (faceline.dat, index.dat,
+/// muscle.dat): 64 MiB, room for the 1,000,000 vertices or polygons a count may
+/// declare (the classic faceline.dat is 9 KB).
+inline constexpr std::size_t kMaxWatersFileBytes = std::size_t{64} << 20;
 
 /// Loads Keith Waters' classic face ("geoface": Parke & Waters, Computer Facial
 /// Animation, 1996, Appendix 1) from a folder holding faceline.dat, index.dat and
@@ -49,7 +55,8 @@ namespace faceanim::face {
 /// out of range, a truncated file, text where a number belongs, NaN or infinite
 /// numbers, vertex indices out of range or repeated in one polygon, extra data after
 /// the last record, a muscle with V1 = V2, Rs ≥ Rf, a zone outside (0°, 180°), a
-/// clamp that is negative, a duplicated or unpaired muscle. A missing file is a
+/// clamp that is negative, a duplicated or unpaired muscle, a file over
+/// kMaxWatersFileBytes. A missing file, or one that is not a regular file, is a
 /// core::IoError.
 ///
 /// The distributed muscle.dat repeats its first lines (count, name, head, tail, then

@@ -18,10 +18,6 @@ namespace faceanim::render {
 
 namespace {
 
-constexpr int kMaxImageSide = 16384;
-constexpr int kMaxSpp = 1024;
-constexpr int kMaxThreads = 1024;
-
 void readCamera(core::TomlTable& r, Camera& cam) {
   r.read("position", cam.position, {-1e6, 1e6});
   r.read("target", cam.target, {-1e6, 1e6});
@@ -98,7 +94,7 @@ void readLight(core::TomlTable& r, Light& light) {
 
 void checkInt(const char* what, int value, int lo, int hi) {
   if (value < lo || value > hi) {
-    throw core::InputError(fmt::format("{} {} is out of range ({} to {})", what, value, lo, hi));
+    throw core::InputError(fmt::format("{}: error: {} is out of range ({} to {})", what, value, lo, hi));
   }
 }
 
@@ -174,7 +170,7 @@ std::filesystem::path defaultScenePath() { return core::scenesDir() / "portrait.
 
 Scene defaultScene() {
   const std::filesystem::path path = defaultScenePath();
-  return parseSceneOver(Scene{}, core::readFile(path), path.string());
+  return parseSceneOver(Scene{}, core::readDataFile(path, kMaxSceneBytes, "a scene file"), path.string());
 }
 
 Scene parseScene(std::string_view text, const std::string& sourceName) {
@@ -182,7 +178,7 @@ Scene parseScene(std::string_view text, const std::string& sourceName) {
 }
 
 Scene loadScene(const std::filesystem::path& path) {
-  const std::string text = core::readFile(path);
+  const std::string text = core::readDataFile(path, kMaxSceneBytes, "a scene file");
   return parseScene(text, path.string());
 }
 
@@ -194,18 +190,18 @@ Size parseSize(std::string_view text, std::string_view what) {
     auto [ptr, ec] = std::from_chars(part.data(), end, v);
     if (part.empty() || ec != std::errc() || ptr != end) {
       throw core::InputError(fmt::format(
-          "{} \"{}\": the {} is not a whole number (expected WIDTHxHEIGHT, e.g. 640x480)", what,
+          "{} \"{}\": error: the {} is not a whole number (expected WIDTHxHEIGHT, e.g. 640x480)", what,
           text, name));
     }
     if (v < 1 || v > kMaxImageSide) {
-      throw core::InputError(fmt::format("{} \"{}\": the {} {} is out of range (1 to {})", what,
+      throw core::InputError(fmt::format("{} \"{}\": error: the {} {} is out of range (1 to {})", what,
                                          text, name, v, kMaxImageSide));
     }
     return v;
   };
   if (x == std::string_view::npos) {
     throw core::InputError(
-        fmt::format("{} \"{}\": expected WIDTHxHEIGHT, e.g. 640x480", what, text));
+        fmt::format("{} \"{}\": error: expected WIDTHxHEIGHT, e.g. 640x480", what, text));
   }
   return {parsePart(text.substr(0, x), "width"), parsePart(text.substr(x + 1), "height")};
 }

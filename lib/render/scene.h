@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -103,6 +104,17 @@ struct Scene {
   }
 };
 
+/// The largest image side (width or height) a scene or --size may ask for, in pixels.
+inline constexpr int kMaxImageSide = 16384;
+/// The most samples per pixel a scene or --spp may ask for.
+inline constexpr int kMaxSpp = 1024;
+/// The most render threads --threads may ask for (0 is all cores).
+inline constexpr int kMaxThreads = 1024;
+
+/// The largest scene file faceanim reads: 1 MiB (the bundled scenes are 2-3 KB). A
+/// larger one is a located "file is too large" error (core::readDataFile).
+inline constexpr std::size_t kMaxSceneBytes = std::size_t{1} << 20;
+
 /// core::scenesDir()/portrait.toml: the default scene's file.
 std::filesystem::path defaultScenePath();
 
@@ -115,7 +127,8 @@ Scene defaultScene();
 /// Reads a scene file (TOML) over defaultScene(): what it leaves out keeps the default's
 /// value. Every problem (syntax, unknown key, wrong type, value out of range) is
 /// reported as "file:line:column: error: ..." in one core::InputError that carries all of
-/// them; a file that cannot be read is a core::IoError.
+/// them, as is a file over kMaxSceneBytes; a file that cannot be read, or one that is
+/// not a regular file (a FIFO, /dev/zero), is a core::IoError.
 Scene loadScene(const std::filesystem::path& path);
 
 /// The same from text; `sourceName` names it in messages.

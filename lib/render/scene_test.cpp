@@ -1,6 +1,11 @@
 #include "render/scene.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
 
 #include "core/error.h"
 #include "core/paths.h"
@@ -120,7 +125,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "s.toml:2:19: [output] png_compression = 12 is out of range (0 to 9)"},
         ErrorCase{"samples = 4\n", "s.toml:1:1: unknown key \"samples\"; expected one of: camera, image, "
                                  "background, ambient, light, materials, output"},
-        ErrorCase{"[camera\n", "s.toml:1:8: Error while parsing table header: expected ']', saw '\\n'"}));
+        ErrorCase{"[camera\n", "s.toml:1:8: invalid TOML in table header: expected ']', saw '\\n'"}));
 
 TEST(Scene, ReadsTheSkinLookKeys) {
   const Scene s = parseScene(
@@ -188,6 +193,20 @@ TEST(Scene, MissingFileIsIoError) {
   EXPECT_THROW(loadScene("/nonexistent/scene.toml"), core::IoError);
 }
 
+TEST(Scene, ADeviceIsRefusedAndAHugeFileIsALocatedError) {
+  EXPECT_THROW(loadScene("/dev/zero"), core::IoError);  // was std::bad_alloc
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("faceanim_scene_test_" + std::to_string(::getpid()) + "_big.toml");
+  std::ofstream(p, std::ios::binary) << std::string(kMaxSceneBytes + 1, '#');
+  try {
+    loadScene(p);
+    ADD_FAILURE();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind(p.string() + ":1:1: error: file is too large: ", 0), 0u) << e.what();
+  }
+  std::filesystem::remove(p);
+}
+
 TEST(ParseSize, GoodAndBad) {
   const Size s = parseSize("640x480");
   EXPECT_EQ(s.width, 640);
@@ -200,7 +219,7 @@ TEST(ParseSize, GoodAndBad) {
   try {
     parseSize("640*480");
   } catch (const core::InputError& e) {
-    EXPECT_STREQ(e.what(), "--size \"640*480\": expected WIDTHxHEIGHT, e.g. 640x480");
+    EXPECT_STREQ(e.what(), "--size \"640*480\": error: expected WIDTHxHEIGHT, e.g. 640x480");
   }
 }
 
