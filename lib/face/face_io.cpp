@@ -420,19 +420,56 @@ void assignObjects(std::vector<ObjObject>& objects, Face& face, const std::strin
 
 std::filesystem::path defaultFacePath() { return core::dataDir() / "face"; }
 
-Face parseFace(std::string_view rigText, const std::string& rigName, std::string_view objText,
-               const std::string& objName) {
-  core::Diagnostics d;
+namespace {
+
+/// The OBJ file a parsed rig names (`geometry`, relative to the rig's folder). A
+/// missing key, a value that is not a non-empty string and a name that is a folder or
+/// not a regular file are one located core::InputError each, thrown before anything
+/// is read; a file that does not exist is left to the read (core::IoError).
+std::filesystem::path geometryPath(core::TomlDocument& doc, const std::filesystem::path& rig) {
+  core::Diagnostics& d = doc.diagnostics();
+  const toml::node* n = doc.rootTable().get("geometry");
+  if (n == nullptr) {
+    doc.root().error("missing key \"geometry\" (the face's OBJ file, named relative to the rig)");
+    throw core::InputError(std::move(d));
+  }
+  const auto* s = n->as_string();
+  if (s == nullptr) {
+    doc.wrongType(*n, {"", "geometry"}, "a string");
+    throw core::InputError(std::move(d));
+  }
+  const std::string& name = s->get();
+  if (name.empty()) {
+    doc.error(*n, "geometry must name the face's OBJ file, not be empty");
+    throw core::InputError(std::move(d));
+  }
+  const std::filesystem::path obj = rig.parent_path() / name;
+  std::error_code ec;
+  const std::filesystem::file_status st = std::filesystem::status(obj, ec);
+  if (std::filesystem::is_directory(st)) {
+    doc.error(*n, fmt::format("geometry = \"{}\" is a folder ({}), not an OBJ file", name, obj.string()));
+    throw core::InputError(std::move(d));
+  }
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)) {
+    doc.error(*n, fmt::format("geometry = \"{}\" is not a regular file ({}), not an OBJ file", name,
+                              obj.string()));
+    throw core::InputError(std::move(d));
+  }
+  return obj;
+}
+
+/// parseFace on a rig already parsed without a syntax error (`doc`, reporting into
+/// `d`).
+Face parseFaceDocument(core::TomlDocument& doc, core::Diagnostics& d, std::string_view objText,
+                       const std::string& objName) {
   Face face;
-  face.source = rigName;
+  face.source = doc.fileName();
   {
     std::vector<ObjObject> objects = parseObj(objText, objName, d);
     assignObjects(objects, face, objName, d);
   }
   if (d.hasErrors()) throw core::InputError(std::move(d));
 
-  core::TomlDocument doc(rigText, rigName, d);
-  if (!doc.ok()) throw core::InputError(std::move(d));
   core::TomlTable root = doc.root();
   std::string format;
   if (root.require("format", format) && format != kFormat)
@@ -497,6 +534,17 @@ Face parseFace(std::string_view rigText, const std::string& rigName, std::string
   return face;
 }
 
+}  // namespace
+
+Face parseFace(std::string_view rigText, const std::string& rigName, std::string_view objText,
+               const std::string& objName) {
+  // The rig's syntax first: its error is the one to see, not the OBJ's.
+  core::Diagnostics d;
+  core::TomlDocument doc(rigText, rigName, d);
+  if (!doc.ok()) throw core::InputError(std::move(d));
+  return parseFaceDocument(doc, d, objText, objName);
+}
+
 Face loadFace(const std::filesystem::path& path) {
   std::error_code ec;
   std::filesystem::path rig = path;
@@ -511,19 +559,15 @@ Face loadFace(const std::filesystem::path& path) {
           path.string()));
     }
   }
-  const std::string rigTextStr = core::readFile(rig);
-  // The geometry file is named by the rig; find it before the full check so that its
-  // errors come first.
-  std::string geometry;
-  try {
-    toml::table root = toml::parse(rigTextStr, rig.string());
-    if (auto g = root["geometry"].value<std::string>()) geometry = *g;
-  } catch (const toml::parse_error&) {
-    // parseFace reports it with its position.
-  }
-  if (geometry.empty()) return parseFace(rigTextStr, rig.string(), "", "(no geometry)");
-  const std::filesystem::path obj = rig.parent_path() / geometry;
-  Face face = parseFace(rigTextStr, rig.string(), core::readFile(obj), obj.string());
+  // The rig first (its syntax and the name of its geometry), then the OBJ it names,
+  // then the whole check, whose OBJ errors come before the rig's.
+  const std::string rigTextStr = core::readDataFile(rig, kMaxRigBytes, "a face rig");
+  core::Diagnostics d;
+  core::TomlDocument doc(rigTextStr, rig.string(), d);
+  if (!doc.ok()) throw core::InputError(std::move(d));
+  const std::filesystem::path obj = geometryPath(doc, rig);
+  const std::string objTextStr = core::readDataFile(obj, kMaxObjBytes, "an OBJ face geometry");
+  Face face = parseFaceDocument(doc, d, objTextStr, obj.string());
   face.source = path.string();
   return face;
 }

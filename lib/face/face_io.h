@@ -1,11 +1,19 @@
 #pragma once
 
+#include <cstddef>
 #include <filesystem>
 #include <string>
 
 #include "face/face.h"
 
 namespace faceanim::face {
+
+/// The largest rig file (rig.toml) faceanim reads: 32 MiB, about a hundred times the
+/// bundled one (290 KB for 3,992 skin vertices).
+inline constexpr std::size_t kMaxRigBytes = std::size_t{32} << 20;
+/// The largest OBJ geometry faceanim reads: 256 MiB, a few million vertices (the
+/// bundled face.obj is 0.94 MiB).
+inline constexpr std::size_t kMaxObjBytes = std::size_t{256} << 20;
 
 /// The bundled default face: core::dataDir()/"face" (rig.toml and face.obj, made by
 /// tools/facegen).
@@ -15,7 +23,11 @@ std::filesystem::path defaultFacePath();
 /// folder holding rig.toml, or a folder holding Waters' classic faceline.dat (then
 /// loadWatersFace). Every key, value, index and pairing is checked (docs/face.md,
 /// "The face format"); all problems found are thrown together as core::InputError diagnostics in
-/// "file:line:column: error: ..." form. A file that cannot be read is core::IoError.
+/// "file:line:column: error: ..." form. The rig is checked before its geometry is read:
+/// a TOML syntax error, a missing `geometry` or one naming a folder or a device is one
+/// located error. A file over kMaxRigBytes or kMaxObjBytes is a located "file is too
+/// large" error; a file that cannot be read, or a --face path that is a FIFO or a
+/// device, is core::IoError.
 Face loadFace(const std::filesystem::path& path);
 
 /// Checks a rig file's text and its geometry's OBJ text; used by loadFace and by the

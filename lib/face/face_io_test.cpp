@@ -392,7 +392,79 @@ TEST(FaceIo, TheTongueAndTheLipSealAreReadWrittenAndChecked) {
   }
 }
 
+TEST(FaceIo, ARigSyntaxErrorComesBeforeTheGeometrysErrors) {
+  // Before, an OBJ without objects gave four "no object" errors and hid the rig's.
+  EXPECT_EQ(firstError("name = [\n", ""), "rig.toml:1:10: error: invalid TOML in array: encountered end-of-file\n");
+}
+
+/// A folder of its own for a loadFace test, holding face.obj (kObj) and rig.toml.
+class LoadFace : public testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = std::filesystem::temp_directory_path() /
+           ("faceanim_face_io_" + std::to_string(::getpid()) + "_" +
+            testing::UnitTest::GetInstance()->current_test_info()->name());
+    std::filesystem::remove_all(dir_);
+    std::filesystem::create_directories(dir_);
+    std::ofstream(dir_ / "face.obj", std::ios::binary) << kObj;
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+
+  /// Every error of loadFace on `rigText`, one a line.
+  std::string errors(const std::string& rigText) const {
+    std::ofstream(dir_ / "rig.toml", std::ios::binary) << rigText;
+    try {
+      loadFace(dir_);
+    } catch (const core::InputError& e) {
+      std::string all;
+      for (const core::Diagnostic& d : e.diagnostics().all()) all += d.loc.str() + ": error: " + d.message + "\n";
+      return all.empty() ? std::string(e.what()) + "\n" : all;
+    }
+    return "";
+  }
+
+  std::filesystem::path dir_;
+};
+
+TEST_F(LoadFace, TheRigIsCheckedBeforeItsGeometryIsRead) {
+  const std::string good = rig();
+  ASSERT_EQ(errors(good), "");
+  const std::string rigName = (dir_ / "rig.toml").string();
+  EXPECT_EQ(errors("format = [\n"), rigName + ":1:12: error: invalid TOML in array: encountered end-of-file\n");
+  EXPECT_EQ(errors(replaced(good, "geometry = \"face.obj\"\n", "")),
+            rigName + ":1:1: error: missing key \"geometry\" (the face's OBJ file, named relative to the rig)\n");
+  EXPECT_EQ(errors(replaced(good, "geometry = \"face.obj\"", "geometry = 3")),
+            rigName + ":3:12: error: geometry must be a string, not an integer\n");
+  EXPECT_EQ(errors(replaced(good, "geometry = \"face.obj\"", "geometry = \".\"")),
+            rigName + ":3:12: error: geometry = \".\" is a folder (" + (dir_ / ".").string() +
+                "), not an OBJ file\n");
+  EXPECT_EQ(errors(replaced(good, "geometry = \"face.obj\"", "geometry = \"/dev/zero\"")),
+            rigName + ":3:12: error: geometry = \"/dev/zero\" is not a regular file (/dev/zero), not an OBJ file\n");
+}
+
+TEST_F(LoadFace, AHugeRigOrGeometryIsALocatedError) {
+  std::ofstream(dir_ / "rig.toml", std::ios::binary) << rig();
+  std::filesystem::resize_file(dir_ / "rig.toml", kMaxRigBytes + 1);  // sparse: no disk used
+  try {
+    loadFace(dir_);
+    ADD_FAILURE();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind((dir_ / "rig.toml").string() + ":1:1: error: file is too large: ", 0), 0u)
+        << e.what();
+  }
+  std::ofstream(dir_ / "rig.toml", std::ios::binary) << rig();
+  std::filesystem::resize_file(dir_ / "face.obj", kMaxObjBytes + 1);  // sparse: no disk used
+  try {
+    loadFace(dir_);
+    ADD_FAILURE();
+  } catch (const core::InputError& e) {
+    EXPECT_EQ(std::string(e.what()).rfind((dir_ / "face.obj").string() + ":1:1: error: file is too large: ", 0), 0u)
+        << e.what();
+  }
+}
+
 TEST(FaceIo, MissingFilesAreIoErrors) {
+  EXPECT_THROW(loadFace("/dev/zero"), core::IoError);  // a --face that is a device: was std::bad_alloc
   EXPECT_THROW(loadFace("/nonexistent/rig.toml"), core::IoError);
   const auto dir = std::filesystem::temp_directory_path() /
                    ("faceanim_face_io_empty_" + std::to_string(::getpid()));
