@@ -55,6 +55,17 @@ std::string bound(double v) {
   return fmt::format("{}", v);
 }
 
+/// toml++'s description of a syntax error in our wording: "Error while parsing table
+/// header: expected ']'" becomes "invalid TOML in table header: expected ']'", so the
+/// message says "error" once, in its prefix.
+std::string syntaxMessage(std::string_view description) {
+  constexpr std::string_view kTomlPrefix = "Error while parsing ";
+  if (description.substr(0, kTomlPrefix.size()) == kTomlPrefix) {
+    return fmt::format("invalid TOML in {}", description.substr(kTomlPrefix.size()));
+  }
+  return fmt::format("invalid TOML: {}", description);
+}
+
 }  // namespace
 
 std::string Range::str() const {
@@ -95,7 +106,7 @@ TomlDocument::TomlDocument(std::string_view text, std::string fileName, Diagnost
     root_ = toml::parse(text, std::string_view(fileName_));
   } catch (const toml::parse_error& e) {
     ok_ = false;
-    error(e.source(), std::string(e.description()), 1);
+    error(e.source(), syntaxMessage(e.description()), 1);
   }
 }
 

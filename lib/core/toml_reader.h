@@ -83,8 +83,8 @@ class TomlTable;
 class TomlDocument {
  public:
   /// Parses `text`, named `fileName` in messages. A syntax error goes into
-  /// `diagnostics` with its position (toml++'s description as the message) and ok() is
-  /// false; root() is then an empty table.
+  /// `diagnostics` with its position ("invalid TOML in table header: expected ']', ..."
+  /// from toml++'s description) and ok() is false; root() is then an empty table.
   TomlDocument(std::string_view text, std::string fileName, Diagnostics& diagnostics);
   TomlDocument(const TomlDocument&) = delete;
   TomlDocument& operator=(const TomlDocument&) = delete;

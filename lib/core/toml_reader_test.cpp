@@ -175,7 +175,7 @@ INSTANTIATE_TEST_SUITE_P(
              "t.toml:2:1: unknown muscle \"zzzz\" in [muscles]\n"
              "t.toml:3:1: unknown muscle \"aa\" in [muscles] (did you mean \"ab\"?)\n"},
         Case{"syntax", "[camera\n", readCamera,
-             "t.toml:1:8: Error while parsing table header: expected ']', saw '\\n'\n"}),
+             "t.toml:1:8: invalid TOML in table header: expected ']', saw '\\n'\n"}),
     [](const testing::TestParamInfo<Case>& p) { return std::string(p.param.name); });
 
 TEST(TomlReader, CaretLineAndWidth) {
