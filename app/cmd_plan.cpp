@@ -12,7 +12,9 @@
 #include "anim/expressions.h"
 #include "anim/letters.h"
 #include "anim/timeline.h"
+#include "anim/timing.h"
 #include "app/commands.h"
+#include "app/number_option.h"
 #include "app/script_input.h"
 #include "audio/speech_audio.h"
 #include "core/error.h"
@@ -253,11 +255,10 @@ void addPlanCommand(CLI::App& app, int& status) {
   cmd->add_option("--interpolation", opts->interpolation,
                   "in-betweens for --frames' s: smooth (default; s is the normalised time) or cosine")
       ->check(CLI::IsMember({"smooth", "cosine"}));
-  cmd->add_option("--fps", opts->fps, "frames per second (default 25)")
-      ->check(CLI::Range(1.0, 240.0));
-  cmd->add_option("--rate", opts->rate,
-                  "speaking-rate multiplier: 2 speaks twice as fast (default 1, range 0.1 to 10)")
-      ->check(CLI::Range(0.1, 10.0));
+  addNumberOption(cmd, "--fps", opts->fps, "frames per second (default 25)", kMinFps, kMaxFps);
+  addNumberOption(cmd, "--rate", opts->rate,
+                  "speaking-rate multiplier: 2 speaks twice as fast (default 1, range 0.1 to 10)",
+                  anim::kMinRate, anim::kMaxRate);
   cmd->add_option("--expressions", opts->expressions,
                   "expression database (default: data/expressions.toml in the data folder)");
   cmd->add_option("--letters", opts->letters,

@@ -34,6 +34,7 @@
 #include "anim/expressions.h"
 #include "anim/speech.h"
 #include "app/commands.h"
+#include "app/number_option.h"
 #include "app/speech_common.h"
 #include "core/diagnostics.h"
 #include "core/error.h"
@@ -267,7 +268,9 @@ void addPoseCommand(CLI::App& app, int& status) {
                   "(default: the bundled face)");
   cmd->add_option("--muscle", o->muscles, "NAME=VALUE: a muscle's contraction (within its clamp)")
       ->type_name("NAME=VALUE");
-  cmd->add_option("--jaw", o->jawDeg, "Jaw opening in degrees (0 .. the face's maximum)");
+  // A rig's jaw opens at most 90 degrees; the face's own maximum is checked once it is loaded.
+  addNumberOption(cmd, "--jaw", o->jawDeg, "Jaw opening in degrees (0 .. the face's maximum)", 0.0f,
+                  90.0f);
   cmd->add_option("--expression", o->expressions,
                   "NAME=DEGREE: an expression of data/expressions.toml; several add up")
       ->type_name("NAME=DEGREE");
@@ -282,9 +285,11 @@ void addPoseCommand(CLI::App& app, int& status) {
                   "TIP,BACK: the tongue, 0..1 each (tip 1 on the alveolar ridge, back 1 against the "
                   "palate), replacing the letter's")
       ->type_name("TIP,BACK");
-  cmd->add_option("--lip-seal", o->lipSeal,
-                  "SEAL: the lips pressed together, 0..1 (1 sealed however far the jaw opens, as on "
-                  "b m p), replacing the letter's");
+  addNumberOption(
+      cmd, "--lip-seal", o->lipSeal,
+      "SEAL: the lips pressed together, 0..1 (1 sealed however far the jaw opens, as on "
+      "b m p), replacing the letter's",
+      0.0f, 1.0f);
   cmd->add_option("--gaze", o->gaze, "X,Y: where both eyes look, degrees right and up")
       ->type_name("X,Y");
   cmd->add_option("--head", o->head,
@@ -297,8 +302,10 @@ void addPoseCommand(CLI::App& app, int& status) {
   cmd->add_option("-o,--output", o->image, "Render the pose to this image (.png or .exr)");
   cmd->add_option("--scene", o->scene, "Scene file for -o (default: scenes/portrait.toml)");
   cmd->add_option("--size", o->size, "Image size WxH, overriding the scene")->type_name("WxH");
-  cmd->add_option("--spp", o->spp, "Samples per pixel, overriding the scene");
-  cmd->add_option("--threads", o->threads, "Render threads (0: all cores)");
+  addNumberOption(cmd, "--spp", o->spp, "Samples per pixel, overriding the scene", 1,
+                  render::kMaxSpp);
+  addNumberOption(cmd, "--threads", o->threads, "Render threads (0: all cores)", 0,
+                  render::kMaxThreads);
   cmd->add_flag("--alpha", o->alpha,
                 "Transparent background whatever the scene: RGBA, alpha = the face's coverage "
                 "(PNG straight, EXR premultiplied)");

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <optional>
 #include <sstream>
 #include <string>
@@ -17,6 +18,7 @@
 #include "anim/life.h"
 #include "anim/speech_track.h"
 #include "app/commands.h"
+#include "app/number_option.h"
 #include "audio/speech_audio.h"
 #include "cli/interrupt.h"
 #include "cli/progress.h"
@@ -35,6 +37,7 @@
 #include "render/renderer.h"
 #include "render/scene.h"
 #include "text/script.h"
+#include "text/source.h"
 
 namespace faceanim::app {
 namespace {
@@ -93,8 +96,6 @@ void runSay(const SayOptions& o) {
   cli::Progress progress(cli::Progress::detect(stderr, o.quiet));
   if (o.resume && o.overwrite)
     throw core::InputError("faceanim say: error: --resume and --overwrite exclude each other");
-  if (!(o.fps >= 1.0 && o.fps <= 240.0))
-    throw core::InputError(fmt::format("faceanim say: error: --fps {} is out of range [1, 240]", o.fps));
   if (!o.cues.empty() && !output::cueFormatOf(o.cues))
     throw core::InputError(fmt::format("faceanim say: error: --cues {}: expected a .tsv or .json file", o.cues));
   const output::ImageFormat format = o.format == "exr" ? output::ImageFormat::kExr : output::ImageFormat::kPng;
@@ -105,7 +106,11 @@ void runSay(const SayOptions& o) {
   const fs::path expressionsPath = expressionsPathOr(o.expressions);
   anim::ExpressionDatabase expressions = anim::ExpressionDatabase::load(expressionsPath);
   core::Diagnostics diags;
-  const text::Script script = text::loadScript(o.input, expressions.catalogue(), diags);
+  // Read once, then parsed and fingerprinted: a pipe (say <(echo hi)) cannot be reread.
+  const std::string inputBytes = text::readInputFile(o.input, diags);
+  const text::Script script =
+      diags.hasErrors() ? text::Script{}
+                        : text::parseScript(o.input, inputBytes, expressions.catalogue(), diags);
   if (diags.hasErrors()) throw core::InputError(std::move(diags));
   if (!o.quiet) diags.print(std::cerr);  // warnings
   const SpeechInputs in = loadSpeechInputs(o.face, o.letters, o.expressions, std::move(expressions));
@@ -148,7 +153,7 @@ void runSay(const SayOptions& o) {
   const std::string ext(output::extension(format));
   nlohmann::json settings;
   settings["input"] = fs::path(o.input).filename().string();
-  settings["input_fnv1a"] = fileFingerprint(o.input);
+  settings["input_fnv1a"] = fnv1a(inputBytes);
   settings["face"] = in.face.source;
   settings["face_fingerprint"] = in.faceFingerprint;
   settings["letters_fnv1a"] = fileFingerprint(in.lettersPath);
@@ -288,9 +293,10 @@ void addSayCommand(CLI::App& app, int& status) {
   cmd->add_option("--face", opts->face, "face rig file or folder (default: the bundled face)");
   cmd->add_option("--letters", opts->letters, "letter database (default: data/letters.toml)");
   cmd->add_option("--expressions", opts->expressions, "expression database (default: data/expressions.toml)");
-  cmd->add_option("--fps", opts->fps, "frames per second (default 25)");
+  addNumberOption(cmd, "--fps", opts->fps, "frames per second (default 25)", kMinFps, kMaxFps);
   cmd->add_option("--size", opts->size, "image size WxH, overrides the scene");
-  cmd->add_option("--spp", opts->spp, "samples per pixel, overrides the scene");
+  addNumberOption(cmd, "--spp", opts->spp, "samples per pixel, overrides the scene", 1,
+                  render::kMaxSpp);
   cmd->add_option("--format", opts->format, "png (8-bit sRGB) or exr (linear half float)")
       ->check(CLI::IsMember({"png", "exr"}));
   cmd->add_flag("--alpha", opts->alpha,
@@ -298,8 +304,11 @@ void addSayCommand(CLI::App& app, int& status) {
                 "(PNG straight, EXR premultiplied)");
   cmd->add_option("--frames", opts->frames,
                   "render only frames A-B (1-based, inclusive), same names and pixels as a full run");
-  cmd->add_option("--threads", opts->threads, "render threads (default: all cores)");
-  cmd->add_option("--rate", opts->rate, "speaking rate: 1.5 speaks 1.5 times as fast (0.1 to 10; default 1)");
+  addNumberOption(cmd, "--threads", opts->threads, "render threads (default: all cores)", 0,
+                  render::kMaxThreads);
+  addNumberOption(cmd, "--rate", opts->rate,
+                  "speaking rate: 1.5 speaks 1.5 times as fast (0.1 to 10; default 1)",
+                  anim::kMinRate, anim::kMaxRate);
   cmd->add_option("--interpolation", opts->interpolation,
                   "in-betweens: smooth (default; no velocity jump at a keyframe) or cosine (the paper's scheme)")
       ->check(CLI::IsMember({"smooth", "cosine"}));
@@ -307,8 +316,10 @@ void addSayCommand(CLI::App& app, int& status) {
                 "also say the text with espeak-ng into DIR/speech.wav and time the mouth by that voice");
   cmd->add_option("--voice", opts->voice, "espeak-ng voice for --audio (default tr; e.g. tr+f3, tr+m3)")
       ->needs("--audio");
-  cmd->add_option("--seed", opts->seed,
-                  "seed of the blinks, gaze and head motion: the same seed gives the same motion (default 1)");
+  addNumberOption(
+      cmd, "--seed", opts->seed,
+      "seed of the blinks, gaze and head motion: the same seed gives the same motion (default 1)",
+      std::uint64_t{0}, std::numeric_limits<std::uint64_t>::max());
   cmd->add_flag("--still", opts->still, "no blinks, gaze or head motion: only the text's own motion");
   cmd->add_option("--export-obj", opts->exportObj,
                   "also write DIR/frame_00001.obj … (the frames' numbers and --frames range, one DIR/face.mtl) "

@@ -17,6 +17,7 @@
 #include "anim/speech.h"
 #include "app/commands.h"
 #include "app/label_font.h"
+#include "app/number_option.h"
 #include "app/speech_common.h"
 #include "cli/progress.h"
 #include "core/error.h"
@@ -24,6 +25,7 @@
 #include "deform/deform.h"
 #include "output/image_writer.h"
 #include "render/renderer.h"
+#include "render/scene.h"
 
 namespace faceanim::app {
 namespace {
@@ -36,6 +38,8 @@ constexpr float kFaceCentreYMm = -28.0f;
 /// Expressions while speaking: these at full degree on these letters.
 constexpr std::array<std::string_view, 3> kSpeakingExpressions{"SMILE", "ANGER", "SURPRISE"};
 constexpr std::array<std::string_view, 3> kSpeakingLetters{"a", "o", "b"};
+/// The most tiles per row --columns may ask for.
+constexpr int kMaxColumns = 64;
 
 struct SheetOptions {
   std::string output;
@@ -121,8 +125,6 @@ std::vector<Tile> speakingTiles(const SpeechInputs& in) {
 
 void runSheet(const SheetOptions& o) {
   cli::Progress progress(cli::Progress::detect(stderr, o.quiet));
-  if (o.columns < 1 || o.columns > 64)
-    throw core::InputError(fmt::format("faceanim sheet: error: --columns {} is out of range [1, 64]", o.columns));
   const output::ImageFormat format = output::formatFromPath(o.output);
   (void)format;
   const SpeechInputs in = loadSpeechInputs(o.face, o.letters, o.expressions);
@@ -239,9 +241,11 @@ void addSheetCommand(CLI::App& app, int& status) {
   cmd->add_option("--letters", opts->letters, "letter database (default: data/letters.toml)");
   cmd->add_option("--expressions", opts->expressions, "expression database (default: data/expressions.toml)");
   cmd->add_option("--size", opts->size, "size of one tile, WxH (default 240x180)");
-  cmd->add_option("--spp", opts->spp, "samples per pixel, overrides the scene");
-  cmd->add_option("--threads", opts->threads, "render threads (default: all cores)");
-  cmd->add_option("--columns", opts->columns, "tiles per row (default 8)");
+  addNumberOption(cmd, "--spp", opts->spp, "samples per pixel, overrides the scene", 1,
+                  render::kMaxSpp);
+  addNumberOption(cmd, "--threads", opts->threads, "render threads (default: all cores)", 0,
+                  render::kMaxThreads);
+  addNumberOption(cmd, "--columns", opts->columns, "tiles per row (default 8)", 1, kMaxColumns);
   cmd->add_flag("--quiet", opts->quiet, "no progress output");
   cmd->callback([opts, &status] {
     runSheet(*opts);

@@ -44,12 +44,15 @@ inline std::string fnv1a(std::string_view bytes) {
   return fmt::format("{:016x}", h);
 }
 
-/// FNV-1a of a file's contents ("unreadable" when it cannot be read: the run then fails
-/// on the real read with a proper message).
+/// FNV-1a of a data file's contents ("unreadable" when it cannot be read: the run then
+/// fails on the real read with a proper message). Only for the data files, which the
+/// run has already read as regular files within their limits (the largest is
+/// face::kMaxObjBytes); the input text may be a pipe and is fingerprinted from the bytes
+/// read once.
 inline std::string fileFingerprint(const std::filesystem::path& path) {
   try {
-    return fnv1a(core::readFile(path));
-  } catch (const core::IoError&) {
+    return fnv1a(core::readDataFile(path, face::kMaxObjBytes, "a data file"));
+  } catch (const core::Error&) {
     return "unreadable";
   }
 }

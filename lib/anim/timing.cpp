@@ -27,7 +27,7 @@ double TimingModel::closureHoldFor(double spanSec) const {
 }
 
 void TimingModel::validate() const {
-  if (!std::isfinite(rate) || rate < 0.1 || rate > 10.0) {
+  if (!std::isfinite(rate) || rate < kMinRate || rate > kMaxRate) {
     throw core::InputError(fmt::format("--rate {} is out of range: 0.1 to 10", rate));
   }
   for (double v : {vowelSec, consonantSec, softGSec, wordGapSec, shortPauseSec, longPauseSec,

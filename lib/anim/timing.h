@@ -4,6 +4,10 @@
 
 namespace faceanim::anim {
 
+/// The speaking rates (--rate) the timing accepts: 0.1 (ten times as slow) to 10.
+inline constexpr double kMinRate = 0.1;
+inline constexpr double kMaxRate = 10.0;
+
 /// How long each sound lasts when there is no audio to follow (docs/anim.md, "Timing
 /// model"). The durations are data: the [timing] table of the letter database
 /// (data/letters.toml, in milliseconds there), read by LetterDatabase, which hands out
