@@ -70,3 +70,11 @@ faceanim_add_test(faceanim_interrupt_e2e_test interrupt_test.cpp LABELS e2e)
 target_compile_definitions(faceanim_interrupt_e2e_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(faceanim_interrupt_e2e_test faceanim)
+
+# The data files given on the command line and the input text from a pipe: size limits,
+# devices and FIFOs refused, a bad rig's own error first, one "error:" per message.
+faceanim_add_test(faceanim_data_files_test data_files_test.cpp LABELS e2e)
+target_link_libraries(faceanim_data_files_test PRIVATE nlohmann_json::nlohmann_json)
+target_compile_definitions(faceanim_data_files_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(faceanim_data_files_test faceanim)
