@@ -454,7 +454,7 @@ TEST_F(Say, RateSpeaksFasterAndIsARunSetting) {
   EXPECT_THAT(faceanim("say " + paper() + " -o " + d.string() + kSmall + " --resume").err, HasSubstr("rate"));
   const RunResult bad = faceanim("say " + paper() + " -o " + tmp("badrate").string() + kSmall + " --rate 20");
   EXPECT_EQ(bad.code, 1);
-  EXPECT_THAT(bad.err, HasSubstr("--rate 20 is out of range"));
+  EXPECT_THAT(bad.err, HasSubstr("--rate must be a number from 0.1 to 10, not \"20\""));
   EXPECT_FALSE(fs::exists(tmp("badrate")));
   fs::remove_all(d);
 }
