@@ -4,6 +4,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -30,21 +31,32 @@ std::string readDataFile(const std::filesystem::path& path, std::size_t maxBytes
 /// A size as the limits are documented: "1 MiB", "256 MiB", "512 KiB" or "1000 bytes".
 std::string sizeText(std::size_t bytes);
 
-/// ".NAME.PID.tmp" in the folder of `path`: the temporary writeFileAtomically writes.
+/// ".NAME.PID-RANDOM.tmp" in the folder of `path`: the temporary writeFileAtomically
+/// writes. The pid and 64 random bits make it unique per call, across runs on this host
+/// and on others that share the folder.
 std::filesystem::path temporaryPathFor(const std::filesystem::path& path);
 
 /// Writes `bytes` to `path` so that `path` is only ever absent, the old file or the
-/// whole new one: to temporaryPathFor(path), every write, the flush and the close
-/// checked, then renamed over `path`. On failure the temporary is removed and
-/// core::IoError "cannot write PATH: REASON" (or "cannot rename ...") is thrown.
+/// whole new one: to a new temporaryPathFor(path), created with O_CREAT|O_EXCL|O_NOFOLLOW
+/// (never through a symlink, never over another file) and locked (flock, exclusive) while
+/// it is written, every write, the close and the size on disk checked, then renamed over
+/// `path`. On failure the temporary is removed and core::IoError "cannot write PATH:
+/// REASON" (or "cannot rename ...") is thrown.
 void writeFileAtomically(const std::filesystem::path& path, std::string_view bytes);
 
-/// The same for a writer that needs a file name (libsndfile, OpenImageIO): `write`
-/// writes the file it is given and throws when it cannot; then it is renamed over
-/// `path`. The file is `temporary`, or temporaryPathFor(path) when that is empty; it is
-/// removed when `write` throws or the rename fails.
+/// The same for a writer that needs a file name (libsndfile): `write` writes the file it
+/// is given (created empty and locked as above) and throws when it cannot; then it is
+/// renamed over `path`. The file is removed when `write` throws or the rename fails.
 void writeFileAtomically(const std::filesystem::path& path,
-                         const std::function<void(const std::filesystem::path& temporary)>& write,
-                         const std::filesystem::path& temporary = {});
+                         const std::function<void(const std::filesystem::path& temporary)>& write);
+
+/// Removes the temporary file `path` if it is stale: a regular file (not a symlink) that
+/// no live writer holds locked, i.e. left by a run that died. True when it was removed.
+/// Never throws; a file it cannot open or lock is left alone.
+bool removeStaleTemporary(const std::filesystem::path& path) noexcept;
+
+/// For tests: simulates a disk with `bytes` free for writeFileAtomically(path, bytes)'s
+/// writes (a write past them fails with ENOSPC, as on a full disk); std::nullopt ends it.
+void simulateFreeSpaceForTesting(std::optional<std::size_t> bytes);
 
 }  // namespace faceanim::core

@@ -1,6 +1,8 @@
 #include "core/file_io.h"
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <sys/stat.h>
@@ -10,6 +12,10 @@
 #include <fstream>
 #include <stdexcept>
 #include <string>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "core/error.h"
 
@@ -84,15 +90,12 @@ TEST_F(FileIo, UnwritableFolderIsAnIoErrorAndLeavesNothing) {
 TEST_F(FileIo, AWriterThatFailsLeavesTheOldFileAndNoTemporary) {
   const fs::path p = dir_ / "frame.png";
   writeFileAtomically(p, "old");
-  const fs::path tmp = dir_ / "frame.png.tmp";
-  EXPECT_THROW(writeFileAtomically(
-                   p,
-                   [&](const fs::path& t) {
-                     EXPECT_EQ(t, tmp);
-                     writeFileAtomically(t, "half");
-                     throw std::runtime_error("disk full");
-                   },
-                   tmp),
+  EXPECT_THROW(writeFileAtomically(p,
+                                   [&](const fs::path& t) {
+                                     EXPECT_EQ(t.parent_path(), dir_);
+                                     std::ofstream(t) << "half";
+                                     throw std::runtime_error("disk full");
+                                   }),
                std::runtime_error);
   EXPECT_EQ(readFile(p), "old");
   EXPECT_EQ(names(), std::vector<std::string>{"frame.png"});
@@ -178,6 +181,73 @@ TEST(SizeText, NamesWholeMebibytesAndKibibytes) {
   EXPECT_EQ(sizeText(std::size_t{256} << 20), "256 MiB");
   EXPECT_EQ(sizeText(512 * 1024), "512 KiB");
   EXPECT_EQ(sizeText(1000), "1000 bytes");
+}
+
+TEST_F(FileIo, TemporaryNamesAreHiddenAndUniquePerCall) {
+  const fs::path a = temporaryPathFor(dir_ / "frame_00001.png");
+  const fs::path b = temporaryPathFor(dir_ / "frame_00001.png");
+  EXPECT_NE(a, b);
+  EXPECT_EQ(a.parent_path(), dir_);
+  const std::string prefix = ".frame_00001.png." + std::to_string(::getpid()) + "-";
+  EXPECT_EQ(a.filename().string().substr(0, prefix.size()), prefix);
+  EXPECT_EQ(a.extension(), ".tmp");
+}
+
+TEST_F(FileIo, AFullDiskIsAnErrorAndKeepsTheOldFile) {
+  const fs::path p = dir_ / "a.txt";
+  writeFileAtomically(p, "old");
+  for (const std::size_t free : {std::size_t{0}, std::size_t{5}}) {
+    simulateFreeSpaceForTesting(free);
+    try {
+      writeFileAtomically(p, std::string(100, 'x'));
+      ADD_FAILURE() << "written with " << free << " bytes free";
+    } catch (const IoError& e) {
+      EXPECT_EQ(std::string(e.what()), "cannot write " + p.string() + ": No space left on device");
+    }
+    simulateFreeSpaceForTesting(std::nullopt);
+    EXPECT_EQ(readFile(p), "old");
+    EXPECT_EQ(names(), std::vector<std::string>{"a.txt"});
+  }
+}
+
+TEST_F(FileIo, ALockedTemporaryIsNotStale) {
+  const fs::path live = dir_ / ".a.txt.1-live.tmp";
+  const fs::path dead = dir_ / ".a.txt.1-dead.tmp";
+  std::ofstream(live) << "being written";
+  std::ofstream(dead) << "left by a run that died";
+  const int fd = ::open(live.c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  EXPECT_FALSE(removeStaleTemporary(live));
+  EXPECT_TRUE(removeStaleTemporary(dead));
+  EXPECT_TRUE(fs::exists(live));
+  EXPECT_FALSE(fs::exists(dead));
+  ::close(fd);
+  EXPECT_TRUE(removeStaleTemporary(live));
+  EXPECT_FALSE(removeStaleTemporary(dir_ / "missing.tmp"));
+}
+
+TEST_F(FileIo, ASymlinkIsNeverAStaleTemporaryNorFollowed) {
+  const fs::path target = dir_ / "target.txt";
+  std::ofstream(target) << "kept";
+  fs::create_symlink(target, dir_ / ".a.txt.1-x.tmp");
+  EXPECT_FALSE(removeStaleTemporary(dir_ / ".a.txt.1-x.tmp"));
+  EXPECT_TRUE(fs::is_symlink(dir_ / ".a.txt.1-x.tmp"));
+  EXPECT_EQ(readFile(target), "kept");
+}
+
+TEST_F(FileIo, TheTemporaryIsLockedWhileItIsWritten) {
+  const fs::path p = dir_ / "b.wav";
+  bool sawLock = false;
+  writeFileAtomically(p, [&](const fs::path& tmp) {
+    EXPECT_TRUE(fs::is_regular_file(fs::symlink_status(tmp)));
+    EXPECT_EQ(fs::file_size(tmp), 0u);
+    sawLock = !removeStaleTemporary(tmp) && fs::exists(tmp);  // another run leaves it alone
+    std::ofstream(tmp) << "written by a library";
+  });
+  EXPECT_TRUE(sawLock);
+  EXPECT_EQ(readFile(p), "written by a library");
+  EXPECT_EQ(names(), std::vector<std::string>{"b.wav"});
 }
 
 }  // namespace

@@ -1,11 +1,14 @@
 #include "output/frame_writer.h"
 
 #include <gtest/gtest.h>
-
-#include <filesystem>
 #include <unistd.h>
 
+#include <filesystem>
+#include <optional>
+#include <string>
+
 #include "core/error.h"
+#include "core/file_io.h"
 
 namespace faceanim::output {
 namespace {
@@ -64,6 +67,35 @@ TEST(FrameWriter, PropagatesTheFirstError) {
         w.finish();
       },
       core::IoError);
+}
+
+TEST(FrameWriter, AFullDiskStopsAtTheFirstFrameItCannotWriteWhole) {
+  const fs::path dir = fs::temp_directory_path() / ("faceanim_fw_full_" + std::to_string(getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  writeImage(dir / "probe.png", small(), WriteOptions{});
+  const auto frameBytes = fs::file_size(dir / "probe.png");
+  fs::remove(dir / "probe.png");
+  core::simulateFreeSpaceForTesting(frameBytes * 5 / 2);  // room for two frames and a half
+  bool failed = false;
+  {
+    FrameWriter w(WriteOptions{}, 2);
+    try {
+      for (int i = 1; i <= 6; ++i) w.submit(dir / frameFileName(i, 6, "png"), small());
+      w.finish();
+    } catch (const core::IoError& e) {
+      failed = true;
+      EXPECT_NE(std::string(e.what()).find("No space left on device"), std::string::npos)
+          << e.what();
+    }
+  }
+  core::simulateFreeSpaceForTesting(std::nullopt);
+  EXPECT_TRUE(failed);
+  // Frames 1 and 2 whole; 3 failed; nothing after it; no temporary.
+  for (int i = 1; i <= 2; ++i)
+    EXPECT_TRUE(isCompleteFrame(dir / frameFileName(i, 6, "png"), {8, 6, 3})) << i;
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);
+  fs::remove_all(dir);
 }
 
 }  // namespace

@@ -1,12 +1,16 @@
 #include "output/image_writer.h"
 
-#include <fmt/format.h>
-
-#include <OpenImageIO/imageio.h>
 #include <Imath/half.h>
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <system_error>
@@ -106,6 +110,10 @@ void writeImage(const std::filesystem::path& path, const core::Image& image,
   const int channels = options.alpha ? 4 : 3;
   const std::size_t count = static_cast<std::size_t>(image.width) * static_cast<std::size_t>(image.height);
 
+  // The encoded file (declared before the writer, which must not outlive it).
+  thread_local std::vector<unsigned char> encoded;
+  encoded.clear();
+  OIIO::Filesystem::IOVecOutput proxy(encoded);
   std::unique_ptr<OIIO::ImageOutput> out = OIIO::ImageOutput::create(path.string());
   if (!out) {
     throw core::IoError(fmt::format("{}: cannot create an image writer: {}", path.string(),
@@ -166,25 +174,165 @@ void writeImage(const std::filesystem::path& path, const core::Image& image,
     data = halves.data();
   }
 
-  // "frame_00001.png.tmp": the name output::isOurTempFileName knows (--resume).
-  const std::filesystem::path tmp = path.parent_path() / (path.filename().string() + ".tmp");
+  // Encoded in memory, then written by core::writeFileAtomically: OIIO 2.4's PNG writer
+  // does not report a full disk (its file's writes and close go unchecked), and our own
+  // write creates the temporary without following symlinks and checks every byte.
+  if (!out->supports("ioproxy") || !out->set_ioproxy(&proxy)) {
+    throw core::InternalError(
+        fmt::format("{}: OpenImageIO cannot write this format to memory", path.string()));
+  }
   const OIIO::TypeDesc type = format == ImageFormat::kPng ? OIIO::TypeDesc::UINT8 : OIIO::TypeDesc::HALF;
+  if (!out->open(path.string(), spec)) {
+    throw core::IoError(
+        fmt::format("{}: cannot encode the image: {}", path.string(), oiioError(out.get())));
+  }
+  if (!out->write_image(type, data)) {
+    const std::string e = oiioError(out.get());
+    out->close();
+    throw core::IoError(fmt::format("{}: cannot encode the image: {}", path.string(), e));
+  }
+  if (!out->close()) {
+    throw core::IoError(fmt::format("{}: cannot finish encoding the image: {}", path.string(),
+                                    oiioError(out.get())));
+  }
   core::writeFileAtomically(
-      path,
-      [&](const std::filesystem::path& file) {
-        if (!out->open(file.string(), spec)) {
-          throw core::IoError(fmt::format("{}: cannot open for writing: {}", file.string(), oiioError(out.get())));
-        }
-        if (!out->write_image(type, data)) {
-          const std::string e = oiioError(out.get());
-          out->close();
-          throw core::IoError(fmt::format("{}: cannot write the image: {}", file.string(), e));
-        }
-        if (!out->close()) {
-          throw core::IoError(fmt::format("{}: cannot finish writing: {}", file.string(), oiioError(out.get())));
-        }
-      },
-      tmp);
+      path, std::string_view(reinterpret_cast<const char*>(encoded.data()), encoded.size()));
+}
+
+namespace {
+
+/// Reads `n` bytes at `offset`; false when the file is shorter or the read fails.
+bool readAt(int fd, void* buf, std::size_t n, std::uint64_t offset) {
+  auto* p = static_cast<char*>(buf);
+  while (n > 0) {
+    const ssize_t got = ::pread(fd, p, n, static_cast<off_t>(offset));
+    if (got < 0 && errno == EINTR) continue;
+    if (got <= 0) return false;
+    p += got;
+    n -= static_cast<std::size_t>(got);
+    offset += static_cast<std::uint64_t>(got);
+  }
+  return true;
+}
+
+std::uint32_t bigEndian32(const unsigned char* b) {
+  return (std::uint32_t{b[0]} << 24) | (std::uint32_t{b[1]} << 16) | (std::uint32_t{b[2]} << 8) |
+         b[3];
+}
+
+std::uint64_t littleEndian(const unsigned char* b, int bytes) {
+  std::uint64_t v = 0;
+  for (int i = bytes - 1; i >= 0; --i) v = (v << 8) | b[i];
+  return v;
+}
+
+/// PNG (ISO/IEC 15948): the signature, IHDR first (8-bit, RGB or RGBA, our size), IEND last.
+bool isCompletePng(int fd, std::uint64_t size, const FrameShape& shape) {
+  constexpr std::size_t kHead = 8 + 8 + 13;  // signature, IHDR's length and type, its data
+  static constexpr unsigned char kSignature[8] = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
+  static constexpr unsigned char kIend[12] = {0,   0,   0,    0,    'I',  'E',
+                                              'N', 'D', 0xae, 0x42, 0x60, 0x82};
+  if (size < kHead + 4 + sizeof kIend) return false;
+  unsigned char head[kHead];
+  unsigned char tail[sizeof kIend];
+  if (!readAt(fd, head, sizeof head, 0) || !readAt(fd, tail, sizeof tail, size - sizeof tail))
+    return false;
+  const unsigned char colourType = shape.channels == 4 ? 6 : 2;
+  return std::equal(kSignature, kSignature + 8, head) && bigEndian32(head + 8) == 13 &&
+         std::equal(head + 12, head + 16, "IHDR") &&
+         bigEndian32(head + 16) == static_cast<std::uint32_t>(shape.width) &&
+         bigEndian32(head + 20) == static_cast<std::uint32_t>(shape.height) && head[24] == 8 &&
+         head[25] == colourType && std::equal(kIend, kIend + sizeof kIend, tail);
+}
+
+/// OpenEXR (openexr.com, "OpenEXR File Layout"): magic, version without the tiled, deep or
+/// multi-part bits, the attributes (dataWindow, compression, channels), then the offset
+/// table; every chunk (int y, int size, data) must lie inside the file.
+bool isCompleteExr(int fd, std::uint64_t size, const FrameShape& shape) {
+  constexpr std::size_t kMaxHeader = 65536;
+  std::vector<unsigned char> h(static_cast<std::size_t>(std::min<std::uint64_t>(size, kMaxHeader)));
+  if (h.size() < 8 || !readAt(fd, h.data(), h.size(), 0)) return false;
+  if (littleEndian(h.data(), 4) != 20000630) return false;
+  const std::uint64_t version = littleEndian(h.data() + 4, 4);
+  if ((version & 0xff) != 2 || (version & (0x200 | 0x800 | 0x1000)) != 0) return false;
+  std::size_t pos = 8;
+  auto cString = [&](std::string& out) {
+    const auto end = std::find(h.begin() + static_cast<std::ptrdiff_t>(pos), h.end(), 0);
+    if (end == h.end()) return false;
+    out.assign(h.begin() + static_cast<std::ptrdiff_t>(pos), end);
+    pos = static_cast<std::size_t>(end - h.begin()) + 1;
+    return true;
+  };
+  long long width = -1, height = -1;
+  int channels = -1;
+  int compression = -1;
+  for (;;) {
+    std::string name, type;
+    if (!cString(name)) return false;
+    if (name.empty()) break;
+    if (!cString(type) || pos + 4 > h.size()) return false;
+    const std::size_t length = littleEndian(h.data() + pos, 4);
+    pos += 4;
+    if (length > h.size() - pos) return false;
+    const unsigned char* value = h.data() + pos;
+    if (name == "dataWindow" && type == "box2i" && length == 16) {
+      auto at = [&](int i) { return static_cast<std::int32_t>(littleEndian(value + 4 * i, 4)); };
+      width = static_cast<long long>(at(2)) - at(0) + 1;
+      height = static_cast<long long>(at(3)) - at(1) + 1;
+    } else if (name == "compression" && type == "compression" && length == 1) {
+      compression = value[0];
+    } else if (name == "channels" && type == "chlist") {
+      channels = 0;  // each: name, NUL, 16 bytes; a NUL ends the list
+      for (std::size_t i = 0; i < length && value[i] != 0; ++channels) {
+        while (i < length && value[i] != 0) ++i;
+        i += 1 + 16;
+      }
+    }
+    pos += length;
+  }
+  // Scan lines per chunk of each compression (OpenEXR's table; 8, 9 are DWAA, DWAB).
+  static constexpr int kLines[] = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
+  if (width != shape.width || height != shape.height || channels != shape.channels ||
+      compression < 0 || compression > 9) {
+    return false;
+  }
+  const int lines = kLines[compression];
+  const std::uint64_t chunks = (static_cast<std::uint64_t>(height) + lines - 1) / lines;
+  const std::uint64_t tableEnd = pos + 8 * chunks;
+  if (tableEnd > size) return false;
+  std::vector<unsigned char> table(static_cast<std::size_t>(8 * chunks));
+  if (!readAt(fd, table.data(), table.size(), pos)) return false;
+  for (std::uint64_t c = 0; c < chunks; ++c) {
+    const std::uint64_t offset = littleEndian(table.data() + 8 * c, 8);
+    unsigned char chunk[8];
+    if (offset < tableEnd || offset > size - 8 || !readAt(fd, chunk, sizeof chunk, offset))
+      return false;
+    const std::uint64_t dataSize = littleEndian(chunk + 4, 4);
+    if (dataSize > size - offset - 8) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+bool isCompleteFrame(const std::filesystem::path& path, const FrameShape& shape) {
+  ImageFormat format{};
+  try {
+    format = formatFromPath(path);
+  } catch (const core::InputError&) {
+    return false;
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_NOFOLLOW | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) return false;
+  struct stat st {};
+  bool complete = false;
+  if (::fstat(fd, &st) == 0 && S_ISREG(st.st_mode)) {
+    const auto size = static_cast<std::uint64_t>(st.st_size);
+    complete = format == ImageFormat::kPng ? isCompletePng(fd, size, shape)
+                                           : isCompleteExr(fd, size, shape);
+  }
+  ::close(fd);
+  return complete;
 }
 
 std::string frameFileName(long long index1Based, long long frameCount, std::string_view ext) {

@@ -30,12 +30,28 @@ ImageFormat formatFromPath(const std::filesystem::path& path);
 std::string_view extension(ImageFormat format);
 
 /// Writes `image` (linear, premultiplied RGBA floats) to `path` in the format its
-/// extension names. The file is written to a temporary name in the same folder and
-/// renamed when complete, so `path` is either absent, the old file, or the whole new
-/// one. Every OpenImageIO call is checked; a failure throws core::IoError naming the path
-/// and OIIO's error text, and leaves no temporary file behind.
+/// extension names. The image is encoded in memory and written by
+/// core::writeFileAtomically: to a new, locked temporary in the same folder (never through a
+/// symlink), every write and the close checked, then renamed, so `path` is either absent,
+/// the old file, or the whole new one. A failure (a full disk, say) throws core::IoError
+/// naming the path and the reason (OIIO's error text for encoding) and leaves no
+/// temporary file behind.
 void writeImage(const std::filesystem::path& path, const core::Image& image,
                 const WriteOptions& options);
+
+/// What a finished frame holds: its size and channel count (3, or 4 with alpha).
+struct FrameShape {
+  int width = 0;
+  int height = 0;
+  int channels = 3;
+};
+
+/// True when `path` is a complete frame of `shape` in the format its extension names, as
+/// writeImage writes them: a regular file (a symlink is not), a PNG whose header matches and
+/// that ends with its IEND chunk, or a single-part scanline EXR whose header matches and
+/// every chunk of which lies inside the file. Cheap: reads the header and a few bytes per
+/// EXR chunk, decodes no pixels. `say --resume` renders again the frames that fail it.
+bool isCompleteFrame(const std::filesystem::path& path, const FrameShape& shape);
 
 /// "frame_00001.png" for frame 1 of up to 99999; the zero padding grows to the digits
 /// of `frameCount` when it has more than five ("frame_000001.png" for 100000 frames), so

@@ -1,13 +1,17 @@
 #include "output/image_writer.h"
 
-#include <gtest/gtest.h>
-
 #include <OpenImageIO/imagebuf.h>
-#include <filesystem>
-#include <fstream>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
+
 #include "core/error.h"
+#include "core/file_io.h"
 
 namespace faceanim::output {
 namespace {
@@ -167,7 +171,7 @@ TEST(WriteImage, FolderThatIsAFileIsIoError) {
   } catch (const core::IoError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find("frame_00001.png"), std::string::npos) << what;
-    EXPECT_NE(what.find("cannot open for writing"), std::string::npos) << what;
+    EXPECT_EQ(what, "cannot write " + (notADir / "frame_00001.png").string() + ": Not a directory");
   }
   EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 1);
 }
@@ -191,6 +195,105 @@ TEST(WriteImage, MissingFolderIsIoError) {
 TEST(WriteImage, UnknownExtensionIsInputError) {
   const core::Image img = gradient(4, 4);
   EXPECT_THROW(writeImage("/tmp/x.jpg", img, WriteOptions{}), core::InputError);
+}
+
+std::size_t entries(const fs::path& dir) {
+  return static_cast<std::size_t>(
+      std::distance(fs::directory_iterator(dir), fs::directory_iterator()));
+}
+
+/// Ends the simulated full disk however a test ends.
+struct FreeSpace {
+  explicit FreeSpace(std::size_t bytes) { core::simulateFreeSpaceForTesting(bytes); }
+  ~FreeSpace() { core::simulateFreeSpaceForTesting(std::nullopt); }
+};
+
+TEST(WriteImage, AFullDiskIsAnIoErrorAndLeavesNoFrame) {
+  for (const char* name : {"frame_00001.png", "frame_00001.exr"}) {
+    const fs::path dir = tempDir(std::string("full_") + name);
+    const fs::path file = dir / name;
+    writeImage(file, gradient(64, 48), WriteOptions{});
+    const auto size = fs::file_size(file);
+    fs::remove(file);
+    FreeSpace space(size / 2);  // the disk fills halfway through the frame
+    try {
+      writeImage(file, gradient(64, 48), WriteOptions{});
+      ADD_FAILURE() << name << " written on a full disk";
+    } catch (const core::IoError& e) {
+      EXPECT_EQ(std::string(e.what()),
+                "cannot write " + file.string() + ": No space left on device");
+    }
+    EXPECT_FALSE(fs::exists(file));
+    EXPECT_EQ(entries(dir), 0u) << "no temporary left";
+  }
+}
+
+TEST(WriteImage, AFullDiskKeepsTheOldFrameWhole) {
+  const fs::path dir = tempDir("full_keeps");
+  const fs::path file = dir / "frame_00001.png";
+  writeImage(file, gradient(64, 48), WriteOptions{});
+  const auto size = fs::file_size(file);
+  {
+    FreeSpace space(0);
+    EXPECT_THROW(writeImage(file, gradient(64, 48), WriteOptions{}), core::IoError);
+  }
+  EXPECT_EQ(fs::file_size(file), size);
+  EXPECT_TRUE(isCompleteFrame(file, {64, 48, 3}));
+}
+
+TEST(WriteImage, TheTemporaryIsNeverThroughASymlink) {
+  const fs::path dir = tempDir("symlink");
+  const fs::path outside = tempDir("symlink_outside") / "target.png";
+  std::ofstream(outside) << "the user's file";
+  // Earlier versions wrote "frame_00001.png.tmp" and followed a link planted there.
+  fs::create_symlink(outside, dir / "frame_00001.png.tmp");
+  fs::create_symlink(dir / "nowhere", dir / "frame_00002.png.tmp");
+  writeImage(dir / "frame_00001.png", gradient(8, 6), WriteOptions{});
+  writeImage(dir / "frame_00002.png", gradient(8, 6), WriteOptions{});
+  std::ifstream in(outside);
+  std::string text;
+  std::getline(in, text);
+  EXPECT_EQ(text, "the user's file");
+  EXPECT_FALSE(fs::exists(dir / "nowhere"));
+  EXPECT_TRUE(isCompleteFrame(dir / "frame_00001.png", {8, 6, 3}));
+}
+
+TEST(IsCompleteFrame, AcceptsWhatWriteImageWritesAndNothingLess) {
+  const fs::path dir = tempDir("complete");
+  for (const bool alpha : {false, true}) {
+    for (const char* ext : {"png", "exr"}) {
+      const int channels = alpha ? 4 : 3;
+      const fs::path file = dir / fmt::format("frame_00001.{}", ext);
+      WriteOptions o;
+      o.alpha = alpha;
+      writeImage(file, gradient(40, 37), o);  // 37 rows: the EXR's last zip chunk is short
+      SCOPED_TRACE(file.string() + (alpha ? " alpha" : ""));
+      EXPECT_TRUE(isCompleteFrame(file, {40, 37, channels}));
+      EXPECT_FALSE(isCompleteFrame(file, {41, 37, channels}));
+      EXPECT_FALSE(isCompleteFrame(file, {40, 36, channels}));
+      EXPECT_FALSE(isCompleteFrame(file, {40, 37, 7 - channels}));
+      const std::string bytes = [&] {
+        std::ifstream in(file, std::ios::binary);
+        return std::string(std::istreambuf_iterator<char>(in), {});
+      }();
+      // Cut short anywhere, it is not a finished frame.
+      for (const std::size_t keep :
+           {std::size_t{0}, std::size_t{7}, bytes.size() / 2, bytes.size() - 1}) {
+        const fs::path cut = dir / fmt::format("frame_00002.{}", ext);
+        std::ofstream(cut, std::ios::binary) << bytes.substr(0, keep);
+        EXPECT_FALSE(isCompleteFrame(cut, {40, 37, channels}))
+            << keep << " of " << bytes.size() << " bytes";
+      }
+      // A link to a complete frame is not one, nor is a folder.
+      const fs::path link = dir / fmt::format("frame_00003.{}", ext);
+      fs::remove(link);
+      fs::create_symlink(file, link);
+      EXPECT_FALSE(isCompleteFrame(link, {40, 37, channels}));
+      fs::create_directories(dir / fmt::format("frame_00004.{}", ext));
+      EXPECT_FALSE(isCompleteFrame(dir / fmt::format("frame_00004.{}", ext), {40, 37, channels}));
+      EXPECT_FALSE(isCompleteFrame(dir / fmt::format("frame_00005.{}", ext), {40, 37, channels}));
+    }
+  }
 }
 
 }  // namespace
