@@ -182,7 +182,10 @@ void runSay(const SayOptions& o) {
                                                       : output::ExistingOutput::kRefuse;
   const fs::path meshDir = o.exportObj;
   if (!o.exportObj.empty()) output::prepareMeshDir(meshDir, policy);  // refuses before anything is written
-  const std::set<int> existing = output::prepareOutputDir(dir, policy, settings, frameCount);
+  const output::FrameShape shape{scene.width, scene.height, o.alpha ? 4 : 3};
+  const std::set<int> existing = output::prepareOutputDir(
+      dir, policy, settings, frameCount,
+      [&](const fs::path& p) { return output::isCompleteFrame(p, shape); });
   if (!o.exportObj.empty()) output::writeSequenceMtl(meshDir);
 
   std::vector<int> todo;

@@ -7,6 +7,7 @@
 #include <system_error>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "output/sidecar.h"
 
 namespace faceanim::output {
@@ -53,15 +54,19 @@ bool isFrameFileName(std::string_view name) { return frameIndexOf(name) >= 0; }
 
 bool isOurTempFileName(std::string_view name) {
   if (!endsWith(name, ".tmp")) return false;
-  // output::writeImage's temporary: "frame_00001.png.tmp".
+  // Earlier versions' frame temporary: "frame_00001.png.tmp".
   if (isFrameFileName(name.substr(0, name.size() - 4))) return true;
   if (name.size() < 6 || name[0] != '.') return false;
-  // Hidden temporaries: ".frame_00001.png.<pid>.tmp", ".timing.json.<pid>.tmp",
-  // ".faceanim-run.json.<pid>.tmp", ".speech.wav.<pid>.tmp".
+  // core::temporaryPathFor's: ".frame_00001.png.<pid>-<random>.tmp", ".timing.json.….tmp",
+  // "..faceanim-run.json.….tmp" (the record's name starts with a dot itself), ".speech.wav.….tmp".
   const std::string_view inner = name.substr(1);
-  return inner.substr(0, 6) == "frame_" || inner.substr(0, kSidecarName.size()) == kSidecarName ||
-         inner.substr(0, kAudioName.size()) == kAudioName ||
-         name.substr(0, kRunRecordName.size()) == kRunRecordName;
+  auto startsWith = [&](std::string_view prefix) {
+    return inner.size() > prefix.size() && inner.substr(0, prefix.size()) == prefix &&
+           inner[prefix.size()] == '.';
+  };
+  // (".frame_" also covers --export-obj's ".frame_00001.obj.….tmp".)
+  return inner.substr(0, 6) == "frame_" || startsWith(kSidecarName) || startsWith(kAudioName) ||
+         startsWith(kRunRecordName);
 }
 
 OutputDirContents scanOutputDir(const fs::path& dir) {
@@ -76,8 +81,17 @@ OutputDirContents scanOutputDir(const fs::path& dir) {
   for (const fs::directory_entry& e : it) {
     const std::string name = e.path().filename().string();
     std::error_code fec;
-    const bool regular = e.is_regular_file(fec);
-    if (!regular) continue;  // folders and links of the user's are never ours
+    // Not followed: a symlink is never ours, even to a regular file.
+    const bool regular = e.is_regular_file(fec) && !e.is_symlink(fec);
+    if (!regular) {
+      // Folders and links of the user's are never touched; under a name `say` writes
+      // they are in the way (prepareOutputDir refuses them).
+      if (isFrameFileName(name) || name == kSidecarName || name == kRunRecordName ||
+          name == kAudioName) {
+        c.inTheWay.push_back(e.path());
+      }
+      continue;
+    }
     if (isFrameFileName(name)) {
       c.frames.push_back(e.path());
     } else if (isOurTempFileName(name)) {
@@ -92,15 +106,13 @@ OutputDirContents scanOutputDir(const fs::path& dir) {
   }
   std::sort(c.frames.begin(), c.frames.end());
   std::sort(c.temps.begin(), c.temps.end());
+  std::sort(c.inTheWay.begin(), c.inTheWay.end());
   return c;
 }
 
 void removeOurTempFiles(const fs::path& dir) noexcept {
   try {
-    for (const fs::path& p : scanOutputDir(dir).temps) {
-      std::error_code ec;
-      fs::remove(p, ec);
-    }
+    for (const fs::path& p : scanOutputDir(dir).temps) core::removeStaleTemporary(p);
   } catch (...) {
   }
 }
@@ -110,19 +122,31 @@ void removeRunRecord(const fs::path& dir) noexcept {
   fs::remove(dir / kRunRecordName, ec);
 }
 
-std::set<int> prepareOutputDir(const fs::path& dir, ExistingOutput policy, const nlohmann::json& settings,
-                               int frameCount) {
+std::set<int> prepareOutputDir(const fs::path& dir, ExistingOutput policy,
+                               const nlohmann::json& settings, int frameCount,
+                               const std::function<bool(const fs::path&)>& isComplete) {
   const OutputDirContents c = scanOutputDir(dir);
   std::set<int> skip;
   const std::string where = dir.string();
+  // Everything is checked before anything is deleted or written.
+  for (const fs::path& p : c.inTheWay) {
+    const std::string name = p.filename().string();
+    if (isFrameFileName(name) && frameIndexOf(name) > frameCount)
+      continue;  // not a name this run writes
+    std::error_code ec;
+    const fs::file_status st = fs::symlink_status(p, ec);
+    const char* what = fs::is_symlink(st)     ? "a symbolic link"
+                       : fs::is_directory(st) ? "a folder"
+                                              : "not a regular file";
+    throw core::InputError(fmt::format(
+        "{}: error: {} is {}, not faceanim's, in the way of a file this run writes; move it away "
+        "(nothing was changed)",
+        where, name, what));
+  }
   if (!c.exists) {
     std::error_code ec;
     fs::create_directories(dir, ec);
     if (ec) throw core::IoError(fmt::format("cannot create the output folder {}: {}", where, ec.message()));
-  }
-  for (const fs::path& p : c.temps) {
-    std::error_code ec;
-    fs::remove(p, ec);
   }
 
   if (c.hasEarlierRun()) {
@@ -174,12 +198,15 @@ std::set<int> prepareOutputDir(const fs::path& dir, ExistingOutput policy, const
                 "{}: error: cannot resume: {} is not a frame of this run (it has {} frames); use --overwrite",
                 where, p.filename().string(), frameCount));
           }
-          skip.insert(index);
+          // A frame cut short (an older version on a full disk) or damaged is rendered again.
+          if (!isComplete || isComplete(p)) skip.insert(index);
         }
         break;
       }
     }
   }
+  // Only stale temporaries: another run sharing the folder holds its own locked.
+  for (const fs::path& p : c.temps) core::removeStaleTemporary(p);
 
   nlohmann::json rec;
   rec["settings"] = settings;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
@@ -23,9 +24,10 @@ inline constexpr std::string_view kAudioName = "speech.wav";
 bool isFrameFileName(std::string_view name);
 /// The number in a frame file name, or -1 when it is not one.
 int frameIndexOf(std::string_view name);
-/// True for our temporary files: a frame's ("frame_00001.png.tmp", as writeImage names
-/// it) or a hidden one ending in ".tmp" of a frame, the sidecar or the run record
-/// (".timing.json.<pid>.tmp", …) or the audio (".speech.wav.<pid>.tmp").
+/// True for our temporary files (core::temporaryPathFor's names): a hidden one ending in
+/// ".tmp" of a frame (".frame_00001.png.<pid>-<random>.tmp"), the sidecar
+/// (".timing.json.….tmp"), the run record ("..faceanim-run.json.….tmp") or the audio
+/// (".speech.wav.….tmp"); also an earlier version's "frame_00001.png.tmp".
 bool isOurTempFileName(std::string_view name);
 
 /// What an output folder holds of ours. Nothing else in it is ever touched.
@@ -36,6 +38,9 @@ struct OutputDirContents {
   bool hasSidecar = false;
   bool hasRunRecord = false;
   bool hasAudio = false;  ///< kAudioName
+  /// Folders, symlinks and other non-regular entries under a frame name or one of our
+  /// file names: never ours, never touched, but in the way of the files a run writes.
+  std::vector<std::filesystem::path> inTheWay;
   /// True when the folder holds output of an earlier run (frames, sidecar, audio or
   /// record): a speech.wav alone may be the user's, so it is never overwritten unasked.
   bool hasEarlierRun() const { return !frames.empty() || hasSidecar || hasRunRecord || hasAudio; }
@@ -48,23 +53,30 @@ OutputDirContents scanOutputDir(const std::filesystem::path& dir);
 /// What to do with the output of an earlier run.
 enum class ExistingOutput { kRefuse, kOverwrite, kResume };
 
-/// Gets `dir` ready for a run, before any frame is written:
-///  - creates it if needed;
-///  - removes stale temporary files of ours;
+/// Gets `dir` ready for a run, before any frame is written. First it checks, changing
+/// nothing: a folder, symlink or other non-regular entry under a name the run writes
+/// (a frame up to `frameCount`, timing.json, speech.wav, the run record) throws
+/// core::InputError naming it. Then:
+///  - creates `dir` if needed;
 ///  - kRefuse: when it holds an earlier run's output, throws core::InputError saying so
 ///    (use --overwrite or --resume);
 ///  - kOverwrite: deletes our frames, sidecar, audio and run record (nothing else);
 ///  - kResume: compares `settings` with the earlier run's (timing.json's or the run
 ///    record's "settings"); throws core::InputError naming the settings that differ,
-///    or when there is no record of the earlier run. Returns the indices of the frames
-///    already there (1-based), which the caller skips; frames numbered beyond
-///    `frameCount` are an error.
+///    or when there is no record of the earlier run. Frames numbered beyond `frameCount`
+///    are an error. Returns the indices (1-based) of the frames already there that
+///    `isComplete` accepts (output::isCompleteFrame; every regular frame file when it is
+///    empty), which the caller skips; the others it renders again.
+///  - removes stale temporary files of ours (core::removeStaleTemporary): those of a
+///    live run sharing the folder are locked and stay.
 /// Finally writes the run record with `settings`. Returns the frames to skip (empty
 /// unless resuming).
-std::set<int> prepareOutputDir(const std::filesystem::path& dir, ExistingOutput policy,
-                               const nlohmann::json& settings, int frameCount);
+std::set<int> prepareOutputDir(
+    const std::filesystem::path& dir, ExistingOutput policy, const nlohmann::json& settings,
+    int frameCount, const std::function<bool(const std::filesystem::path&)>& isComplete = {});
 
-/// Removes our temporary files from `dir` (after an interruption); never throws.
+/// Removes our stale temporary files from `dir` (after an interruption or an error):
+/// those no live writer holds locked, so another run's in-flight frames stay; never throws.
 void removeOurTempFiles(const std::filesystem::path& dir) noexcept;
 
 /// Removes the run record once the sidecar is in place; never throws.

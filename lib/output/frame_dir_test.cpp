@@ -1,12 +1,15 @@
 #include "output/frame_dir.h"
 
+#include <fcntl.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <fstream>
 
 #include "core/error.h"
+#include "core/file_io.h"
 #include "output/sidecar.h"
 
 namespace faceanim::output {
@@ -48,7 +51,15 @@ TEST(FrameNames, OnlyOurPattern) {
   EXPECT_EQ(frameIndexOf("myframe_00001.png"), -1);
   EXPECT_TRUE(isOurTempFileName(".frame_00001.png.1234.tmp"));
   EXPECT_TRUE(isOurTempFileName(".timing.json.99.tmp"));
-  EXPECT_TRUE(isOurTempFileName(".faceanim-run.json.99.tmp"));
+  // What core::temporaryPathFor names them, the run record's with two dots.
+  EXPECT_TRUE(isOurTempFileName(core::temporaryPathFor("d/frame_00001.png").filename().string()));
+  EXPECT_TRUE(isOurTempFileName(core::temporaryPathFor("d/timing.json").filename().string()));
+  EXPECT_TRUE(isOurTempFileName(
+      core::temporaryPathFor(fs::path("d") / kRunRecordName).filename().string()));
+  EXPECT_TRUE(isOurTempFileName(core::temporaryPathFor("d/speech.wav").filename().string()));
+  EXPECT_TRUE(isOurTempFileName("..faceanim-run.json.99.tmp"));
+  EXPECT_FALSE(isOurTempFileName(".faceanim-run.json.99.tmp"));
+  EXPECT_FALSE(isOurTempFileName(".timing.jsonx.99.tmp"));
   EXPECT_TRUE(isOurTempFileName(".speech.wav.99.tmp"));
   EXPECT_FALSE(isOurTempFileName(".speech.mp3.99.tmp"));
   EXPECT_FALSE(isOurTempFileName(".notes.tmp"));
@@ -98,7 +109,8 @@ TEST_F(TempDir, OverwriteRemovesOnlyOurFiles) {
   touch("notes.txt");
   touch("frame_1.png");
   touch("frame_00001.jpg");
-  fs::create_directories(dir_ / "frame_00009.png");  // a folder is never ours
+  fs::create_directories(dir_ /
+                         "frame_00011.png");  // a folder is never ours (beyond this run's frames)
   EXPECT_EQ(message(ExistingOutput::kOverwrite, {{"a", 1}}, 10), "");
   EXPECT_FALSE(fs::exists(dir_ / "frame_00001.png"));
   EXPECT_FALSE(fs::exists(dir_ / "frame_00007.exr"));
@@ -109,7 +121,76 @@ TEST_F(TempDir, OverwriteRemovesOnlyOurFiles) {
   EXPECT_TRUE(fs::exists(dir_ / "notes.txt"));
   EXPECT_TRUE(fs::exists(dir_ / "frame_1.png"));
   EXPECT_TRUE(fs::exists(dir_ / "frame_00001.jpg"));
-  EXPECT_TRUE(fs::is_directory(dir_ / "frame_00009.png"));
+  EXPECT_TRUE(fs::is_directory(dir_ / "frame_00011.png"));
+}
+
+TEST_F(TempDir, OverwriteChecksEverythingBeforeDeletingAnything) {
+  touch("frame_00001.png");
+  touch("timing.json", "{}");
+  fs::create_directories(dir_ / "frame_00002.png");  // rendering frame 2 would fail on it
+  EXPECT_THAT(
+      message(ExistingOutput::kOverwrite, {{"a", 1}}, 10),
+      HasSubstr(
+          "frame_00002.png is a folder, not faceanim's, in the way of a file this run writes"));
+  EXPECT_TRUE(fs::exists(dir_ / "frame_00001.png"));
+  EXPECT_TRUE(fs::exists(dir_ / "timing.json"));
+  EXPECT_FALSE(fs::exists(dir_ / std::string(kRunRecordName)));
+}
+
+TEST_F(TempDir, ASymlinkIsNeverAFrame) {
+  const nlohmann::json settings = {{"fps", 25}};
+  prepareOutputDir(dir_, ExistingOutput::kRefuse, settings, 5);
+  touch("frame_00001.png");
+  const fs::path outside = dir_.string() + "_outside.png";
+  std::ofstream(outside) << "the user's picture";
+  fs::create_symlink(outside, dir_ / "frame_00002.png");
+  fs::create_symlink(dir_ / "nowhere.png", dir_ / "frame_00003.png");  // dangling
+  const std::string m = message(ExistingOutput::kResume, settings, 5);
+  fs::remove(outside);
+  EXPECT_THAT(m, HasSubstr("frame_00002.png is a symbolic link, not faceanim's"));
+  fs::remove(dir_ / "frame_00002.png");
+  EXPECT_THAT(message(ExistingOutput::kResume, settings, 5),
+              HasSubstr("frame_00003.png is a symbolic link"));
+  EXPECT_TRUE(fs::is_symlink(dir_ / "frame_00003.png"));
+  EXPECT_FALSE(fs::exists(dir_ / "nowhere.png"));
+}
+
+TEST_F(TempDir, ResumeRendersAgainTheFramesThatAreNotComplete) {
+  const nlohmann::json settings = {{"fps", 25}};
+  prepareOutputDir(dir_, ExistingOutput::kRefuse, settings, 5);
+  touch("frame_00001.png", "complete");
+  touch("frame_00002.png", "");
+  touch("frame_00004.png", "cut short");
+  const auto complete = [](const fs::path& p) {
+    std::ifstream in(p);
+    std::string text;
+    std::getline(in, text);
+    return text == "complete";
+  };
+  EXPECT_EQ(prepareOutputDir(dir_, ExistingOutput::kResume, settings, 5, complete),
+            (std::set<int>{1}));
+}
+
+TEST_F(TempDir, OnlyStaleTemporariesAreRemoved) {
+  const nlohmann::json settings = {{"fps", 25}};
+  prepareOutputDir(dir_, ExistingOutput::kRefuse, settings, 5);
+  touch(".frame_00001.png.1-dead.tmp");                  // a dead run's
+  touch(std::string("..faceanim-run.json.1-dead.tmp"));  // the run record's, once never removed
+  touch("frame_00002.png.tmp");                          // an earlier version's
+  touch(".frame_00003.png.2-live.tmp");                  // a live run's: locked
+  const int fd = ::open((dir_ / ".frame_00003.png.2-live.tmp").c_str(), O_RDWR);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX), 0);
+  prepareOutputDir(dir_, ExistingOutput::kResume, settings, 5);
+  EXPECT_FALSE(fs::exists(dir_ / ".frame_00001.png.1-dead.tmp"));
+  EXPECT_FALSE(fs::exists(dir_ / "..faceanim-run.json.1-dead.tmp"));
+  EXPECT_FALSE(fs::exists(dir_ / "frame_00002.png.tmp"));
+  EXPECT_TRUE(fs::exists(dir_ / ".frame_00003.png.2-live.tmp"));
+  removeOurTempFiles(dir_);
+  EXPECT_TRUE(fs::exists(dir_ / ".frame_00003.png.2-live.tmp"));
+  ::close(fd);
+  removeOurTempFiles(dir_);
+  EXPECT_FALSE(fs::exists(dir_ / ".frame_00003.png.2-live.tmp"));
 }
 
 TEST_F(TempDir, ResumeSkipsExistingFramesWhenTheSettingsMatch) {
