@@ -55,7 +55,7 @@ struct SayOptions {
   std::string size;
   std::optional<int> spp;
   std::string format = "png";
-  std::string frames;
+  std::optional<std::string> frames;  ///< --frames A-B; given but empty is an error
   std::optional<int> threads;
   bool quiet = false;
   bool overwrite = false;
@@ -148,7 +148,8 @@ void runSay(const SayOptions& o) {
       anim::parseInterpolation(o.interpolation).value_or(anim::Interpolation::kSmooth));
   const int frameCount = track.count();
   if (frameCount == 0) throw core::InputError(fmt::format("{}: error: nothing to say", o.input));
-  const auto [first, last] = o.frames.empty() ? std::pair{1, frameCount} : parseFrameRange(o.frames, frameCount);
+  const auto [first, last] =
+      o.frames ? parseFrameRange(*o.frames, frameCount) : std::pair{1, frameCount};
 
   const std::string ext(output::extension(format));
   nlohmann::json settings;
