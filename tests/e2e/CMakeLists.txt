@@ -78,3 +78,11 @@ target_link_libraries(faceanim_data_files_test PRIVATE nlohmann_json::nlohmann_j
 target_compile_definitions(faceanim_data_files_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(faceanim_data_files_test faceanim)
+
+# say's output folder (issue 13): a full disk (on a tmpfs where mounting is allowed),
+# shards started together, planted symlinks, a folder in the way, an empty --frames.
+faceanim_add_test(faceanim_output_dir_test output_dir_test.cpp LABELS e2e)
+target_link_libraries(faceanim_output_dir_test PRIVATE faceanim_output)
+target_compile_definitions(faceanim_output_dir_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(faceanim_output_dir_test faceanim)
