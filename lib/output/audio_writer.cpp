@@ -15,7 +15,7 @@ void writeWav(const std::filesystem::path& path, const std::vector<std::int16_t>
   std::vector<std::int16_t> all(static_cast<std::size_t>(std::lround(leadInSec * sampleRate)), 0);
   all.insert(all.end(), samples.begin(), samples.end());
   if (lengthSamples > 0) all.resize(lengthSamples, 0);
-  // To ".speech.wav.PID.tmp" (core::temporaryPathFor), then renamed.
+  // To ".speech.wav.PID-RANDOM.tmp" (core::temporaryPathFor), created and locked, then renamed.
   core::writeFileAtomically(path, [&](const std::filesystem::path& tmp) {
     SF_INFO info{};
     info.samplerate = sampleRate;

@@ -131,7 +131,8 @@ std::set<int> prepareOutputDir(const fs::path& dir, ExistingOutput policy,
   // Everything is checked before anything is deleted or written.
   for (const fs::path& p : c.inTheWay) {
     const std::string name = p.filename().string();
-    if (isFrameFileName(name) && frameIndexOf(name) > frameCount)
+    const int index = frameIndexOf(name);
+    if (isFrameFileName(name) && (index < 1 || index > frameCount))
       continue;  // not a name this run writes
     std::error_code ec;
     const fs::file_status st = fs::symlink_status(p, ec);
