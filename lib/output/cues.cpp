@@ -18,6 +18,7 @@ std::optional<CueFormat> cueFormatOf(const std::filesystem::path& path) {
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   if (ext == ".tsv") return CueFormat::kTsv;
   if (ext == ".json") return CueFormat::kJson;
+  if (ext == ".dat") return CueFormat::kDat;
   return std::nullopt;
 }
 
@@ -89,14 +90,49 @@ std::string cuesJson(const std::vector<MouthCue>& cues, double durationSec, cons
   return s;
 }
 
-void writeCues(const std::filesystem::path& path, const std::vector<MouthCue>& cues, double durationSec,
-               const std::string& soundFile) {
+int datFrameOf(double sec, double fps) {
+  // In whole centiseconds first, so 0.29 s at 100 fps is frame 30, not 29.99… → 29.
+  const double centiseconds = std::round(sec * 100.0);
+  return 1 + static_cast<int>(std::floor(fps * centiseconds / 100.0 + 1e-9));
+}
+
+std::string cuesDat(const std::vector<MouthCue>& cues, double fps) {
+  std::string s = "MohoSwitch1\n";
+  int lastFrame = 0;
+  for (const MouthCue& c : cues) {
+    const int frame = datFrameOf(c.startSec, fps);
+    if (frame == lastFrame) continue;  // the frame already shows the cue before
+    s += fmt::format("{} {}\n", frame, c.value);
+    lastFrame = frame;
+  }
+  int endFrame = datFrameOf(cues.empty() ? 0.0 : cues.back().endSec, fps);
+  if (endFrame == lastFrame) ++endFrame;
+  s += fmt::format("{} X\n", endFrame);
+  return s;
+}
+
+void writeCues(const std::filesystem::path& path, const std::vector<MouthCue>& cues,
+               double durationSec, const std::string& soundFile, double fps) {
   const std::optional<CueFormat> format = cueFormatOf(path);
   if (!format) {
-    throw core::InputError(fmt::format(
-        "--cues {}: error: the cue file's extension must be .tsv or .json (Rhubarb's formats)", path.string()));
+    throw core::InputError(
+        fmt::format("--cues {}: error: the cue file's extension must be .tsv, .json or .dat "
+                    "(Rhubarb's formats)",
+                    path.string()));
   }
-  core::writeFileAtomically(path, *format == CueFormat::kTsv ? cuesTsv(cues) : cuesJson(cues, durationSec, soundFile));
+  std::string text;
+  switch (*format) {
+    case CueFormat::kTsv:
+      text = cuesTsv(cues);
+      break;
+    case CueFormat::kJson:
+      text = cuesJson(cues, durationSec, soundFile);
+      break;
+    case CueFormat::kDat:
+      text = cuesDat(cues, fps);
+      break;
+  }
+  core::writeFileAtomically(path, text);
 }
 
 }  // namespace faceanim::output

@@ -21,12 +21,12 @@ struct MouthCue {
   bool operator==(const MouthCue&) const = default;
 };
 
-/// The file formats: Rhubarb's TSV (`start<TAB>shape` lines) and JSON (`metadata`,
-/// `mouthCues`).
-enum class CueFormat { kTsv, kJson };
+/// The file formats: Rhubarb's TSV (`start<TAB>shape` lines), JSON (`metadata`,
+/// `mouthCues`) and DAT (Moho's switch-layer data: `MohoSwitch1`, then `frame shape` lines).
+enum class CueFormat { kTsv, kJson, kDat };
 
-/// The format of a cue file by its extension (".tsv" or ".json", any case); std::nullopt
-/// for anything else.
+/// The format of a cue file by its extension (".tsv", ".json" or ".dat", any case);
+/// std::nullopt for anything else.
 std::optional<CueFormat> cueFormatOf(const std::filesystem::path& path);
 
 /// The Rhubarb shape of one of our letter database's shapes (data/letters.toml), by name:
@@ -56,10 +56,21 @@ std::string cuesTsv(const std::vector<MouthCue>& cues);
 /// "value"}, …]}, times with two decimals. `soundFile` is "" when there is no audio.
 std::string cuesJson(const std::vector<MouthCue>& cues, double durationSec, const std::string& soundFile);
 
+/// The 1-based frame at `fps` that shows time `sec` (a centisecond time, as the cues'):
+/// 1 + floor(fps · sec), as Rhubarb's DAT exporter numbers them.
+int datFrameOf(double sec, double fps);
+
+/// Rhubarb's DAT for Moho (its `--datUsePrestonBlair` off): "MohoSwitch1", then one
+/// `frame shape` line per cue at its start's frame (datFrameOf; a cue that starts in a
+/// frame already given a shape is left out, as Rhubarb does), shapes by
+/// their letters A–H and X, then X at the end's frame (one past the last line's when they
+/// coincide).
+std::string cuesDat(const std::vector<MouthCue>& cues, double fps);
+
 /// Writes the cues to `path` in the format of its extension (cueFormatOf), atomically
-/// (core::writeFileAtomically). core::InputError for another extension, core::IoError when
-/// the file cannot be written.
-void writeCues(const std::filesystem::path& path, const std::vector<MouthCue>& cues, double durationSec,
-               const std::string& soundFile = {});
+/// (core::writeFileAtomically); `fps` numbers the frames of a DAT file. core::InputError
+/// for another extension, core::IoError when the file cannot be written.
+void writeCues(const std::filesystem::path& path, const std::vector<MouthCue>& cues,
+               double durationSec, const std::string& soundFile = {}, double fps = 25.0);
 
 }  // namespace faceanim::output

@@ -119,9 +119,58 @@ TEST(CueFiles, JsonHasRhubarbsFields) {
   EXPECT_NE(text.find("{ \"start\": 0.20, \"end\": 0.27, \"value\": \"D\" }"), std::string::npos) << text;
 }
 
+TEST(CueFiles, DatIsMohoSwitchDataFramedAtTheFps) {
+  // 25 fps: 0.20 s is frame 1 + 5, 0.27 s frame 1 + 6 (6.75 truncated), the end 0.50 s frame 13.
+  const std::vector<MouthCue> cues = {{0.0, 0.2, 'X'}, {0.2, 0.27, 'A'}, {0.27, 0.5, 'D'}};
+  EXPECT_EQ(cuesDat(cues, 25.0), "MohoSwitch1\n1 X\n6 A\n7 D\n13 X\n");
+  // 10 fps: 0.20 s and 0.27 s both fall in frame 3; the first cue of the frame stays.
+  EXPECT_EQ(cuesDat(cues, 10.0), "MohoSwitch1\n1 X\n3 A\n6 X\n");
+}
+
+TEST(CueFiles, DatFramesCountWholeCentiseconds) {
+  EXPECT_EQ(datFrameOf(0.0, 25.0), 1);
+  EXPECT_EQ(datFrameOf(0.29, 100.0), 30);  // not 29.999… → 29
+  EXPECT_EQ(datFrameOf(0.04, 25.0), 2);
+  EXPECT_EQ(datFrameOf(0.039, 25.0), 2);  // 0.04 s in centiseconds
+  EXPECT_EQ(datFrameOf(1.0, 30.0), 31);
+}
+
+TEST(CueFiles, DatEndsOnAFrameOfItsOwn) {
+  // The last cue starts in the end's frame: the closing X goes one frame later.
+  const std::vector<MouthCue> cues = {{0.0, 0.41, 'X'}, {0.41, 0.43, 'C'}};
+  EXPECT_EQ(cuesDat(cues, 25.0), "MohoSwitch1\n1 X\n11 C\n12 X\n");
+}
+
+TEST(CueFiles, DatOfAWholeTextIsSortedAndEndsWithX) {
+  const anim::LetterDatabase letters = bundledLetters();
+  const anim::Timeline tl = timelineOf("Merhaba, benim adım Ayşe.", letters);
+  const std::string dat = cuesDat(mouthCues(tl, letters), 25.0);
+  std::istringstream in(dat);
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "MohoSwitch1");
+  int previous = 0;
+  std::string shape;
+  int lines = 0;
+  while (std::getline(in, line)) {
+    std::istringstream ls(line);
+    int frame = 0;
+    ASSERT_TRUE(ls >> frame >> shape) << line;
+    EXPECT_GT(frame, previous) << line;
+    EXPECT_EQ(shape.size(), 1u);
+    EXPECT_NE(std::string("ABCDEFGHX").find(shape[0]), std::string::npos) << line;
+    previous = frame;
+    ++lines;
+  }
+  EXPECT_GT(lines, 5);
+  EXPECT_EQ(shape, "X");
+  EXPECT_EQ(previous, datFrameOf(roundToCentiseconds(tl.durationSec()), 25.0));
+}
+
 TEST(CueFiles, FormatByExtensionWrittenAtomically) {
   EXPECT_EQ(cueFormatOf("a/cues.tsv"), CueFormat::kTsv);
   EXPECT_EQ(cueFormatOf("cues.JSON"), CueFormat::kJson);
+  EXPECT_EQ(cueFormatOf("moho.Dat"), CueFormat::kDat);
   EXPECT_FALSE(cueFormatOf("cues.txt").has_value());
   EXPECT_FALSE(cueFormatOf("cues").has_value());
   const fs::path dir = fs::temp_directory_path() / ("faceanim_cues_" + std::to_string(::getpid()));
@@ -131,9 +180,12 @@ TEST(CueFiles, FormatByExtensionWrittenAtomically) {
   EXPECT_EQ(core::readFile(dir / "c.tsv"), "0.00\tX\n0.50\tX\n");
   writeCues(dir / "c.json", cues, 0.5);
   EXPECT_EQ(nlohmann::json::parse(core::readFile(dir / "c.json"))["metadata"]["soundFile"], "");
+  writeCues(dir / "c.dat", cues, 0.5, {}, 30.0);
+  EXPECT_EQ(core::readFile(dir / "c.dat"), "MohoSwitch1\n1 X\n16 X\n");
   EXPECT_THROW(writeCues(dir / "c.txt", cues, 0.5), core::InputError);
   EXPECT_FALSE(fs::exists(dir / "c.txt"));
-  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()), 2);  // no temporaries
+  EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator()),
+            3);  // no temporaries
   fs::remove_all(dir);
 }
 
