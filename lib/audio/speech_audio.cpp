@@ -398,6 +398,7 @@ Speech synthesize(const text::Script& script, const anim::TimingModel& timing,
   // espeak-ng's rate is in words per minute, 175 by default, 80–450 in its range.
   const int wpm = static_cast<int>(std::lround(std::clamp(175.0 * options.rate, 80.0, 450.0)));
   espeak_SetParameter(espeakRATE, wpm, 0);
+  espeak_SetParameter(espeakPITCH, std::clamp(options.pitch, 0, 100), 0);
   Collector c;
   collector = &c;
   struct Release {

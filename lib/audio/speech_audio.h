@@ -84,12 +84,14 @@ std::vector<int> matchSounds(std::u32string_view letters, const std::vector<std:
 struct VoiceOptions {
   std::string voice = "tr";  ///< an espeak-ng voice: "tr", or a variant such as "tr+f3"
   double rate = 1.0;         ///< speaking-rate multiplier of espeak-ng's 175 words a minute
+  int pitch = 50;            ///< espeak-ng's base pitch, 0–100 (50 is the voice's own)
 };
 
 /// Speech audio with the time of every letter.
 struct Speech {
   int sampleRate = 0;
-  std::vector<std::int16_t> samples;     ///< mono, 16-bit
+  int channels = 1;                      ///< 1 from espeak-ng; a recording's own count
+  std::vector<std::int16_t> samples;     ///< 16-bit, interleaved when channels > 1
   std::vector<anim::SoundSpan> letters;  ///< one per letter of the script, in order
   /// Words whose letters share the word's span (alignLetters): espeak-ng said them in
   /// sounds that do not match their letters one by one, or not at all.
@@ -102,7 +104,9 @@ struct Speech {
   std::string voice;
   std::string engine;  ///< "espeak-ng 1.51", for the sidecar
   double durationSec() const {
-    return sampleRate > 0 ? static_cast<double>(samples.size()) / sampleRate : 0.0;
+    return sampleRate > 0 && channels > 0
+               ? static_cast<double>(samples.size()) / channels / sampleRate
+               : 0.0;
   }
 };
 

@@ -11,15 +11,16 @@
 namespace faceanim::output {
 
 void writeWav(const std::filesystem::path& path, const std::vector<std::int16_t>& samples, int sampleRate,
-              double leadInSec, std::size_t lengthSamples) {
-  std::vector<std::int16_t> all(static_cast<std::size_t>(std::lround(leadInSec * sampleRate)), 0);
+              double leadInSec, std::size_t lengthSamples, int channels) {
+  const auto perFrame = static_cast<std::size_t>(channels);
+  std::vector<std::int16_t> all(static_cast<std::size_t>(std::lround(leadInSec * sampleRate)) * perFrame, 0);
   all.insert(all.end(), samples.begin(), samples.end());
-  if (lengthSamples > 0) all.resize(lengthSamples, 0);
+  if (lengthSamples > 0) all.resize(lengthSamples * perFrame, 0);
   // To ".speech.wav.PID-RANDOM.tmp" (core::temporaryPathFor), created and locked, then renamed.
   core::writeFileAtomically(path, [&](const std::filesystem::path& tmp) {
     SF_INFO info{};
     info.samplerate = sampleRate;
-    info.channels = 1;
+    info.channels = channels;
     info.format = SF_FORMAT_WAV | SF_FORMAT_PCM_16;
     SNDFILE* f = sf_open(tmp.c_str(), SFM_WRITE, &info);
     if (f == nullptr) {
