@@ -17,6 +17,7 @@
 #include "app/number_option.h"
 #include "app/script_input.h"
 #include "audio/speech_audio.h"
+#include "audio/voice_file.h"
 #include "core/error.h"
 #include "core/utf8.h"
 #include "output/cues.h"
@@ -35,8 +36,9 @@ struct PlanOptions {
   double rate = 1.0;
   bool audio = false;
   std::string voice = "tr";
+  std::string voiceFile;  ///< --voice-file REC: the timing say --voice-file would use
   std::string interpolation = "smooth";
-  std::string cues;  ///< --cues FILE: Rhubarb mouth cues (.tsv or .json)
+  std::string cues;  ///< --cues FILE: Rhubarb mouth cues (.tsv, .json or .dat)
 };
 
 anim::Interpolation interpolationOf(const PlanOptions& o) {
@@ -183,8 +185,12 @@ void printTable(const anim::Timeline& tl, const PlanOptions& o) {
 }
 
 void runPlan(const PlanOptions& o, int& status) {
+  if (o.audio && !o.voiceFile.empty())
+    throw core::InputError(
+        "faceanim plan: error: --voice-file and --audio exclude each other: the recording is the voice "
+        "(--audio would say the text with espeak-ng instead)");
   if (!o.cues.empty() && !output::cueFormatOf(o.cues))
-    throw core::InputError(fmt::format("faceanim plan: error: --cues {}: expected a .tsv or .json file", o.cues));
+    throw core::InputError(fmt::format("faceanim plan: error: --cues {}: expected a .tsv, .json or .dat file", o.cues));
   core::Diagnostics diags;
   const text::Script script = loadInputScript(o.input, o.expressions, diags);
   if (diags.hasErrors()) {
@@ -207,9 +213,14 @@ void runPlan(const PlanOptions& o, int& status) {
     audio::warnUnmatched(speech, warnings);
     warnings.print(std::cerr);
     alignment = std::move(speech.letters);
+  } else if (!o.voiceFile.empty()) {
+    core::Diagnostics warnings;  // unmatched words, a recording that does not fit the text
+    audio::Speech speech = audio::speechFromRecording(script, timing, o.voiceFile, warnings);
+    warnings.print(std::cerr);
+    alignment = std::move(speech.letters);
   }
   const anim::Timeline tl = anim::buildTimeline(script, timing, alignment);
-  if (!o.cues.empty()) output::writeCues(o.cues, output::mouthCues(tl, letters), tl.durationSec());
+  if (!o.cues.empty()) output::writeCues(o.cues, output::mouthCues(tl, letters), tl.durationSec(), {}, o.fps);
   if (o.json) {
     printJson(tl, o);
   } else {
@@ -265,8 +276,10 @@ void addPlanCommand(CLI::App& app, int& status) {
                   "letter database, for its durations and closure letters (default: data/letters.toml)");
   cmd->add_flag("--audio", opts->audio, "time the letters by espeak-ng's voice, as say --audio does");
   cmd->add_option("--voice", opts->voice, "espeak-ng voice for --audio (default tr)")->needs("--audio");
+  cmd->add_option("--voice-file", opts->voiceFile,
+                  "time the letters by a recording of the text, as say --voice-file does; excludes --audio");
   cmd->add_option("--cues", opts->cues,
-                  "also write the mouth cues to FILE in Rhubarb Lip Sync's format: .tsv or .json (docs/cues.md)");
+                  "also write the mouth cues to FILE in Rhubarb Lip Sync's format: .tsv, .json or .dat (Moho; frames at --fps) (docs/cues.md)");
   // main() sets the exit-code table as the footer string; this text comes before it.
   cmd->footer([] {
     return "Parse an input text like 'faceanim check' and print its keyframe schedule: one\n"

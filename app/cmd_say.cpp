@@ -20,6 +20,7 @@
 #include "app/commands.h"
 #include "app/number_option.h"
 #include "audio/speech_audio.h"
+#include "audio/voice_file.h"
 #include "cli/interrupt.h"
 #include "cli/progress.h"
 #include "output/audio_writer.h"
@@ -63,12 +64,13 @@ struct SayOptions {
   bool alpha = false;
   bool audio = false;
   std::string voice = "tr";
+  std::string voiceFile;  ///< --voice-file REC: a recording of the text times the mouth
   double rate = 1.0;
   std::uint64_t seed = anim::kDefaultLifeSeed;
   bool still = false;
   std::string interpolation = "smooth";
   std::string exportObj;  ///< --export-obj DIR: an OBJ per frame and states.json
-  std::string cues;  ///< --cues FILE: Rhubarb mouth cues (.tsv or .json)
+  std::string cues;  ///< --cues FILE: Rhubarb mouth cues (.tsv, .json or .dat)
 };
 
 /// "A-B" (1-based, inclusive) or "N", within 1..count.
@@ -96,8 +98,12 @@ void runSay(const SayOptions& o) {
   cli::Progress progress(cli::Progress::detect(stderr, o.quiet));
   if (o.resume && o.overwrite)
     throw core::InputError("faceanim say: error: --resume and --overwrite exclude each other");
+  if (o.audio && !o.voiceFile.empty())
+    throw core::InputError(
+        "faceanim say: error: --voice-file and --audio exclude each other: the recording is the voice "
+        "(--audio would say the text with espeak-ng instead)");
   if (!o.cues.empty() && !output::cueFormatOf(o.cues))
-    throw core::InputError(fmt::format("faceanim say: error: --cues {}: expected a .tsv or .json file", o.cues));
+    throw core::InputError(fmt::format("faceanim say: error: --cues {}: expected a .tsv, .json or .dat file", o.cues));
   const output::ImageFormat format = o.format == "exr" ? output::ImageFormat::kExr : output::ImageFormat::kPng;
 
   // Everything that can be wrong with the input is found before anything is written.
@@ -138,6 +144,12 @@ void runSay(const SayOptions& o) {
     core::Diagnostics warnings;  // words whose letters share their span
     audio::warnUnmatched(*speech, warnings);
     if (!o.quiet) warnings.print(std::cerr);
+  } else if (!o.voiceFile.empty()) {
+    // A recording of the text: aligned with espeak-ng's rendition, whose letter times are known.
+    progress.stage(fmt::format("aligning {} with the text", o.voiceFile));
+    core::Diagnostics warnings;  // unmatched words, a recording that does not fit the text
+    speech = audio::speechFromRecording(script, timing, o.voiceFile, warnings);
+    if (!o.quiet) warnings.print(std::cerr);
   }
   progress.stage("planning the timeline");
   // Frames on demand: only the rendered ones and, one at a time, the sidecar's.
@@ -169,7 +181,11 @@ void runSay(const SayOptions& o) {
   settings["fps"] = o.fps;
   settings["frame_count"] = frameCount;
   // The voice and espeak-ng's version: an upgrade times the letters differently.
-  settings["audio"] = speech ? nlohmann::json(o.voice + " (" + speech->engine + ")") : nlohmann::json(false);
+  settings["audio"] = !speech ? nlohmann::json(false)
+                     : o.voiceFile.empty()
+                         ? nlohmann::json(o.voice + " (" + speech->engine + ")")
+                         : nlohmann::json(fmt::format("recording {} (fnv1a {}; {})", speech->voice,
+                                                      fileFingerprint(o.voiceFile), speech->engine));
   settings["rate"] = o.rate;
   // The blinks, gaze and head motion (anim/life.h): shards must agree on them.
   settings["seed"] = o.seed;
@@ -253,11 +269,13 @@ void runSay(const SayOptions& o) {
     // It lasts exactly as long as the frames: frame_count / fps, padded with silence.
     const double offsetSec = timing.leadInSec;
     const std::size_t lengthSamples = output::samplesForFrames(frameCount, o.fps, speech->sampleRate);
-    output::writeWav(dir / output::kAudioName, speech->samples, speech->sampleRate, offsetSec, lengthSamples);
+    output::writeWav(dir / output::kAudioName, speech->samples, speech->sampleRate, offsetSec, lengthSamples,
+                     speech->channels);
     sidecar.audio = {{"file", std::string(output::kAudioName)},
                      {"voice", speech->voice},
                      {"engine", speech->engine},
                      {"sample_rate", speech->sampleRate},
+                     {"channels", speech->channels},
                      {"offset_s", offsetSec},
                      {"duration_s", static_cast<double>(lengthSamples) / speech->sampleRate}};
   }
@@ -272,7 +290,7 @@ void runSay(const SayOptions& o) {
     const anim::Timeline timeline =
         anim::buildTimeline(script, timing, speech ? speech->letters : std::vector<anim::SoundSpan>{});
     output::writeCues(o.cues, output::mouthCues(timeline, in.letters), timeline.durationSec(),
-                      speech ? fs::absolute(dir / output::kAudioName).string() : std::string());
+                      speech ? fs::absolute(dir / output::kAudioName).string() : std::string(), o.fps);
   }
   output::removeRunRecord(dir);
   // The frames this run rendered (a --frames or --resume run renders only some).
@@ -320,6 +338,9 @@ void addSayCommand(CLI::App& app, int& status) {
                 "also say the text with espeak-ng into DIR/speech.wav and time the mouth by that voice");
   cmd->add_option("--voice", opts->voice, "espeak-ng voice for --audio (default tr; e.g. tr+f3, tr+m3)")
       ->needs("--audio");
+  cmd->add_option("--voice-file", opts->voiceFile,
+                  "time the mouth by a recording of the text (any rate and channels libsndfile reads), "
+                  "copied to DIR/speech.wav; excludes --audio");
   addNumberOption(
       cmd, "--seed", opts->seed,
       "seed of the blinks, gaze and head motion: the same seed gives the same motion (default 1)",
@@ -329,7 +350,7 @@ void addSayCommand(CLI::App& app, int& status) {
                   "also write DIR/frame_00001.obj … (the frames' numbers and --frames range, one DIR/face.mtl) "
                   "and DIR/states.json, the face state of every frame");
   cmd->add_option("--cues", opts->cues,
-                  "also write the mouth cues to FILE in Rhubarb Lip Sync's format: .tsv or .json (docs/cues.md)");
+                  "also write the mouth cues to FILE in Rhubarb Lip Sync's format: .tsv, .json or .dat (Moho; frames at --fps) (docs/cues.md)");
   cmd->add_flag("--quiet", opts->quiet, "no progress output");
   cmd->add_flag("--overwrite", opts->overwrite, "replace the frames of an earlier run in the folder");
   cmd->add_flag("--resume", opts->resume,

@@ -41,7 +41,8 @@ WarpPath dtwInWindow(const Features& x, const Features& y, const std::vector<Row
       } else {
         if (i > 0 && j > 0) best = std::min(best, cell(i - 1, j - 1) + 2.0 * d);
         if (i > 0) best = std::min(best, cell(i - 1, j) + d);
-        if (j > 0 && j > window[i].lo) best = std::min(best, acc[offset[i] + (j - 1 - window[i].lo)] + d);
+        if (j > 0 && j > window[i].lo)
+          best = std::min(best, acc[offset[i] + (j - 1 - window[i].lo)] + d);
       }
       acc[offset[i] + (j - window[i].lo)] = best;
     }

@@ -99,7 +99,8 @@ Warped warpedPair(std::size_t n) {
     // Where u crosses i, interpolated between the two frames around it.
     const auto it = std::lower_bound(u.begin(), u.end(), static_cast<double>(i));
     const std::size_t j = std::min<std::size_t>(static_cast<std::size_t>(it - u.begin()), m - 1);
-    const double f = j > 0 && u[j] > u[j - 1] ? (u[j] - static_cast<double>(i)) / (u[j] - u[j - 1]) : 0.0;
+    const double f =
+        j > 0 && u[j] > u[j - 1] ? (u[j] - static_cast<double>(i)) / (u[j] - u[j - 1]) : 0.0;
     w.truth.push_back(static_cast<double>(j) - std::clamp(f, 0.0, 1.0));
   }
   return w;
@@ -110,7 +111,8 @@ TEST(Dtw, MultiResolutionRecoversAKnownWarp) {
   const WarpPath p = dtw(oneDim(w.x), oneDim(w.y), 16);
   const WarpMap map(p, 1.0);  // one "second" per frame
   double worst = 0.0;
-  for (std::size_t i = 10; i + 10 < w.x.size(); ++i) worst = std::max(worst, std::abs(map(static_cast<double>(i)) - w.truth[i]));
+  for (std::size_t i = 10; i + 10 < w.x.size(); ++i)
+    worst = std::max(worst, std::abs(map(static_cast<double>(i)) - w.truth[i]));
   EXPECT_LT(worst, 3.0);  // frames
 }
 
@@ -133,11 +135,11 @@ TEST(WarpMap, MeansOfRowsInterpolatedBetweenFrames) {
   // Frame 0 → b 0; frame 1 → b 2 and 3 (mean 2.5); frame 2 → b 5.
   const WarpPath p = {{0, 0, 0}, {0, 1, 0}, {1, 2, 0}, {1, 3, 0}, {2, 4, 0}, {2, 5, 0}};
   const WarpMap map(p, 0.01);
-  EXPECT_NEAR(map(0.0), 0.005, 1e-12);   // frame 0: b 0 and 1
-  EXPECT_NEAR(map(0.01), 0.025, 1e-12);  // frame 1: 2.5 frames
-  EXPECT_NEAR(map(0.015), 0.035, 1e-12); // halfway between 2.5 and 4.5
+  EXPECT_NEAR(map(0.0), 0.005, 1e-12);    // frame 0: b 0 and 1
+  EXPECT_NEAR(map(0.01), 0.025, 1e-12);   // frame 1: 2.5 frames
+  EXPECT_NEAR(map(0.015), 0.035, 1e-12);  // halfway between 2.5 and 4.5
   EXPECT_NEAR(map(0.02), 0.045, 1e-12);
-  EXPECT_NEAR(map(1.0), 0.045, 1e-12);   // clamped at the end
+  EXPECT_NEAR(map(1.0), 0.045, 1e-12);  // clamped at the end
   double last = -1.0;
   for (double t = 0.0; t < 0.03; t += 0.001) {
     EXPECT_GE(map(t), last);

@@ -33,8 +33,12 @@ void fft(std::vector<std::complex<double>>& x) {
   }
 }
 
-double hzToMel(double hz) { return 2595.0 * std::log10(1.0 + hz / 700.0); }
-double melToHz(double mel) { return 700.0 * (std::pow(10.0, mel / 2595.0) - 1.0); }
+double hzToMel(double hz) {
+  return 2595.0 * std::log10(1.0 + hz / 700.0);
+}
+double melToHz(double mel) {
+  return 700.0 * (std::pow(10.0, mel / 2595.0) - 1.0);
+}
 
 std::vector<std::vector<double>> melFilterbank(std::size_t fftSize, double sampleRate, int bands,
                                                double minHz, double maxHz) {
@@ -44,7 +48,8 @@ std::vector<std::vector<double>> melFilterbank(std::size_t fftSize, double sampl
   const double lo = hzToMel(minHz), hi = hzToMel(maxHz);
   for (std::size_t e = 0; e < edgeHz.size(); ++e)
     edgeHz[e] = melToHz(lo + (hi - lo) * static_cast<double>(e) / static_cast<double>(bands + 1));
-  std::vector<std::vector<double>> filters(static_cast<std::size_t>(bands), std::vector<double>(bins, 0.0));
+  std::vector<std::vector<double>> filters(static_cast<std::size_t>(bands),
+                                           std::vector<double>(bins, 0.0));
   for (std::size_t b = 0; b < filters.size(); ++b) {
     const double left = edgeHz[b], centre = edgeHz[b + 1], right = edgeHz[b + 2];
     for (std::size_t k = 0; k < bins; ++k) {
@@ -65,7 +70,8 @@ std::vector<double> dct2(const std::vector<double>& x, std::size_t count) {
   for (std::size_t k = 0; k < count; ++k) {
     double sum = 0.0;
     for (std::size_t i = 0; i < x.size(); ++i)
-      sum += x[i] * std::cos(std::numbers::pi * static_cast<double>(k) * (static_cast<double>(i) + 0.5) / n);
+      sum += x[i] * std::cos(std::numbers::pi * static_cast<double>(k) *
+                             (static_cast<double>(i) + 0.5) / n);
     c[k] = sum * std::sqrt((k == 0 ? 1.0 : 2.0) / n);
   }
   return c;
@@ -81,10 +87,13 @@ Features mfcc(const std::vector<float>& samples, double sampleRate, const Featur
       melFilterbank(fftSize, sampleRate, options.melBands, options.minHz * options.warp, maxHz);
   std::vector<double> hann(window);
   for (std::size_t i = 0; i < window; ++i)
-    hann[i] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * static_cast<double>(i) / static_cast<double>(window));
+    hann[i] = 0.5 - 0.5 * std::cos(2.0 * std::numbers::pi * static_cast<double>(i) /
+                                   static_cast<double>(window));
 
   const std::size_t frames =
-      samples.empty() ? 0 : static_cast<std::size_t>(std::floor(static_cast<double>(samples.size() - 1) / hop)) + 1;
+      samples.empty()
+          ? 0
+          : static_cast<std::size_t>(std::floor(static_cast<double>(samples.size() - 1) / hop)) + 1;
   const std::size_t nc = options.coefficients;
   Features f;
   f.frames = frames;
@@ -100,9 +109,11 @@ Features mfcc(const std::vector<float>& samples, double sampleRate, const Featur
   std::vector<std::complex<double>> buf(fftSize);
   std::vector<double> logMel(filters.size());
   for (std::size_t t = 0; t < frames; ++t) {
-    const long long first = std::llround(static_cast<double>(t) * hop) - static_cast<long long>(window / 2);
+    const long long first =
+        std::llround(static_cast<double>(t) * hop) - static_cast<long long>(window / 2);
     std::fill(buf.begin(), buf.end(), std::complex<double>());
-    for (std::size_t i = 0; i < window; ++i) buf[i] = at(first + static_cast<long long>(i)) * hann[i];
+    for (std::size_t i = 0; i < window; ++i)
+      buf[i] = at(first + static_cast<long long>(i)) * hann[i];
     fft(buf);
     for (std::size_t b = 0; b < filters.size(); ++b) {
       double e = 0.0;

@@ -36,7 +36,7 @@ struct FeatureOptions {
   double windowSec = 0.025;  ///< Hann window
   int melBands = 26;
   double minHz = 100.0;
-  double maxHz = 7000.0;  ///< lowered to the Nyquist frequency of a slower rate
+  double maxHz = 7000.0;          ///< lowered to the Nyquist frequency of a slower rate
   std::size_t coefficients = 13;  ///< c0 … c12
   bool deltas = true;             ///< append the first differences (±2 frames)
   /// Vocal tract length normalisation: the filterbank's frequencies times this (a longer
@@ -58,7 +58,8 @@ struct Features {
 /// signal is taken as silent beyond its ends), with deltas if asked, then every dimension
 /// normalised to mean 0 and variance 1 over the utterance (cepstral mean and variance
 /// normalisation: the voice, the microphone and the level drop out).
-Features mfcc(const std::vector<float>& samples, double sampleRate, const FeatureOptions& options = {});
+Features mfcc(const std::vector<float>& samples, double sampleRate,
+              const FeatureOptions& options = {});
 
 /// Mixes interleaved frames of `channels` channels to mono (their mean).
 std::vector<float> mixToMono(const std::vector<float>& interleaved, int channels);

@@ -22,7 +22,8 @@ TEST(Fft, MatchesTheDefinitionOfTheDft) {
   for (std::size_t k = 0; k < n; ++k) {
     std::complex<double> sum;
     for (std::size_t t = 0; t < n; ++t)
-      sum += x[t] * std::polar(1.0, -2.0 * std::numbers::pi * static_cast<double>(k * t) / static_cast<double>(n));
+      sum += x[t] * std::polar(1.0, -2.0 * std::numbers::pi * static_cast<double>(k * t) /
+                                        static_cast<double>(n));
     EXPECT_NEAR(std::abs(X[k] - sum), 0.0, 1e-9) << "bin " << k;
   }
 }
@@ -52,7 +53,8 @@ TEST(MelFilterbank, NeighboursSumToOneBetweenTheOuterCentres) {
   const auto filters = melFilterbank(fftSize, rate, bands, lo, hi);
   ASSERT_EQ(filters.size(), static_cast<std::size_t>(bands));
   const double firstCentre = melToHz(hzToMel(lo) + (hzToMel(hi) - hzToMel(lo)) / (bands + 1));
-  const double lastCentre = melToHz(hzToMel(lo) + (hzToMel(hi) - hzToMel(lo)) * bands / (bands + 1));
+  const double lastCentre =
+      melToHz(hzToMel(lo) + (hzToMel(hi) - hzToMel(lo)) * bands / (bands + 1));
   int checked = 0;
   for (std::size_t k = 0; k <= fftSize / 2; ++k) {
     const double hz = static_cast<double>(k) * rate / fftSize;
@@ -71,7 +73,9 @@ TEST(MelFilterbank, NeighboursSumToOneBetweenTheOuterCentres) {
   }
   EXPECT_GT(checked, 250);
   // Centres rise in Hz, so the bands widen: the last covers more bins than the first.
-  auto width = [](const std::vector<double>& f) { return std::count_if(f.begin(), f.end(), [](double w) { return w > 0; }); };
+  auto width = [](const std::vector<double>& f) {
+    return std::count_if(f.begin(), f.end(), [](double w) { return w > 0; });
+  };
   EXPECT_GT(width(filters.back()), 4 * width(filters.front()));
 }
 
@@ -103,7 +107,8 @@ std::vector<float> voiceLike(double rate, double seconds, double level = 0.3) {
     double v = 0.0;
     for (int h = 1; h * 120.0 < 5000.0; ++h) {
       const double f = h * 120.0;
-      const double gain = 1.0 / (1.0 + std::pow((f - f1) / 150.0, 2)) + 0.5 / (1.0 + std::pow((f - f2) / 200.0, 2));
+      const double gain =
+          1.0 / (1.0 + std::pow((f - f1) / 150.0, 2)) + 0.5 / (1.0 + std::pow((f - f2) / 200.0, 2));
       v += gain * std::sin(2.0 * std::numbers::pi * f * t);
     }
     s[i] = static_cast<float>(level * v / 4.0);
@@ -131,7 +136,8 @@ double meanDistance(const Features& a, const Features& b) {
   const std::size_t n = std::min(a.frames, b.frames);
   for (std::size_t t = 0; t < n; ++t) {
     double s = 0.0;
-    for (std::size_t k = 0; k < a.dims; ++k) s += double{a.row(t)[k] - b.row(t)[k]} * double{a.row(t)[k] - b.row(t)[k]};
+    for (std::size_t k = 0; k < a.dims; ++k)
+      s += double{a.row(t)[k] - b.row(t)[k]} * double{a.row(t)[k] - b.row(t)[k]};
     d += std::sqrt(s);
   }
   return d / static_cast<double>(n);
@@ -149,7 +155,8 @@ TEST(Mfcc, TheLevelAndTheSampleRateDropOut) {
   const double vowels = meanDistance(base, [&] {
     Features shifted = base;
     for (std::size_t t = 0; t < base.frames; ++t)
-      std::copy(base.row((t + 70) % base.frames), base.row((t + 70) % base.frames) + base.dims, shifted.row(t));
+      std::copy(base.row((t + 70) % base.frames), base.row((t + 70) % base.frames) + base.dims,
+                shifted.row(t));
     return shifted;
   }());
   EXPECT_LT(sameLevel, 0.1 * vowels) << sameLevel << " vs " << vowels;

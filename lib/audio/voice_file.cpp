@@ -5,8 +5,8 @@
 
 #include <algorithm>
 #include <array>
-#include <limits>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include "audio/dtw.h"
@@ -23,8 +23,8 @@ constexpr double kMinWarp = 0.8, kMaxWarp = 1.4, kWarpStep = 0.1;
 
 Recording readRecording(const std::filesystem::path& path) {
   const auto fail = [&](const std::string& reason) {
-    return core::IoError(fmt::format("{}: error: cannot read the recording: {}", path.string(), reason), path,
-                         reason);
+    return core::IoError(fmt::format("cannot read the recording {}: {}", path.string(), reason),
+                         path, reason);
   };
   SF_INFO info{};
   SNDFILE* f = sf_open(path.c_str(), SFM_READ, &info);
@@ -47,8 +47,8 @@ Recording readRecording(const std::filesystem::path& path) {
 
 RecordingAlignment alignRecording(const std::vector<float>& reference, double referenceRate,
                                   const std::vector<anim::SoundSpan>& referenceLetters,
-                                  const std::vector<SpokenText::Word>& words, const std::vector<float>& recording,
-                                  double recordingRate) {
+                                  const std::vector<SpokenText::Word>& words,
+                                  const std::vector<float>& recording, double recordingRate) {
   FeatureOptions fo;
   // Both signals through the same band: below the lower of the two Nyquist frequencies,
   // with room for the widest warp.
@@ -81,7 +81,8 @@ RecordingAlignment alignRecording(const std::vector<float>& reference, double re
   const WarpMap map(path, fo.hopSec);
 
   out.letters.reserve(referenceLetters.size());
-  for (const anim::SoundSpan& s : referenceLetters) out.letters.push_back({map(s.startSec), map(s.endSec)});
+  for (const anim::SoundSpan& s : referenceLetters)
+    out.letters.push_back({map(s.startSec), map(s.endSec)});
 
   // Per word, the mean distance of the steps whose reference frame lies in the word.
   std::vector<double> sum(words.size(), 0.0), count(words.size(), 0.0);
@@ -106,7 +107,8 @@ RecordingAlignment alignRecording(const std::vector<float>& reference, double re
   }
   double median = 0.0;
   if (!within.empty()) {
-    std::nth_element(within.begin(), within.begin() + static_cast<std::ptrdiff_t>(within.size() / 2), within.end());
+    std::nth_element(within.begin(),
+                     within.begin() + static_cast<std::ptrdiff_t>(within.size() / 2), within.end());
     median = within[within.size() / 2];
   }
   out.wordCost.resize(words.size(), 0.0);
@@ -135,33 +137,40 @@ Speech speechFromRecording(const text::Script& script, const anim::TimingModel& 
   warnUnmatched(reference, warnings);
   const SpokenText text = spokenText(script);
   std::vector<float> ref(reference.samples.size());
-  for (std::size_t i = 0; i < ref.size(); ++i) ref[i] = static_cast<float>(reference.samples[i]) / 32768.0f;
+  for (std::size_t i = 0; i < ref.size(); ++i)
+    ref[i] = static_cast<float>(reference.samples[i]) / 32768.0f;
   const RecordingAlignment aligned =
       alignRecording(ref, reference.sampleRate, reference.letters, text.words,
                      mixToMono(rec.samples, rec.channels), rec.sampleRate);
   if (const std::optional<std::size_t> w = worstWord(aligned)) {
     const SpokenText::Word& wd = text.words[*w];
     std::string word;
-    for (std::size_t i = 0; i < wd.letterCount; ++i) core::appendUtf8(word, text.letters[wd.firstLetter + i]);
+    for (std::size_t i = 0; i < wd.letterCount; ++i)
+      core::appendUtf8(word, text.letters[wd.firstLetter + i]);
     warnings.warning(
-        wd.loc, aligned.meanDistance >= kMismatchDistance
-                    ? fmt::format("the recording {} does not seem to say this text (mean distance {:.1f} from "
-                                  "espeak-ng's rendition; a reading of the text is below {}): \"{}\" fits worst; "
-                                  "the mouth will not follow it",
-                                  path.string(), aligned.meanDistance, kMismatchDistance, word)
-                    : fmt::format("the recording {} does not seem to say \"{}\" here (it fits {:.1f} times worse "
-                                  "than the text's typical word); the mouth may be off around it",
-                                  path.string(), word, aligned.wordCost[*w]));
+        wd.loc,
+        aligned.meanDistance >= kMismatchDistance
+            ? fmt::format(
+                  "the recording {} does not seem to say this text (mean distance {:.1f} from "
+                  "espeak-ng's rendition; a reading of the text is below {}): \"{}\" fits worst; "
+                  "the mouth will not follow it",
+                  path.string(), aligned.meanDistance, kMismatchDistance, word)
+            : fmt::format(
+                  "the recording {} does not seem to say \"{}\" here (it fits {:.1f} times worse "
+                  "than the text's typical word); the mouth may be off around it",
+                  path.string(), word, aligned.wordCost[*w]));
   }
   Speech s;
   s.sampleRate = rec.sampleRate;
   s.channels = rec.channels;
   s.samples.resize(rec.samples.size());
   for (std::size_t i = 0; i < rec.samples.size(); ++i)
-    s.samples[i] = static_cast<std::int16_t>(std::lround(std::clamp(rec.samples[i], -1.0f, 1.0f) * 32767.0f));
+    s.samples[i] =
+        static_cast<std::int16_t>(std::lround(std::clamp(rec.samples[i], -1.0f, 1.0f) * 32767.0f));
   s.letters = aligned.letters;
   s.voice = path.filename().string();
-  s.engine = fmt::format("a recording aligned with {}, voice {}", reference.engine, reference.voice);
+  s.engine =
+      fmt::format("a recording aligned with {}, voice {}", reference.engine, reference.voice);
   return s;
 }
 

@@ -23,12 +23,16 @@ struct Recording {
   int sampleRate = 0;
   int channels = 0;
   std::vector<float> samples;  ///< interleaved, full scale ±1
-  std::size_t frameCount() const { return channels > 0 ? samples.size() / static_cast<std::size_t>(channels) : 0; }
-  double durationSec() const { return sampleRate > 0 ? static_cast<double>(frameCount()) / sampleRate : 0.0; }
+  std::size_t frameCount() const {
+    return channels > 0 ? samples.size() / static_cast<std::size_t>(channels) : 0;
+  }
+  double durationSec() const {
+    return sampleRate > 0 ? static_cast<double>(frameCount()) / sampleRate : 0.0;
+  }
 };
 
 /// Reads every sample of `path` with libsndfile (WAV, FLAC, Ogg, AIFF, … whatever it
-/// reads). core::IoError "REC: error: cannot read the recording: REASON" (libsndfile's
+/// reads). core::IoError "cannot read the recording REC: REASON" (libsndfile's
 /// reason) when it cannot open or decode it, or when it holds no samples.
 Recording readRecording(const std::filesystem::path& path);
 
@@ -55,8 +59,8 @@ struct RecordingAlignment {
 /// least mean distance kept.
 RecordingAlignment alignRecording(const std::vector<float>& reference, double referenceRate,
                                   const std::vector<anim::SoundSpan>& referenceLetters,
-                                  const std::vector<SpokenText::Word>& words, const std::vector<float>& recording,
-                                  double recordingRate);
+                                  const std::vector<SpokenText::Word>& words,
+                                  const std::vector<float>& recording, double recordingRate);
 
 /// When alignRecording's result is warned about (docs/audio.md, "When the recording does
 /// not match"): a word whose cost is this many times the median …

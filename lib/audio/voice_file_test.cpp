@@ -4,17 +4,17 @@
 
 #include "audio/voice_file.h"
 
+#include <fmt/format.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <sndfile.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cstdlib>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <fmt/format.h>
 #include <iostream>
 #include <string>
 #include <vector>
@@ -38,7 +38,8 @@ const anim::TimingModel& timing() {
 
 text::Script load(const fs::path& path) {
   core::Diagnostics diags;
-  const anim::ExpressionDatabase db = anim::ExpressionDatabase::load(anim::ExpressionDatabase::defaultPath());
+  const anim::ExpressionDatabase db =
+      anim::ExpressionDatabase::load(anim::ExpressionDatabase::defaultPath());
   text::Script s = text::loadScript(path, db.catalogue(), diags);
   EXPECT_FALSE(diags.hasErrors());
   return s;
@@ -81,14 +82,18 @@ Errors measure(const text::Script& script, const VoiceOptions& voice) {
   std::sort(ms.begin(), ms.end());
   Errors e;
   e.medianMs = ms[ms.size() / 2];
-  e.p95Ms = ms[std::min(ms.size() - 1, static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(ms.size()))) - 1)];
+  e.p95Ms =
+      ms[std::min(ms.size() - 1,
+                  static_cast<std::size_t>(std::ceil(0.95 * static_cast<double>(ms.size()))) - 1)];
   e.maxMs = ms.back();
   e.worst = worstWord(a);
   e.worstCost = *std::max_element(a.wordCost.begin(), a.wordCost.end());
   e.meanDistance = a.meanDistance;
-  std::cout << fmt::format("{} letters, {} at {:.0f} wpm, pitch {}: median {:.1f} ms, p95 {:.1f} ms, max {:.1f} ms; worst word {:.2f}, mean distance {:.2f}\n",
-                           ms.size(), voice.voice, 175.0 * voice.rate, voice.pitch, e.medianMs, e.p95Ms, e.maxMs,
-                           e.worstCost, e.meanDistance);
+  std::cout << fmt::format(
+      "{} letters, {} at {:.0f} wpm, pitch {}: median {:.1f} ms, p95 {:.1f} ms, max {:.1f} ms; "
+      "worst word {:.2f}, mean distance {:.2f}\n",
+      ms.size(), voice.voice, 175.0 * voice.rate, voice.pitch, e.medianMs, e.p95Ms, e.maxMs,
+      e.worstCost, e.meanDistance);
   return e;
 }
 
@@ -100,7 +105,8 @@ constexpr bool kSanitized = false;
 #endif
 
 text::Script paragraph() {
-  if (kSanitized) return parse("Dün akşam kapının önünde küçük bir kedi buldum. Çok üşümüştü ve açtı.");
+  if (kSanitized)
+    return parse("Dün akşam kapının önünde küçük bir kedi buldum. Çok üşümüştü ve açtı.");
   return load("examples/paragraph.txt");
 }
 
@@ -137,22 +143,26 @@ TEST(RecordedVoice, ParagraphMaleFast) {
 
 TEST(RecordedVoice, AnotherTextNamesTheWordThatDoesNotFit) {
   // The recording says another middle sentence than the text.
-  const text::Script text = parse("Merhaba, nasılsın? Bugün hava çok güzel. Yarın denize gideceğiz.");
-  const text::Script said = parse("Merhaba, nasılsın? Kitabımı okulda unuttum. Yarın denize gideceğiz.");
+  const text::Script text =
+      parse("Merhaba, nasılsın? Bugün hava çok güzel. Yarın denize gideceğiz.");
+  const text::Script said =
+      parse("Merhaba, nasılsın? Kitabımı okulda unuttum. Yarın denize gideceğiz.");
   const Speech reference = synthesize(text, timing());
   const Speech recording = synthesize(said, timing(), kFemaleSlow);
   const SpokenText spoken = spokenText(text);
-  const RecordingAlignment a = alignRecording(toFloat(reference.samples), reference.sampleRate, reference.letters,
-                                              spoken.words, toFloat(recording.samples), recording.sampleRate);
+  const RecordingAlignment a =
+      alignRecording(toFloat(reference.samples), reference.sampleRate, reference.letters,
+                     spoken.words, toFloat(recording.samples), recording.sampleRate);
   const std::optional<std::size_t> w = worstWord(a);
   ASSERT_TRUE(w.has_value());
   EXPECT_LT(a.meanDistance, kMismatchDistance);  // most of it fits
-  EXPECT_GE(*w, 2u);  // bugün hava çok güzel
+  EXPECT_GE(*w, 2u);                             // bugün hava çok güzel
   EXPECT_LE(*w, 5u);
 }
 
 fs::path tempDir(const std::string& test) {
-  const fs::path d = fs::temp_directory_path() / fmt::format("faceanim_voice_file_{}_{}", ::getpid(), test);
+  const fs::path d =
+      fs::temp_directory_path() / fmt::format("faceanim_voice_file_{}_{}", ::getpid(), test);
   fs::create_directories(d);
   return d;
 }
@@ -168,7 +178,8 @@ void writeFile(const fs::path& p, const std::vector<std::int16_t>& mono, int rat
   ASSERT_NE(f, nullptr) << sf_strerror(nullptr);
   std::vector<std::int16_t> frames;
   for (std::int16_t s : mono)
-    for (int c = 0; c < channels; ++c) frames.push_back(static_cast<std::int16_t>(c == 0 ? s : s / 2));
+    for (int c = 0; c < channels; ++c)
+      frames.push_back(static_cast<std::int16_t>(c == 0 ? s : s / 2));
   sf_writef_short(f, frames.data(), static_cast<sf_count_t>(mono.size()));
   sf_close(f);
 }
@@ -201,14 +212,13 @@ TEST(RecordedVoice, AStereoFileAt22kHzIsReadAndAligned) {
 
 TEST(RecordedVoice, AFileLibsndfileCannotReadIsAnIoErrorWithThePath) {
   const fs::path dir = tempDir("unreadable");
-  {
-    std::ofstream(dir / "notes.wav") << "not a sound file";
-  }
+  { std::ofstream(dir / "notes.wav") << "not a sound file"; }
   try {
     readRecording(dir / "notes.wav");
     FAIL() << "no error";
   } catch (const core::IoError& e) {
-    EXPECT_THAT(e.what(), HasSubstr((dir / "notes.wav").string() + ": error: cannot read the recording: "));
+    EXPECT_THAT(e.what(),
+                HasSubstr("cannot read the recording " + (dir / "notes.wav").string() + ": "));
     EXPECT_EQ(e.path(), dir / "notes.wav");
     EXPECT_FALSE(e.reason().empty());
   }
@@ -219,7 +229,8 @@ TEST(RecordedVoice, AFileLibsndfileCannotReadIsAnIoErrorWithThePath) {
 TEST(RecordedVoice, AWhollyDifferentTextWarnsNamingAWord) {
   const fs::path dir = tempDir("other_text");
   const text::Script text = parse("Merhaba, nasılsın? Yeni araban nasıl?");
-  const Speech said = synthesize(parse("Dün akşam kapının önünde küçük bir kedi buldum."), timing(), kMaleFast);
+  const Speech said =
+      synthesize(parse("Dün akşam kapının önünde küçük bir kedi buldum."), timing(), kMaleFast);
   writeFile(dir / "other.wav", said.samples, said.sampleRate, 1);
   core::Diagnostics warnings;
   speechFromRecording(text, timing(), dir / "other.wav", warnings);
@@ -229,7 +240,8 @@ TEST(RecordedVoice, AWhollyDifferentTextWarnsNamingAWord) {
   EXPECT_EQ(d.loc.line, 1);
   EXPECT_GE(d.loc.column, 1);
   EXPECT_THAT(d.message, HasSubstr("does not seem to say this text"));
-  EXPECT_THAT(d.message, testing::ContainsRegex("\"(merhaba|nasılsın|yeni|araban|nasıl)\" fits worst"));
+  EXPECT_THAT(d.message,
+              testing::ContainsRegex("\"(merhaba|nasılsın|yeni|araban|nasıl)\" fits worst"));
   fs::remove_all(dir);
 }
 

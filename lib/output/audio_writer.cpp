@@ -10,10 +10,11 @@
 
 namespace faceanim::output {
 
-void writeWav(const std::filesystem::path& path, const std::vector<std::int16_t>& samples, int sampleRate,
-              double leadInSec, std::size_t lengthSamples, int channels) {
+void writeWav(const std::filesystem::path& path, const std::vector<std::int16_t>& samples,
+              int sampleRate, double leadInSec, std::size_t lengthSamples, int channels) {
   const auto perFrame = static_cast<std::size_t>(channels);
-  std::vector<std::int16_t> all(static_cast<std::size_t>(std::lround(leadInSec * sampleRate)) * perFrame, 0);
+  std::vector<std::int16_t> all(
+      static_cast<std::size_t>(std::lround(leadInSec * sampleRate)) * perFrame, 0);
   all.insert(all.end(), samples.begin(), samples.end());
   if (lengthSamples > 0) all.resize(lengthSamples * perFrame, 0);
   // To ".speech.wav.PID-RANDOM.tmp" (core::temporaryPathFor), created and locked, then renamed.

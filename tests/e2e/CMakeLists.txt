@@ -86,3 +86,11 @@ target_link_libraries(faceanim_output_dir_test PRIVATE faceanim_output)
 target_compile_definitions(faceanim_output_dir_test PRIVATE
   FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
 add_dependencies(faceanim_output_dir_test faceanim)
+
+# `plan --voice-file` and `say --voice-file`: a recording times the mouth; speech.wav keeps
+# its rate and channels; unreadable files and other texts are reported.
+faceanim_add_test(faceanim_voice_file_e2e_test voice_file_test.cpp LABELS e2e)
+target_link_libraries(faceanim_voice_file_e2e_test PRIVATE nlohmann_json::nlohmann_json PkgConfig::SNDFILE)
+target_compile_definitions(faceanim_voice_file_e2e_test PRIVATE
+  FACEANIM_BIN="$<TARGET_FILE:faceanim>" FACEANIM_SOURCE_ROOT="${PROJECT_SOURCE_DIR}")
+add_dependencies(faceanim_voice_file_e2e_test faceanim)
