@@ -111,8 +111,35 @@ TEST(PlanCues, AnotherExtensionIsAUsageError) {
   const fs::path bad = tmp("cues.txt");
   const CliRun r = faceanim("plan examples/paper.txt --cues " + bad.string());
   EXPECT_EQ(r.code, 1);
-  EXPECT_THAT(r.err, HasSubstr(".tsv or .json"));
+  EXPECT_THAT(r.err, HasSubstr(".tsv, .json or .dat"));
   EXPECT_FALSE(fs::exists(bad));
+}
+
+TEST(PlanCues, DatNumbersTheFramesAtTheFps) {
+  const fs::path dat = tmp("plan_cues.dat");
+  const fs::path json = tmp("plan_cues_for_dat.json");
+  ASSERT_EQ(faceanim("plan examples/paper.txt --fps 30 --cues " + dat.string()).code, 0);
+  ASSERT_EQ(faceanim("plan examples/paper.txt --fps 30 --cues " + json.string()).code, 0);
+  const nlohmann::json j = nlohmann::json::parse(slurp(json));
+  std::istringstream in(slurp(dat));
+  std::string line;
+  ASSERT_TRUE(std::getline(in, line));
+  EXPECT_EQ(line, "MohoSwitch1");
+  // Every JSON cue whose frame is new appears at 1 + floor(30 · start), in order.
+  std::vector<std::string> expected;
+  int last = 0;
+  for (const auto& c : j["mouthCues"]) {
+    const int frame = 1 + static_cast<int>(std::floor(30.0 * std::round(c["start"].get<double>() * 100.0) / 100.0 + 1e-9));
+    if (frame == last) continue;
+    expected.push_back(std::to_string(frame) + " " + c["value"].get<std::string>());
+    last = frame;
+  }
+  std::vector<std::string> got;
+  while (std::getline(in, line)) got.push_back(line);
+  ASSERT_EQ(got.size(), expected.size() + 1);
+  for (std::size_t i = 0; i < expected.size(); ++i) EXPECT_EQ(got[i], expected[i]) << i;
+  const int end = 1 + static_cast<int>(std::floor(30.0 * j["metadata"]["duration"].get<double>() + 1e-9));
+  EXPECT_EQ(got.back(), std::to_string(end == last ? end + 1 : end) + " X");
 }
 
 TEST(SayCues, CoverTheWholeTextWithFrames) {
