@@ -176,21 +176,20 @@ std::set<int> prepareOutputDir(const fs::path& dir, ExistingOutput policy,
         break;
       }
       case ExistingOutput::kResume: {
-        std::optional<nlohmann::json> record;
-        if (c.hasRunRecord) record = readJson(dir / kRunRecordName);
-        if (!record && c.hasSidecar) record = readJson(dir / kSidecarName);
-        if (!record || !record->contains("settings")) {
+        std::optional<nlohmann::json> was;
+        if (c.hasRunRecord) was = readRunSettings(dir / kRunRecordName);
+        if (!was && c.hasSidecar) was = readRunSettings(dir / kSidecarName);
+        if (!was) {
           throw core::InputError(fmt::format(
               "{}: error: cannot resume: the folder holds no readable record of the earlier run's settings "
               "({} or {}); use --overwrite to start again",
               where, kRunRecordName, kSidecarName));
         }
-        const nlohmann::json& was = (*record)["settings"];
-        if (was != settings) {
+        if (*was != settings) {
           throw core::InputError(fmt::format(
               "{}: error: cannot resume: the earlier run used other settings; use --overwrite to start "
               "again, or repeat the earlier options:{}",
-              where, differences(was, settings)));
+              where, differences(*was, settings)));
         }
         for (const fs::path& p : c.frames) {
           const int index = frameIndexOf(p.filename().string());

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 
 #include "core/error.h"
 #include "core/file_io.h"
@@ -197,6 +198,24 @@ std::optional<nlohmann::json> readJson(const std::filesystem::path& path) {
   nlohmann::json doc = nlohmann::json::parse(text, nullptr, /*allow_exceptions=*/false);
   if (doc.is_discarded()) return std::nullopt;
   return doc;
+}
+
+std::optional<nlohmann::json> readRunSettings(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(std::filesystem::symlink_status(path, ec)))
+    return std::nullopt;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return std::nullopt;
+  // Every top-level key but "settings" is discarded as it is read, its value with it.
+  const nlohmann::json::parser_callback_t onlySettings =
+      [](int depth, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+        return !(event == nlohmann::json::parse_event_t::key && depth == 1 && parsed != "settings");
+      };
+  nlohmann::json doc = nlohmann::json::parse(in, onlySettings, /*allow_exceptions=*/false);
+  if (doc.is_discarded() || !doc.is_object()) return std::nullopt;
+  const auto it = doc.find("settings");
+  if (it == doc.end() || !it->is_object()) return std::nullopt;
+  return *it;
 }
 
 }  // namespace faceanim::output

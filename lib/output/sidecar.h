@@ -84,4 +84,11 @@ void writeSidecar(const std::filesystem::path& path, const anim::SpeechTrack& tr
 /// damaged sidecar from an interrupted run is treated as absent).
 std::optional<nlohmann::json> readJson(const std::filesystem::path& path);
 
+/// The top-level "settings" object of a run record or a sidecar, read as a stream that
+/// keeps nothing else: a long text's timing.json holds hundreds of megabytes of frames,
+/// which `--resume` does not need. std::nullopt when the file does not exist, is not a
+/// regular file (a symlink, FIFO or device is never opened), is not valid JSON or holds
+/// no "settings" object.
+std::optional<nlohmann::json> readRunSettings(const std::filesystem::path& path);
+
 }  // namespace faceanim::output

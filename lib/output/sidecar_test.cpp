@@ -4,10 +4,12 @@
 #include "output/sidecar.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "core/file_io.h"
@@ -126,6 +128,52 @@ TEST(StreamedSidecar, HoldsNoMoreForManyFramesThanForFew) {
   EXPECT_GT(manyBytes, 39 * fewBytes);
   EXPECT_LE(many, few + 4096);  // the same 1 MiB piece and one frame, whatever the count
   EXPECT_LT(many, manyBytes / 8);
+}
+
+TEST(RunSettings, ReadsOnlyTheSettingsOfALongSidecar) {
+  // --resume needs the settings of timing.json, not its frames: reading them must not
+  // hold the document (a 1 MiB text's sidecar is hundreds of megabytes).
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("faceanim_run_settings_" + std::to_string(::getpid()) + "_long");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const Sidecar s = sampleSidecar(true);
+  const auto path = dir / "timing.json";
+  writeSidecar(path, 20000, 25.0, 800.0, sampleFrame, s);
+  const auto fileBytes = std::filesystem::file_size(path);
+  std::optional<nlohmann::json> settings;
+  const std::size_t peak = fixtures::extraPeakHeapBytes([&] { settings = readRunSettings(path); });
+  ASSERT_TRUE(settings);
+  EXPECT_EQ(*settings, s.settings);
+  EXPECT_GT(fileBytes, 4'000'000u);
+  EXPECT_LT(peak, fileBytes / 50);  // the stream's buffers and one token, not the frames
+  std::filesystem::remove_all(dir);
+}
+
+TEST(RunSettings, AnythingButARegularFileWithSettingsIsAbsent) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("faceanim_run_settings_" + std::to_string(::getpid()) + "_absent");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto write = [&](const std::string& name, const std::string& text) {
+    std::ofstream(dir / name, std::ios::binary) << text;
+    return dir / name;
+  };
+  const auto good =
+      write("good.json", R"({"version": 2, "settings": {"spp": 4}, "frames": [1, 2]})");
+  ASSERT_TRUE(readRunSettings(good));
+  EXPECT_EQ(*readRunSettings(good), (nlohmann::json{{"spp", 4}}));
+  EXPECT_FALSE(readRunSettings(dir / "missing.json"));
+  EXPECT_FALSE(readRunSettings(write("cut.json", R"({"settings": {"spp": 4}, "frames": [1, )")));
+  EXPECT_FALSE(readRunSettings(write("none.json", R"({"frames": []})")));
+  EXPECT_FALSE(readRunSettings(write("number.json", R"({"settings": 4})")));
+  EXPECT_FALSE(readRunSettings(write("array.json", R"([{"settings": {"spp": 4}}])")));
+  std::filesystem::create_symlink(good, dir / "link.json");  // never followed
+  EXPECT_FALSE(readRunSettings(dir / "link.json"));
+  ASSERT_EQ(::mkfifo((dir / "fifo.json").c_str(), 0600), 0);  // never opened: no writer would come
+  EXPECT_FALSE(readRunSettings(dir / "fifo.json"));
+  EXPECT_FALSE(readRunSettings(dir));
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace
