@@ -32,7 +32,7 @@ namespace {
 
 /// Expression tiles narrow the portrait's field of view to the face, forehead to chin
 /// (~180 mm), so the lids, folds and wrinkles show.
-constexpr float kExpressionZoom = 0.52f;
+constexpr float kExpressionZoom = 0.67f;
 /// The height the expression tiles centre on: between the eyes (y = 0) and the mouth.
 constexpr float kFaceCentreYMm = -28.0f;
 /// Expressions while speaking: these at full degree on these letters.

@@ -32,3 +32,7 @@ set_source_files_properties(brdf.cpp geometry.cpp integrator.cpp lights.cpp occl
 
 # The wrinkle map: fine wrinkles shaded as grooves (face::Wrinkle).
 target_sources(faceanim_render PRIVATE wrinkles.cpp)
+
+# The bundled scenes' framing of the default face.
+faceanim_add_test(faceanim_framing_test framing_test.cpp)
+target_link_libraries(faceanim_framing_test PRIVATE faceanim_render faceanim_face faceanim_core glm::glm)

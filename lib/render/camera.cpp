@@ -19,4 +19,16 @@ CameraRays::CameraRays(const Camera& camera, int width, int height)
   up_ = up * tanHalf;
 }
 
+bool CameraRays::project(glm::vec3 p, float& px, float& py) const {
+  // p − origin = s·(forward + x·right + y·up) with right, up and forward orthogonal.
+  const glm::vec3 d = p - origin_;
+  const float depth = glm::dot(d, forward_);
+  if (depth <= 0.0f) return false;
+  const float x = glm::dot(d, right_) / (depth * glm::dot(right_, right_));
+  const float y = glm::dot(d, up_) / (depth * glm::dot(up_, up_));
+  px = 0.5f * (x + 1.0f) / invWidth_;
+  py = 0.5f * (1.0f - y) / invHeight_;
+  return true;
+}
+
 }  // namespace faceanim::render

@@ -28,6 +28,11 @@ class CameraRays {
     return {origin_, d * (1.0f / std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z))};
   }
 
+  /// The image position (pixels, as ray() takes them) that world point `p` projects
+  /// to; false when `p` is not in front of the camera. The inverse of ray(): ray(px, py)
+  /// passes through p.
+  bool project(glm::vec3 p, float& px, float& py) const;
+
  private:
   glm::vec3 origin_{};
   glm::vec3 forward_{};

@@ -51,5 +51,23 @@ TEST(CameraRays, KnownPixelHitsKnownPoint) {
   EXPECT_NEAR(p.y, 50.0f, 1e-3f);
 }
 
+TEST(CameraRays, ProjectInvertsRay) {
+  Camera cam;
+  cam.position = {30.0f, -20.0f, 400.0f};
+  cam.target = {0.0f, -10.0f, 0.0f};
+  cam.fovDeg = 25.0f;
+  const CameraRays rays(cam, 80, 60);
+  for (const glm::vec2 px :
+       {glm::vec2(0.0f, 0.0f), glm::vec2(80.0f, 60.0f), glm::vec2(13.5f, 47.25f)}) {
+    const Ray r = rays.ray(px.x, px.y);
+    float x = -1.0f, y = -1.0f;
+    ASSERT_TRUE(rays.project(r.origin + 250.0f * r.direction, x, y));
+    EXPECT_NEAR(x, px.x, 1e-3f);
+    EXPECT_NEAR(y, px.y, 1e-3f);
+  }
+  float x = 0.0f, y = 0.0f;
+  EXPECT_FALSE(rays.project(cam.position + (cam.position - cam.target), x, y));  // behind
+}
+
 }  // namespace
 }  // namespace faceanim::render
