@@ -2,13 +2,20 @@
 // one message on stderr and a documented exit code (core::ExitCode).
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <exception>
 #include <iostream>
+#include <regex>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "app/commands.h"
 #include "core/error.h"
+#include "core/suggest.h"
 
 namespace {
 
@@ -19,6 +26,63 @@ constexpr const char* kExitCodes =
     "  2    a file that cannot be read or written\n"
     "  3    internal error (a bug: please report it)\n"
     "  130  interrupted (Ctrl-C or SIGTERM); only complete frames are left behind\n";
+
+/// "faceanim" and the commands the command line reached ("faceanim say"): the program
+/// name in a usage error.
+std::string commandPath(const CLI::App& app) {
+  std::string who = "faceanim";
+  for (const CLI::App* sub : app.get_subcommands()) who += " " + sub->get_name();
+  return who;
+}
+
+/// What went wrong on the command line, in faceanim's words where CLI11's would puzzle:
+/// an unknown command is named with the commands there are.
+std::string usageProblem(const CLI::App& app, const CLI::ParseError& e, int argc, char** argv) {
+  if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands({})) names.push_back(sub->get_name());
+    return fmt::format("unknown command \"{}\"{}; the commands are {}", argv[1],
+                       faceanim::core::didYouMean(argv[1], names), fmt::join(names, ", "));
+  }
+  if (app.get_subcommands().empty() && e.get_name() == "RequiredError") {
+    return "a command is required: say, check, plan, pose, sheet or info";
+  }
+  const std::string what = e.what();
+  std::smatch m;
+  // "--output: 1 required TEXT missing"
+  if (std::regex_match(what, m, std::regex(R"((-[^:]+): \d+ required \S+ missing)"))) {
+    return fmt::format("{} needs a value", m[1].str());
+  }
+  // "--format: tiff not in {png,exr}"
+  if (std::regex_match(what, m, std::regex(R"((-[^:]+): (.*) not in \{(.*)\})"))) {
+    std::string choices = m[3].str();
+    for (std::size_t at = 0; (at = choices.find(',', at)) != std::string::npos; at += 2)
+      choices.replace(at, 1, ", ");
+    return fmt::format("{} must be one of {}, not \"{}\"", m[1].str(), choices, m[2].str());
+  }
+  // "The following argument was not expected: --bogus" (or "arguments were")
+  if (std::regex_match(what, m,
+                       std::regex(R"(The following arguments? (?:was|were) not expected: (.*))"))) {
+    // CLI11 lists them space-separated, not in command-line order: an unknown option
+    // explains the rest (its value was taken for an argument), so it is named first.
+    std::vector<std::string> extras;
+    std::istringstream words(m[1].str());
+    for (std::string w; words >> w;) extras.push_back(w);
+    const auto option = std::find_if(extras.begin(), extras.end(),
+                                     [](const std::string& w) { return w.starts_with("-"); });
+    const std::string first = option != extras.end() ? *option : extras.empty() ? "" : extras[0];
+    if (first.starts_with("-")) {
+      std::vector<std::string> names;
+      const CLI::App* cmd = app.get_subcommands().empty() ? &app : app.get_subcommands().back();
+      for (const CLI::Option* o : cmd->get_options()) {
+        for (const std::string& n : o->get_lnames()) names.push_back("--" + n);
+      }
+      return fmt::format("unknown option {}{}", first, faceanim::core::didYouMean(first, names));
+    }
+    return fmt::format("unexpected argument \"{}\"", first);
+  }
+  return what;
+}
 
 }  // namespace
 
@@ -43,9 +107,13 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     return status;
   } catch (const CLI::ParseError& e) {
-    // --help and --version end parsing "successfully"; anything else is a usage error.
-    const int rc = app.exit(e);
-    return rc == 0 ? 0 : static_cast<int>(ExitCode::kInvalidInput);
+    // --help and --version end parsing "successfully"; anything else is a usage error,
+    // one line in faceanim's form and a pointer to the help.
+    if (e.get_exit_code() == static_cast<int>(CLI::ExitCodes::Success)) return app.exit(e);
+    const std::string who = commandPath(app);
+    std::cerr << who << ": error: " << usageProblem(app, e, argc, argv) << "\nRun '" << who
+              << " --help' for the options.\n";
+    return static_cast<int>(ExitCode::kInvalidInput);
   } catch (const faceanim::core::InputError& e) {
     if (!e.diagnostics().all().empty()) {
       e.diagnostics().print(std::cerr);

@@ -14,8 +14,9 @@ struct Token {
   int column = 1;  // 1-based, in characters (OBJ statements are ASCII)
 };
 
-std::vector<Token> splitTokens(std::string_view line) {
-  std::vector<Token> tokens;
+/// The tokens of `line` into `tokens` (cleared first; reused from line to line).
+void splitTokens(std::string_view line, std::vector<Token>& tokens) {
+  tokens.clear();
   std::size_t i = 0;
   while (i < line.size()) {
     while (i < line.size() && (line[i] == ' ' || line[i] == '\t' || line[i] == '\r')) ++i;
@@ -24,7 +25,6 @@ std::vector<Token> splitTokens(std::string_view line) {
     while (i < line.size() && line[i] != ' ' && line[i] != '\t' && line[i] != '\r') ++i;
     tokens.push_back({line.substr(start, i - start), static_cast<int>(start) + 1});
   }
-  return tokens;
 }
 
 bool parseFloat(std::string_view s, float& out) {
@@ -49,28 +49,37 @@ std::vector<ObjObject> parseObj(std::string_view text, const std::string& fileNa
   Material material = Material::kCount;
   int lineNo = 0;
   std::size_t pos = 0;
+  std::vector<Token> tok;
   while (pos <= text.size()) {
     std::size_t eol = text.find('\n', pos);
     if (eol == std::string_view::npos) eol = text.size();
     std::string_view line = text.substr(pos, eol - pos);
     pos = eol + 1;
     ++lineNo;
-    std::string rawLine(line);
-    if (!rawLine.empty() && rawLine.back() == '\r') rawLine.pop_back();
+    std::string_view rawLine = line;
+    if (!rawLine.empty() && rawLine.back() == '\r') rawLine.remove_suffix(1);
     if (const std::size_t hash = line.find('#'); hash != std::string_view::npos)
       line = line.substr(0, hash);
-    const std::vector<Token> tok = splitTokens(line);
+    splitTokens(line, tok);
     if (tok.empty()) {
       if (eol == text.size()) break;
       continue;
     }
-    auto err = [&](int column, const std::string& message) {
-      diagnostics.error({fileName, lineNo, column}, message, rawLine);
+    // Each kind of error is reported at most core::kMaxDiagnosticsPerKind times, then
+    // counted: a broken file of a million lines gives a screenful, not a million lines.
+    auto err = [&](int column, const char* kind, std::string message) {
+      core::Diagnostic d;
+      d.severity = core::Severity::Error;
+      d.loc = {fileName, lineNo, column};
+      d.kind = kind;
+      d.message = std::move(message);
+      if (diagnostics.keeps(d.severity, d.kind)) d.lineText = std::string(rawLine);
+      diagnostics.add(std::move(d));
     };
     const std::string_view kw = tok[0].text;
     if (kw == "o") {
       if (tok.size() != 2) {
-        err(tok[0].column, "'o' takes exactly one object name");
+        err(tok[0].column, "obj-object-name", "'o' takes exactly one object name");
         continue;
       }
       objects.push_back({std::string(tok[1].text), lineNo, {}});
@@ -79,11 +88,11 @@ std::vector<ObjObject> parseObj(std::string_view text, const std::string& fileNa
     } else if (kw == "v") {
       ++totalVertices;
       if (objects.empty()) {
-        err(tok[0].column, "vertex before the first 'o' statement");
+        err(tok[0].column, "obj-vertex-before-object", "vertex before the first 'o' statement");
         continue;
       }
       if (tok.size() != 4 && tok.size() != 5) {
-        err(tok[0].column, "'v' takes three coordinates (x y z)");
+        err(tok[0].column, "obj-vertex-coordinates", "'v' takes three coordinates (x y z)");
         objects.back().mesh.positions.emplace_back(0.0f);
         continue;
       }
@@ -92,9 +101,9 @@ std::vector<ObjObject> parseObj(std::string_view text, const std::string& fileNa
         const Token& t = tok[static_cast<std::size_t>(k) + 1];
         float value = 0.0f;
         if (!parseFloat(t.text, value)) {
-          err(t.column, fmt::format("'{}' is not a number", t.text));
+          err(t.column, "obj-not-a-number", fmt::format("'{}' is not a number", t.text));
         } else if (!std::isfinite(value)) {
-          err(t.column, fmt::format("coordinate '{}' is not finite", t.text));
+          err(t.column, "obj-not-finite", fmt::format("coordinate '{}' is not finite", t.text));
         } else {
           p[k] = value;
         }
@@ -102,16 +111,16 @@ std::vector<ObjObject> parseObj(std::string_view text, const std::string& fileNa
       objects.back().mesh.positions.push_back(p);
     } else if (kw == "f") {
       if (objects.empty()) {
-        err(tok[0].column, "face before the first 'o' statement");
+        err(tok[0].column, "obj-face-before-object", "face before the first 'o' statement");
         continue;
       }
       if (tok.size() < 4) {
-        err(tok[0].column, "a face needs at least three vertices");
+        err(tok[0].column, "obj-face-vertices", "a face needs at least three vertices");
         continue;
       }
       if (material == Material::kCount) {
-        err(tok[0].column, fmt::format("face in object '{}' before any 'usemtl'",
-                                       objects.back().name));
+        err(tok[0].column, "obj-face-before-usemtl",
+            fmt::format("face in object '{}' before any 'usemtl'", objects.back().name));
         continue;
       }
       ObjObject& obj = objects.back();
@@ -122,28 +131,31 @@ std::vector<ObjObject> parseObj(std::string_view text, const std::string& fileNa
         const std::string_view ref = t.text.substr(0, t.text.find('/'));
         long long i = 0;
         if (!parseInt(ref, i) || i == 0) {
-          err(t.column, fmt::format("'{}' is not a vertex reference", t.text));
+          err(t.column, "obj-not-a-reference",
+              fmt::format("'{}' is not a vertex reference", t.text));
           ok = false;
           continue;
         }
         // OBJ indices are 1-based and global; negative ones count back from the last vertex.
         const long long global = i > 0 ? i - 1 : static_cast<long long>(totalVertices) + i;
         if (global < 0 || global >= static_cast<long long>(totalVertices)) {
-          err(t.column, fmt::format("vertex {} out of range (there are {} vertices so far)", i,
-                                    totalVertices));
+          err(t.column, "obj-vertex-out-of-range",
+              fmt::format("vertex {} out of range (there are {} vertices so far)", i,
+                          totalVertices));
           ok = false;
           continue;
         }
         if (global < static_cast<long long>(objectBase)) {
-          err(t.column, fmt::format("vertex {} belongs to an earlier object, not to '{}'", i,
-                                    obj.name));
+          err(t.column, "obj-vertex-of-earlier-object",
+              fmt::format("vertex {} belongs to an earlier object, not to '{}'", i, obj.name));
           ok = false;
           continue;
         }
         const auto local = static_cast<std::uint32_t>(global - static_cast<long long>(objectBase));
         for (std::uint32_t prev : idx)
           if (prev == local) {
-            err(t.column, fmt::format("vertex {} appears twice in one face", i));
+            err(t.column, "obj-vertex-twice",
+                fmt::format("vertex {} appears twice in one face", i));
             ok = false;
           }
         idx.push_back(local);
@@ -155,7 +167,7 @@ std::vector<ObjObject> parseObj(std::string_view text, const std::string& fileNa
       }
     } else if (kw == "usemtl") {
       if (tok.size() != 2) {
-        err(tok[0].column, "'usemtl' takes exactly one material name");
+        err(tok[0].column, "obj-usemtl-name", "'usemtl' takes exactly one material name");
         continue;
       }
       const Material m = materialFromName(tok[1].text);
@@ -163,14 +175,15 @@ std::vector<ObjObject> parseObj(std::string_view text, const std::string& fileNa
         std::string known;
         for (int i = 0; i < static_cast<int>(Material::kCount); ++i)
           known += (i ? ", " : "") + std::string(materialName(static_cast<Material>(i)));
-        err(tok[1].column, fmt::format("unknown material '{}' (known: {})", tok[1].text, known));
+        err(tok[1].column, "obj-unknown-material",
+            fmt::format("unknown material '{}' (known: {})", tok[1].text, known));
         continue;
       }
       material = m;
     } else if (kw == "g" || kw == "s" || kw == "vn" || kw == "vt" || kw == "mtllib") {
       // Accepted and not used (see obj.h).
     } else {
-      err(tok[0].column, fmt::format("unknown OBJ statement '{}'", kw));
+      err(tok[0].column, "obj-unknown-statement", fmt::format("unknown OBJ statement '{}'", kw));
     }
     if (eol == text.size()) break;
   }

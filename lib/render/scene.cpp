@@ -177,6 +177,10 @@ Scene parseScene(std::string_view text, const std::string& sourceName) {
   return parseSceneOver(defaultScene(), text, sourceName);
 }
 
+Scene parseScene(std::string_view text, const std::string& sourceName, const Scene& base) {
+  return parseSceneOver(base, text, sourceName);
+}
+
 Scene loadScene(const std::filesystem::path& path) {
   const std::string text = core::readDataFile(path, kMaxSceneBytes, "a scene file");
   return parseScene(text, path.string());

@@ -134,6 +134,9 @@ Scene loadScene(const std::filesystem::path& path);
 /// The same from text; `sourceName` names it in messages.
 Scene parseScene(std::string_view text, const std::string& sourceName);
 
+/// The same over `base` instead of defaultScene() (which reads portrait.toml each time).
+Scene parseScene(std::string_view text, const std::string& sourceName, const Scene& base);
+
 /// Command-line settings applied over a scene after loading (--size, --spp, --threads,
 /// --alpha).
 struct Overrides {

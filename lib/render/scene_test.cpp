@@ -26,6 +26,17 @@ std::string firstError(const std::string& text) {
   return "no error";
 }
 
+TEST(Scene, ParsesOverAGivenBase) {
+  Scene base = defaultScene();
+  base.spp = 7;
+  base.width = 321;
+  const Scene s = parseScene("[image]\nheight = 200\n", "s.toml", base);
+  EXPECT_EQ(s.spp, 7);
+  EXPECT_EQ(s.width, 321);
+  EXPECT_EQ(s.height, 200);
+  EXPECT_EQ(s.lights.size(), base.lights.size());
+}
+
 TEST(Scene, ParsesAFullFile) {
   const Scene s = parseScene(R"(
 [camera]

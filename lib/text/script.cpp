@@ -157,6 +157,7 @@ Script parseScript(std::string fileName, std::string bytes, const ExpressionCata
   const SourceBuffer src(fileName, std::move(bytes));
   core::Diagnostics local;
   ScriptBuilder builder(std::move(fileName), local);
+  builder.reserve(std::min(src.bytes().size(), kMaxInputBytes) + 1);
   parseText(src, catalogue, builder, local);
   // Report in file order, as a compiler does (the UTF-8 check runs before the parse).
   local.sortByLocation();

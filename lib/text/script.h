@@ -69,6 +69,10 @@ class ScriptBuilder : public ParserTarget {
   void beginExpression(const ExpressionInfo& expr, int level, const SourceSpan& span) override;
   void endExpression(const ExpressionInfo& expr, int level, const SourceSpan& span) override;
 
+  /// Makes room for `items` items at once: a text has about one item per byte, and
+  /// growing the list by doubling copies it and touches fresh memory at every step.
+  void reserve(std::size_t items) { script_.items.reserve(items); }
+
   Script take() { return std::move(script_); }
 
  private:

@@ -1,5 +1,6 @@
 #include "text/turkish.h"
 
+#include <algorithm>
 #include <array>
 #include <cstdint>
 
@@ -55,11 +56,43 @@ constexpr Mapping kForeign[] = {
     {U'ť', U"t"}, {U'Ť', U"t"}, {U'ț', U"t"}, {U'Ț', U"t"}, {U'ř', U"r"}, {U'Ř', U"r"},
 };
 
-constexpr std::u32string_view lookup(const auto& table, char32_t c) {
-  for (const Mapping& m : table) {
-    if (m.from == c) return m.to;
+// The three tables as one, sorted by character, so a character is found by binary search
+// (eight comparisons) rather than by a scan of up to 171 entries: classify runs once per
+// character of every text.
+struct Entry {
+  char32_t from;
+  CharClass cls;
+  std::u32string_view to;
+};
+
+constexpr std::size_t kEntryCount =
+    std::size(kLetters) + std::size(kCircumflex) + std::size(kForeign);
+
+constexpr std::array<Entry, kEntryCount> makeEntries() {
+  std::array<Entry, kEntryCount> all{};
+  std::size_t n = 0;
+  for (const Mapping& m : kLetters) all[n++] = {m.from, CharClass::kLetter, m.to};
+  for (const Mapping& m : kCircumflex) all[n++] = {m.from, CharClass::kCircumflex, m.to};
+  for (const Mapping& m : kForeign) all[n++] = {m.from, CharClass::kForeign, m.to};
+  std::sort(all.begin(), all.end(), [](const Entry& a, const Entry& b) { return a.from < b.from; });
+  return all;
+}
+
+constexpr std::array<Entry, kEntryCount> kEntries = makeEntries();
+
+constexpr bool entriesUnique() {
+  for (std::size_t k = 1; k < kEntries.size(); ++k) {
+    if (kEntries[k - 1].from == kEntries[k].from) return false;
   }
-  return {};
+  return true;
+}
+static_assert(entriesUnique(), "a character is in two of the letter tables");
+
+/// The entry of `c`, or null.
+constexpr const Entry* lookup(char32_t c) {
+  const auto* it = std::lower_bound(kEntries.begin(), kEntries.end(), c,
+                                    [](const Entry& e, char32_t x) { return e.from < x; });
+  return it != kEntries.end() && it->from == c ? it : nullptr;
 }
 
 constexpr std::array<std::string_view, 10> kOnes = {
@@ -92,8 +125,8 @@ bool isTurkishLetter(char32_t c) { return kTurkishLetters.find(c) != std::u32str
 bool isVowel(char32_t c) { return std::u32string_view(U"aeıioöuü").find(c) != std::u32string_view::npos; }
 
 char32_t turkishLower(char32_t c) {
-  const std::u32string_view l = lookup(kLetters, c);
-  return l.empty() ? c : l[0];
+  const Entry* e = lookup(c);
+  return e != nullptr && e->cls == CharClass::kLetter ? e->to[0] : c;
 }
 
 char32_t turkishUpper(char32_t c) {
@@ -118,9 +151,7 @@ char32_t turkishUpper(char32_t c) {
 }
 
 CharInfo classify(char32_t c) {
-  if (auto l = lookup(kLetters, c); !l.empty()) return {CharClass::kLetter, l};
-  if (auto l = lookup(kCircumflex, c); !l.empty()) return {CharClass::kCircumflex, l};
-  if (auto l = lookup(kForeign, c); !l.empty()) return {CharClass::kForeign, l};
+  if (const Entry* e = lookup(c)) return {e->cls, e->to};
   switch (c) {
     case U' ': case U'\t': case U'\n': case U'\r': case U'\f': case U'\v':
     case U'\u00A0': case U'\u2028': case U'\u2029': case U'\u202F': case U'\u205F':

@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <utility>
 
 namespace {
 
@@ -177,6 +178,39 @@ TEST(PlanCommand, RejectsBadOptionsAndBadInput) {
   EXPECT_EQ(bad.code, 1);
   EXPECT_EQ(bad.out, "");
   EXPECT_THAT(bad.err, HasSubstr("1:10: error: level 7 is out of range: SMILE has degrees 1 to 5"));
+}
+
+TEST(CommandLine, UsageErrorsNameTheCommandAndTheFix) {
+  // Each is one line in faceanim's form, then where the help is; exit 1, nothing on stdout.
+  const std::pair<std::string, std::string> cases[] = {
+      {"frob",
+       "faceanim: error: unknown command \"frob\"; the commands are say, check, plan, "
+       "pose, sheet, info\n"},
+      {"sya examples/paper.txt",
+       "faceanim: error: unknown command \"sya\" (did you mean "
+       "\"say\"?); the commands are say, check, plan, pose, sheet, info\n"},
+      {"", "faceanim: error: a command is required: say, check, plan, pose, sheet or info\n"},
+      {"say examples/paper.txt -o", "faceanim say: error: --output needs a value\n"},
+      {"say examples/paper.txt -o out --threds 2",
+       "faceanim say: error: unknown option --threds (did you mean \"--threads\"?)\n"},
+      {"say examples/paper.txt -o out --format tiff",
+       "faceanim say: error: --format must be one of png, exr, not \"tiff\"\n"},
+      {"check examples/paper.txt examples/paper.txt",
+       "faceanim check: error: unexpected argument \"examples/paper.txt\"\n"},
+  };
+  for (const auto& [args, message] : cases) {
+    SCOPED_TRACE(args);
+    const CliRun r = faceanim(args);
+    EXPECT_EQ(r.code, 1);
+    EXPECT_EQ(r.out, "");
+    const std::string command = message.substr(0, message.find(':'));
+    EXPECT_EQ(r.err, message + "Run '" + command + " --help' for the options.\n");
+  }
+  // --help and --version still print to stdout and exit 0.
+  EXPECT_EQ(faceanim("--version").code, 0);
+  const CliRun help = faceanim("say --help");
+  EXPECT_EQ(help.code, 0);
+  EXPECT_THAT(help.out, HasSubstr("--voice-file"));
 }
 
 TEST(CheckCommand, ValidFileExitsZero) {

@@ -15,6 +15,13 @@
 
 namespace {
 
+// The default scene, read once: parseScene(text, name) would read portrait.toml again
+// for every input.
+const faceanim::render::Scene& base() {
+  static const faceanim::render::Scene scene = faceanim::render::defaultScene();
+  return scene;
+}
+
 bool finite(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
@@ -26,7 +33,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   using fuzz::check;
   const std::string_view text(reinterpret_cast<const char*>(data), size);
   try {
-    const render::Scene scene = render::parseScene(text, "fuzz.toml");
+    const render::Scene scene = render::parseScene(text, "fuzz.toml", base());
     check(scene.width >= 1 && scene.width <= 16384 && scene.height >= 1 && scene.height <= 16384);
     check(scene.spp >= 1 && scene.spp <= 1024);
     check(std::isfinite(scene.camera.fovDeg) && scene.camera.fovDeg > 0.0f &&
