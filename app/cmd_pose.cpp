@@ -70,6 +70,7 @@ struct PoseOptions {
   std::optional<int> spp;
   std::optional<int> threads;
   bool alpha = false;
+  bool preview = false;
 };
 
 std::optional<float> parseFloat(std::string_view s) {
@@ -247,6 +248,7 @@ void runPose(const PoseOptions& o) {
     ov.spp = o.spp;
     ov.threads = o.threads;
     ov.transparentBackground = o.alpha;
+    ov.preview = o.preview;
     render::applyOverrides(scene, ov);
     render::Renderer renderer(face, scene);
     const core::Image image = renderer.render(pose);
@@ -309,6 +311,9 @@ void addPoseCommand(CLI::App& app, int& status) {
   cmd->add_flag("--alpha", o->alpha,
                 "Transparent background whatever the scene: RGBA, alpha = the face's coverage "
                 "(PNG straight, EXR premultiplied)");
+  cmd->add_flag(
+      "--preview", o->preview,
+      "Fast iteration: 1 sample per pixel (unless --spp is given) and no ambient occlusion");
   cmd->callback([o, &status] {
     runPose(*o);
     status = 0;

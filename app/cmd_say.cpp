@@ -62,6 +62,7 @@ struct SayOptions {
   bool overwrite = false;
   bool resume = false;
   bool alpha = false;
+  bool preview = false;  ///< --preview: 1 spp (unless --spp), no ambient occlusion
   bool audio = false;
   std::string voice = "tr";
   std::string voiceFile;  ///< --voice-file REC: a recording of the text times the mouth
@@ -131,6 +132,7 @@ void runSay(const SayOptions& o) {
   ov.spp = o.spp;
   ov.threads = o.threads;
   ov.transparentBackground = o.alpha;
+  ov.preview = o.preview;
   render::applyOverrides(scene, ov);
 
   anim::TimingModel timing = in.letters.timing();
@@ -178,6 +180,7 @@ void runSay(const SayOptions& o) {
   settings["spp"] = scene.spp;
   settings["format"] = ext;
   settings["alpha"] = o.alpha;
+  if (o.preview) settings["preview"] = true;  // absent without: timing.json as before
   settings["fps"] = o.fps;
   settings["frame_count"] = frameCount;
   // The voice and espeak-ng's version: an upgrade times the letters differently.
@@ -324,6 +327,9 @@ void addSayCommand(CLI::App& app, int& status) {
   cmd->add_flag("--alpha", opts->alpha,
                 "transparent background whatever the scene: RGBA, alpha = the face's coverage "
                 "(PNG straight, EXR premultiplied)");
+  cmd->add_flag(
+      "--preview", opts->preview,
+      "fast iteration: 1 sample per pixel (unless --spp is given) and no ambient occlusion");
   cmd->add_option("--frames", opts->frames,
                   "render only frames A-B (1-based, inclusive), same names and pixels as a full run");
   addNumberOption(cmd, "--threads", opts->threads, "render threads (default: all cores)", 0,

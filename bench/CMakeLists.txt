@@ -10,3 +10,18 @@ target_link_libraries(faceanim_deform_bench PRIVATE faceanim_deform faceanim_opt
 # Parsing an input text, 1 to 64 KiB (helper "text"): time per KiB, to show it is linear.
 add_executable(faceanim_text_bench text_bench.cpp)
 target_link_libraries(faceanim_text_bench PRIVATE faceanim_text faceanim_options benchmark::benchmark)
+
+# The bare Embree loop that `say` is measured against (scripts/bench-ratio): the same
+# text, frames, geometry, camera rays and PNGs, one shadow ray per sample, no shading.
+add_executable(faceanim_bare_loop bare_loop.cpp)
+target_include_directories(faceanim_bare_loop PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(faceanim_bare_loop PRIVATE
+  faceanim_options faceanim_core faceanim_text faceanim_anim faceanim_face faceanim_deform
+  faceanim_render faceanim_output embree TBB::tbb)
+
+# One frame against a 64-spp reference: PSNR over the face region and CPU time.
+add_executable(faceanim_face_psnr face_psnr.cpp)
+target_include_directories(faceanim_face_psnr PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(faceanim_face_psnr PRIVATE
+  faceanim_options faceanim_core faceanim_text faceanim_anim faceanim_face faceanim_deform
+  faceanim_render faceanim_output)

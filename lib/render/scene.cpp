@@ -228,6 +228,10 @@ void applyOverrides(Scene& scene, const Overrides& o) {
     scene.threads = *o.threads;
   }
   if (o.transparentBackground) scene.background.transparent = true;
+  if (o.preview) {
+    if (!o.spp) scene.spp = 1;
+    scene.ambient.occlusionMm = 0.0f;
+  }
 }
 
 }  // namespace faceanim::render

@@ -138,7 +138,7 @@ Scene parseScene(std::string_view text, const std::string& sourceName);
 Scene parseScene(std::string_view text, const std::string& sourceName, const Scene& base);
 
 /// Command-line settings applied over a scene after loading (--size, --spp, --threads,
-/// --alpha).
+/// --alpha, --preview).
 struct Overrides {
   std::optional<int> width;
   std::optional<int> height;
@@ -147,6 +147,9 @@ struct Overrides {
   /// --alpha: the background is transparent (alpha = coverage) whatever the scene file
   /// says; false leaves the scene's own `background.transparent`.
   bool transparentBackground = false;
+  /// --preview: fast iteration: 1 sample per pixel (unless `spp` is given) and no
+  /// ambient occlusion.
+  bool preview = false;
 };
 
 struct Size {

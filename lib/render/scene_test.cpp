@@ -265,5 +265,24 @@ TEST(Overrides, AlphaMakesTheBackgroundTransparent) {
   EXPECT_TRUE(t.background.transparent);
 }
 
+TEST(Overrides, PreviewIsOneSampleWithoutOcclusion) {
+  Scene s = defaultScene();
+  ASSERT_GT(s.spp, 1);  // scenes/portrait.toml: 4 spp, occlusion on
+  ASSERT_GT(s.ambient.occlusionMm, 0.0f);
+  const Scene before = s;
+  Overrides o;
+  o.preview = true;
+  applyOverrides(s, o);
+  EXPECT_EQ(s.spp, 1);
+  EXPECT_EQ(s.ambient.occlusionMm, 0.0f);
+  EXPECT_EQ(s.width, before.width);  // nothing else changes
+  EXPECT_EQ(s.lights.size(), before.lights.size());
+  Scene t = defaultScene();
+  o.spp = 8;  // an explicit --spp wins over the preview's 1
+  applyOverrides(t, o);
+  EXPECT_EQ(t.spp, 8);
+  EXPECT_EQ(t.ambient.occlusionMm, 0.0f);
+}
+
 }  // namespace
 }  // namespace faceanim::render
