@@ -32,6 +32,12 @@ void TileScratch::reset(std::size_t count) {
   shadowRays.clear();
   pending.clear();
   pendingSample.clear();
+  pendingLight.clear();
+  pendingNormal.clear();
+  pendingFacet.clear();
+  penumbraRays.clear();
+  penumbraPending.clear();
+  penumbraSample.clear();
   exitRays.clear();
   exitPending.clear();
   exitSample.clear();
@@ -184,7 +190,8 @@ void Integrator::shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k
       LightSample ls;
       if (!lightAt(li, k, true, seed, rot0, s.origins[k], ls)) continue;
       queueShadow(s, s.hits[k], s.origins[k], aboveHorizon(ls.toLight, sp.normal), ls.distanceMm,
-                  contribution, first + k);
+                  contribution, first + k, lights_[li].soft ? static_cast<std::int32_t>(li) : -1,
+                  sp.normal);
     }
   }
 }
@@ -204,8 +211,9 @@ void Integrator::shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k
 /// millimetres on); concave creases keep their real shadows. This is the POV-Ray
 /// knowledge base's "ignore shadow hits through the reverse face" rule (The Shadow Line
 /// Artifact), made ordered and local so that nothing inside the head can shadow.
-void Integrator::queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigin, glm::vec3 toLight,
-                             float dist, glm::vec3 contribution, std::size_t sample) const {
+void Integrator::queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigin,
+                             glm::vec3 toLight, float dist, glm::vec3 contribution,
+                             std::size_t sample, std::int32_t light, glm::vec3 normal) const {
   if (!h.backFacing && glm::dot(h.geometricNormal, toLight) < 0.0f) {
     const glm::vec3 o = h.position - h.geometricNormal * kShadowOffsetMm;
     s.exitRays.push_back(makeRayHit(o, toLight, std::isinf(dist) ? dist : dist - kShadowOffsetMm,
@@ -215,15 +223,91 @@ void Integrator::queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigi
     s.exitDist.push_back(dist);
     return;
   }
-  queueShadowRay(s, liftedOrigin, toLight, dist, contribution, sample);
+  queueShadowRay(s, liftedOrigin, toLight, dist, contribution, sample, light, normal,
+                 h.backFacing ? glm::vec3(0.0f) : h.geometricNormal);
 }
 
 void Integrator::queueShadowRay(TileScratch& s, glm::vec3 origin, glm::vec3 toLight, float dist,
-                                glm::vec3 contribution, std::size_t sample) const {
+                                glm::vec3 contribution, std::size_t sample, std::int32_t light,
+                                glm::vec3 normal, glm::vec3 facet) const {
   s.shadowRays.push_back(makeRay(origin, toLight, std::isinf(dist) ? dist : dist - kShadowOffsetMm,
                                  static_cast<unsigned>(sample)));
   s.pending.push_back(contribution);
   s.pendingSample.push_back(static_cast<std::uint32_t>(sample));
+  s.pendingLight.push_back(light);
+  s.pendingNormal.push_back(normal);
+  s.pendingFacet.push_back(facet);
+}
+
+/// Penumbrae: where a pixel's shadow rays towards a soft light disagree (some reach it,
+/// some do not), the light's edge crosses the pixel and spp rays give only spp + 1
+/// levels of grey, grainy at 4 spp. Each sample of such a pixel and of its neighbours in
+/// the tile (a wide penumbra's pixels whose few rays happen to agree) then traces penumbraRays()
+/// rays instead of its one (from its own origin, to points of one stratified set over
+/// the pixel's samples, turned by the pixel's dither), and its light is weighted by the
+/// fraction that arrives. A decision of the tile's own rays only: the same bits on any
+/// number of threads. Rays of the refinement that would enter the facet they leave
+/// (near the terminator) are not counted; a sample left with none keeps its own ray.
+void Integrator::refinePenumbrae(TileScratch& s) const {
+  const std::uint32_t per = patterns_.penumbraRays();
+  s.refined.assign(s.shadowRays.size(), 0);
+  if (per <= 1 || s.tileWidth <= 0) return;
+  const std::size_t nl = lights_.size();
+  const std::size_t pixels = s.pixelSeeds.size();
+  // Each pixel's results per light: bit 0 some rays arrive, bit 1 some do not.
+  s.lightSeen.assign(pixels * nl, 0);
+  for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
+    const std::int32_t li = s.pendingLight[r];
+    if (li < 0) continue;
+    s.lightSeen[s.pendingSample[r] / spp_ * nl + static_cast<std::size_t>(li)] |=
+        static_cast<std::uint8_t>(s.shadowRays[r].tfar >= 0.0f ? 1U : 2U);
+  }
+  // A penumbra pixel and its neighbours within the tile (a wide penumbra leaves some
+  // pixels whose few rays happen to agree): refined.
+  const auto w = static_cast<std::size_t>(s.tileWidth);
+  const std::size_t h = pixels / w;
+  s.lightRefine.assign(pixels * nl, 0);
+  for (std::size_t p = 0; p < pixels; ++p) {
+    const std::size_t px = p % w;
+    const std::size_t py = p / w;
+    for (std::size_t l = 0; l < nl; ++l) {
+      if (s.lightSeen[p * nl + l] != 3U) continue;
+      for (std::size_t y = py > 0 ? py - 1 : 0; y <= std::min(py + 1, h - 1); ++y) {
+        for (std::size_t x = px > 0 ? px - 1 : 0; x <= std::min(px + 1, w - 1); ++x) {
+          s.lightRefine[(y * w + x) * nl + l] = 1;
+        }
+      }
+    }
+  }
+  for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
+    const std::int32_t li = s.pendingLight[r];
+    if (li < 0) continue;
+    const std::uint32_t pixel = s.pendingSample[r] / spp_;
+    const auto l = static_cast<std::size_t>(li);
+    if (!s.lightRefine[pixel * nl + l]) continue;
+    const std::uint32_t seed = s.pixelSeeds[pixel];
+    const std::uint32_t rot0 = s.pixelRotations[pixel];
+    const RTCRay& ray = s.shadowRays[r];
+    const glm::vec3 origin(ray.org_x, ray.org_y, ray.org_z);
+    const std::uint32_t k = s.pendingSample[r] % spp_;
+    const std::size_t start = s.penumbraRays.size();
+    for (std::uint32_t j = 0; j < per; ++j) {
+      LightSample ls;
+      const glm::vec2 disc =
+          patterns_.penumbraDisc(seed, rot0, static_cast<std::uint32_t>(li), k, j);
+      if (!sampleLight(lights_[l], true, disc, origin, ls)) continue;
+      const glm::vec3 dir = aboveHorizon(ls.toLight, s.pendingNormal[r]);
+      if (glm::dot(s.pendingFacet[r], dir) < 0.0f) continue;
+      s.penumbraRays.push_back(makeRay(
+          origin, dir, std::isinf(ls.distanceMm) ? ls.distanceMm : ls.distanceMm - kShadowOffsetMm,
+          s.pendingSample[r]));
+      s.penumbraSample.push_back(s.pendingSample[r]);
+    }
+    const std::size_t count = s.penumbraRays.size() - start;
+    if (count == 0) continue;
+    s.penumbraPending.resize(s.penumbraRays.size(), s.pending[r] / static_cast<float>(count));
+    s.refined[r] = 1;
+  }
 }
 
 void Integrator::traceShadows(TileScratch& s) const {
@@ -267,8 +351,19 @@ void Integrator::traceShadows(TileScratch& s) const {
     rtcInitIntersectContext(&sctx);
     rtcOccluded1M(geometry_.scene(), &sctx, s.shadowRays.data(), static_cast<unsigned>(s.shadowRays.size()),
                   sizeof(RTCRay));
+    refinePenumbrae(s);
     for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
-      if (s.shadowRays[r].tfar >= 0.0f) s.colour[s.pendingSample[r]] += s.pending[r];
+      if (!s.refined[r] && s.shadowRays[r].tfar >= 0.0f)
+        s.colour[s.pendingSample[r]] += s.pending[r];
+    }
+  }
+  if (!s.penumbraRays.empty()) {
+    RTCIntersectContext pctx;
+    rtcInitIntersectContext(&pctx);
+    rtcOccluded1M(geometry_.scene(), &pctx, s.penumbraRays.data(),
+                  static_cast<unsigned>(s.penumbraRays.size()), sizeof(RTCRay));
+    for (std::size_t r = 0; r < s.penumbraRays.size(); ++r) {
+      if (s.penumbraRays[r].tfar >= 0.0f) s.colour[s.penumbraSample[r]] += s.penumbraPending[r];
     }
   }
 }

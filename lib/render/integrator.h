@@ -29,10 +29,25 @@ constexpr float kMaxTerminatorExitMm = 12.0f;
 /// rays queued while shading them.
 struct TileScratch {
   std::vector<RTCRayHit> rays;     ///< camera rays, spp per pixel, pixel by pixel
+  std::vector<std::uint32_t> pixelSeeds;      ///< per pixel of the tile: pixelSeed
+  std::vector<std::uint32_t> pixelRotations;  ///< and SamplePatterns::pixelRotation
   std::vector<glm::vec3> colour;   ///< per camera sample, linear RGB
   std::vector<RTCRay> shadowRays;
   std::vector<glm::vec3> pending;  ///< contribution of each shadow ray if unoccluded
   std::vector<std::uint32_t> pendingSample;
+  /// Per shadow ray, for the penumbra refinement: the light (-1: a ray continued past
+  /// the terminator, never refined), the normal it was raised above (aboveHorizon) and
+  /// the facet's normal it must leave (zero: no test).
+  std::vector<std::int32_t> pendingLight;
+  std::vector<glm::vec3> pendingNormal;
+  std::vector<glm::vec3> pendingFacet;
+  std::vector<std::uint8_t> refined;  ///< per shadow ray: replaced by penumbra rays
+  std::vector<RTCRay> penumbraRays;   ///< the refinement's rays, their contribution each
+  std::vector<glm::vec3> penumbraPending;
+  std::vector<std::uint32_t> penumbraSample;
+  std::vector<std::uint8_t> lightSeen;    ///< per pixel and light: shadow rays lit (1), dark (2)
+  std::vector<std::uint8_t> lightRefine;  ///< per pixel and light: refine its penumbra
+  int tileWidth = 0;                      ///< pixels per row of the tile
   std::vector<RTCRayHit> exitRays;  ///< shadow rays that start into their surface
   std::vector<glm::vec3> exitPending;
   std::vector<std::uint32_t> exitSample;
@@ -85,9 +100,12 @@ class Integrator {
   bool lightAt(std::uint32_t li, std::uint32_t k, bool sampled, std::uint32_t seed,
                std::uint32_t rot0, glm::vec3 origin, LightSample& out) const;
   void queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigin, glm::vec3 toLight,
-                   float dist, glm::vec3 contribution, std::size_t sample) const;
+                   float dist, glm::vec3 contribution, std::size_t sample, std::int32_t light,
+                   glm::vec3 normal) const;
   void queueShadowRay(TileScratch& s, glm::vec3 origin, glm::vec3 toLight, float dist,
-                      glm::vec3 contribution, std::size_t sample) const;
+                      glm::vec3 contribution, std::size_t sample, std::int32_t light = -1,
+                      glm::vec3 normal = glm::vec3(0.0f), glm::vec3 facet = glm::vec3(0.0f)) const;
+  void refinePenumbrae(TileScratch& s) const;
 
   const Scene& scene_;
   const FaceGeometry& geometry_;

@@ -20,6 +20,17 @@ void SamplePatterns::prepare(int spp) {
       lightPatterns_[p * n + k] = concentricDisc(cmj(k, n, hash32(2 * p + 2 + kSceneSeed)));
     }
   }
+  penumbraRays_ = n < kPenumbraSamples ? (kPenumbraSamples + n - 1) / n : 1;
+  const std::uint32_t pn = n * penumbraRays_;
+  penumbraPatterns_.resize(penumbraRays_ > 1 ? kPatterns * pn : 0);
+  if (penumbraRays_ > 1) {
+    for (std::uint32_t p = 0; p < kPatterns; ++p) {
+      for (std::uint32_t j = 0; j < pn; ++j) {
+        penumbraPatterns_[p * pn + j] =
+            concentricDisc(cmj(j, pn, hash32(p ^ 0x7e4b2a91U) + kSceneSeed));
+      }
+    }
+  }
   spp_ = n;
 }
 

@@ -149,6 +149,26 @@ class SamplePatterns {
     return rotate(rotation(rot0 + 23U * li), d);
   }
 
+  /// Light samples per pixel where a soft light's penumbra crosses it: the pixel's
+  /// shadow rays towards the light then disagree, and each of its samples traces
+  /// penumbraRays() rays instead of one (Integrator::traceShadows).
+  static constexpr std::uint32_t kPenumbraSamples = 32;
+
+  /// Shadow rays per camera sample in a penumbra: kPenumbraSamples / spp, or 1 (no
+  /// refinement) when spp is already that high.
+  std::uint32_t penumbraRays() const { return penumbraRays_; }
+
+  /// Ray j (< penumbraRays()) of sample k's penumbra refinement for light `li` at the
+  /// pixel with seed `seed` and dither rotation `rot0`, on the unit disc: the pixel's
+  /// spp · penumbraRays() points together are one correlated multi-jittered set.
+  glm::vec2 penumbraDisc(std::uint32_t seed, std::uint32_t rot0, std::uint32_t li, std::uint32_t k,
+                         std::uint32_t j) const {
+    const std::uint32_t n = spp_ * penumbraRays_;
+    const glm::vec2 d =
+        penumbraPatterns_[((seed >> 8) + 97U * li) % kPatterns * n + k * penumbraRays_ + j];
+    return rotate(rotation(rot0 + 23U * li), d);
+  }
+
   /// Rotation i (mod kRotations) of kRotations evenly spaced ones.
   glm::vec2 rotation(std::uint32_t i) const { return rotations_[i % kRotations]; }
 
@@ -165,6 +185,8 @@ class SamplePatterns {
   std::uint32_t spp_ = 0;
   std::vector<glm::vec2> pixelPatterns_;
   std::vector<glm::vec2> lightPatterns_;
+  std::uint32_t penumbraRays_ = 1;
+  std::vector<glm::vec2> penumbraPatterns_;
   std::array<glm::vec2, kRotations> rotations_{};
 };
 

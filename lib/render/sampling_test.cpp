@@ -84,5 +84,36 @@ TEST(Sampling, PatternsHaveOnePointPerSampleInsideThePixel) {
   EXPECT_LT(SamplePatterns::pixelRotation(12, 34), SamplePatterns::kRotations);
 }
 
+TEST(Sampling, PenumbraPatternsFillTheDiscEvenly) {
+  SamplePatterns p;
+  p.prepare(4);
+  ASSERT_EQ(p.penumbraRays(), SamplePatterns::kPenumbraSamples / 4);
+  for (std::uint32_t seed : {0U, 77U, 0xdeadbeefU}) {
+    glm::vec2 mean(0.0f);
+    int right = 0;
+    int up = 0;
+    const std::uint32_t n = 4 * p.penumbraRays();
+    for (std::uint32_t k = 0; k < 4; ++k) {
+      for (std::uint32_t j = 0; j < p.penumbraRays(); ++j) {
+        const glm::vec2 d = p.penumbraDisc(seed, 0U, 0U, k, j);
+        EXPECT_LE(glm::dot(d, d), 1.0001f);
+        mean += d;
+        right += d.x > 0.0f;
+        up += d.y > 0.0f;
+      }
+    }
+    mean /= static_cast<float>(n);
+    // A stratified set: its mean is near the centre and each half holds about half.
+    EXPECT_LT(glm::length(mean), 0.12f) << seed;
+    EXPECT_NEAR(right, static_cast<int>(n / 2), 3) << seed;
+    EXPECT_NEAR(up, static_cast<int>(n / 2), 3) << seed;
+  }
+  // Enough samples per pixel already: no refinement.
+  p.prepare(static_cast<int>(SamplePatterns::kPenumbraSamples));
+  EXPECT_EQ(p.penumbraRays(), 1U);
+  p.prepare(64);
+  EXPECT_EQ(p.penumbraRays(), 1U);
+}
+
 }  // namespace
 }  // namespace faceanim::render

@@ -60,9 +60,14 @@ void TileRenderer::renderTile(const Scene& scene, const CameraRays& cam, const S
 
   // Shade every hit; lights with shadows queue a shadow ray instead of adding directly.
   i = 0;
+  s.pixelSeeds.clear();
+  s.pixelRotations.clear();
+  s.tileWidth = x1 - x0;
   for (int y = y0; y < y1; ++y) {
     for (int x = x0; x < x1; ++x) {
-      integrator.shadePixel(s, i, pixelSeed(x, y, kSceneSeed), SamplePatterns::pixelRotation(x, y));
+      s.pixelSeeds.push_back(pixelSeed(x, y, kSceneSeed));
+      s.pixelRotations.push_back(SamplePatterns::pixelRotation(x, y));
+      integrator.shadePixel(s, i, s.pixelSeeds.back(), s.pixelRotations.back());
       i += spp;
     }
   }
