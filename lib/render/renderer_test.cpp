@@ -301,6 +301,72 @@ TEST(Renderer, AmbientOcclusionDarkensACavity) {
   EXPECT_FLOAT_EQ(b.at(16, 16)[0], a.at(16, 16)[0]);
 }
 
+/// A ball of radius 20 mm hanging 60 mm in front of a large ball (its front a nearly
+/// flat wall), lit from the camera's side by a directional light of angular radius
+/// `angleDeg`: the small ball casts a soft shadow on the wall.
+face::Face ballOverWall() {
+  face::Face f;
+  f.skin = fixtures::makeSphere(glm::vec3(0.0f, 0.0f, -1000.0f), glm::vec3(1000.0f), 256, 128,
+                                face::Material::kSkin);
+  const face::TriMesh ball = fixtures::makeSphere(glm::vec3(0.0f, 0.0f, 60.0f), glm::vec3(20.0f), 64, 32,
+                                                  face::Material::kSkin);
+  const auto base = static_cast<unsigned>(f.skin.positions.size());
+  f.skin.positions.insert(f.skin.positions.end(), ball.positions.begin(), ball.positions.end());
+  for (const glm::uvec3& t : ball.triangles) f.skin.triangles.push_back(t + glm::uvec3(base));
+  f.skin.materials.insert(f.skin.materials.end(), ball.materials.begin(), ball.materials.end());
+  return f;
+}
+
+/// The mean absolute difference of a and b's red channel where the reference `b` is in
+/// the penumbra (strictly between the shadow's and the lit wall's levels), and how many
+/// pixels that is.
+std::pair<double, int> penumbraError(const Image& a, const Image& ref, float dark, float lit) {
+  double sum = 0.0;
+  int n = 0;
+  for (int y = 0; y < ref.height; ++y) {
+    for (int x = 0; x < ref.width; ++x) {
+      const float r = ref.at(x, y)[0];
+      if (r <= dark + 0.1f * (lit - dark) || r >= lit - 0.1f * (lit - dark)) continue;
+      sum += std::abs(static_cast<double>(a.at(x, y)[0]) - static_cast<double>(r));
+      ++n;
+    }
+  }
+  return {n > 0 ? sum / n / static_cast<double>(lit - dark) : 0.0, n};
+}
+
+TEST(Renderer, SoftShadowsPenumbraIsCloseToManySamplesAtFour) {
+  const face::Face f = ballOverWall();
+  Scene s = lambertScene(glm::vec3(0.35f, 0.2f, 1.0f));
+  s.width = 96;
+  s.height = 96;
+  s.camera.fovDeg = 24.0f;
+  s.lights[0].shadows = true;
+  s.lights[0].angleDeg = 8.0f;
+  s.materials[static_cast<std::size_t>(face::Material::kSkin)].colour = glm::vec3(1.0f);
+  s.spp = 64;
+  Renderer r(f, s);
+  Image ref;
+  r.render(ref);
+  // The wall's levels: the brightest pixel lit, and black in the umbra.
+  float lit = 0.0f;
+  for (int y = 0; y < s.height; ++y) {
+    for (int x = 0; x < s.width; ++x) {
+      lit = std::max(lit, ref.at(x, y)[0]);
+    }
+  }
+  const float dark = 0.0f;  // no ambient: the umbra is black
+  s.spp = 4;
+  r.setScene(s);
+  Image four;
+  r.render(four);
+  const auto [err, pixels] = penumbraError(four, ref, dark, lit);
+  ASSERT_GT(pixels, 100);  // a penumbra the test can see
+  // One ray per sample leaves each pixel one of five levels (1.7 % of the contrast off
+  // on average here, measured with the refinement off); the refined penumbra traces 32
+  // per pixel (0.6 %).
+  EXPECT_LT(err, 0.01) << pixels << " penumbra pixels";
+}
+
 TEST(Renderer, SameBitsWhateverTheThreadCount) {
   const face::Face f = fixtures::makeTestFace();
   Scene s = defaultScene();
