@@ -2,11 +2,10 @@
 // scene, alpha = the face's coverage, straight colour in PNG and premultiplied in EXR;
 // without --alpha the opaque RGB frame of the scene's background as before.
 
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
-
-#include <OpenImageIO/imageio.h>
 
 #include <algorithm>
 #include <cmath>
@@ -15,18 +14,19 @@
 #include <string>
 #include <vector>
 
+#include "run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBin = FACEANIM_BIN;
-const fs::path kSource = FACEANIM_SOURCE_ROOT;
+using e2e::kBin;
+using e2e::kSource;
 // Frame 1 of the paper's example (the neutral face), 4 samples: alpha in quarters.
 const std::string kFrame = " --size 64x48 --spp 4 --frames 1-1 --threads 1 --quiet";
 
 int faceanim(const std::string& args) {
-  const int status = std::system((kBin + " " + args).c_str());
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  return e2e::exitCode(std::system((kBin + " " + args).c_str()));
 }
 
 fs::path tmp(const std::string& name) {

@@ -23,13 +23,14 @@
 #include <vector>
 
 #include "core/utf8.h"
+#include "run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 
-const std::string kBin = FACEANIM_BIN;
-const fs::path kSource = FACEANIM_SOURCE_ROOT;
+using e2e::kBin;
+using e2e::kSource;
 
 /// Keyframes may lead or lag their phoneme by this much (the bound).
 constexpr double kToleranceSec = 0.020;
@@ -38,19 +39,14 @@ constexpr double kToleranceSec = 0.020;
 constexpr double kClosureLeadSec = 0.050;
 const std::u32string kClosureLetters = U"bmpfv";
 
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using e2e::readBytes;
 
 /// Runs faceanim with `args`; its stdout, and the exit code in `code`.
 std::string faceanim(const std::string& args, int& code) {
   const fs::path out =
       fs::temp_directory_path() / ("faceanim_sync_out_" + std::to_string(::getpid()));
   const int status = std::system((kBin + " " + args + " >" + out.string()).c_str());
-  code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  code = e2e::exitCode(status);
   std::string text = readBytes(out);
   fs::remove(out);
   return text;

@@ -15,46 +15,23 @@
 #include <string>
 #include <utility>
 
+#include "run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kBin = FACEANIM_BIN;
-const fs::path kSource = FACEANIM_SOURCE_ROOT;
-
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using e2e::kSource;
+using CliRun = e2e::Run;
 
 fs::path tempDir() {
-  const fs::path dir = fs::temp_directory_path() / ("faceanim_cli_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir;
+  return e2e::testDir("faceanim_cli");
 }
 
 /// Runs faceanim with `args` (already shell-quoted) from the source root.
 CliRun faceanim(const std::string& args) {
-  const fs::path dir = tempDir();
-  const fs::path out = dir / "stdout";
-  const fs::path err = dir / "stderr";
-  const std::string cmd = "cd '" + kSource.string() + "' && " + kBin + " " + args + " >" +
-                          out.string() + " 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  CliRun r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  r.out = slurp(out);
-  r.err = slurp(err);
-  return r;
+  return e2e::faceanim(args, tempDir());
 }
 
 fs::path writeFile(const std::string& name, const std::string& bytes) {

@@ -15,39 +15,25 @@
 #include <string>
 #include <vector>
 
+#include "run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kBin = FACEANIM_BIN;
-const fs::path kSource = FACEANIM_SOURCE_ROOT;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using e2e::kBin;
+using e2e::kSource;
+using CliRun = e2e::Run;
+const auto& slurp = e2e::readBytes;
 
 fs::path tmp(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("faceanim_cues_e2e_" + std::to_string(::getpid()));
-  fs::create_directories(dir);
-  return dir / name;
+  return e2e::testDir("faceanim_cues_e2e") / name;
 }
-
-struct CliRun {
-  int code = -1;
-  std::string err;
-};
 
 /// Runs faceanim with `args` (already shell-quoted) from the source root.
 CliRun faceanim(const std::string& args) {
-  const fs::path err = tmp("stderr");
-  const std::string cmd =
-      "cd '" + kSource.string() + "' && " + kBin + " " + args + " >/dev/null 2>" + err.string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(err)};
+  return e2e::faceanim(args, e2e::testDir("faceanim_cues_e2e"));
 }
 
 /// Checks Rhubarb's JSON: its fields, cues sorted and contiguous from 0 to the duration,

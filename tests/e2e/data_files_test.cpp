@@ -17,6 +17,8 @@
 #include <string>
 #include <vector>
 
+#include "run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -24,21 +26,11 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 using ::testing::StartsWith;
 
-const std::string kBin = FACEANIM_BIN;
-const fs::path kSource = FACEANIM_SOURCE_ROOT;
+using e2e::kBin;
+using e2e::kSource;
+using CliResult = e2e::Run;
+const auto& slurp = e2e::readBytes;
 const std::string kSmall = " --size 16x12 --spp 1 --quiet";
-
-struct CliResult {
-  int code = -1;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 /// How often `needle` occurs in `haystack`.
 int count(const std::string& haystack, const std::string& needle) {
@@ -79,9 +71,8 @@ class DataFiles : public ::testing::Test {
     const fs::path err = dir_ / "stderr";
     const std::string cmd = "cd '" + dir_.string() + "' && timeout 60 bash -c \"" + kBin + " " +
                             args + "\" 2>'" + err.string() + "' >/dev/null";
-    const int status = std::system(cmd.c_str());
     CliResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+    r.code = e2e::exitCode(std::system(cmd.c_str()));
     r.err = slurp(err);
     return r;
   }

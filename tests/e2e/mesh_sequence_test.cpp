@@ -16,14 +16,15 @@
 #include <vector>
 
 #include "face/face_io.h"
+#include "run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 namespace face = faceanim::face;
 
-const std::string kBin = FACEANIM_BIN;
-const fs::path kSource = FACEANIM_SOURCE_ROOT;
+using e2e::kBin;
+using e2e::kSource;
 
 int run(const std::string& args) {
   const std::string cmd = kBin + " " + args + " 2>/dev/null";
@@ -31,12 +32,7 @@ int run(const std::string& args) {
   return WIFEXITED(status) ? WEXITSTATUS(status) : 128;
 }
 
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using e2e::readBytes;
 
 /// The OBJ text without its `mtllib` line (the only line naming the material file).
 std::string withoutMtllib(const std::string& text) {

@@ -25,23 +25,20 @@
 #include <vector>
 
 #include "output/image_writer.h"
+#include "run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kBin = FACEANIM_BIN;
-const fs::path kSource = FACEANIM_SOURCE_ROOT;
+using e2e::kSource;
+using e2e::readBytes;
+using RunResult = e2e::Run;
 const std::string kPaper = (kSource / "examples/paper.txt").string();
 constexpr int kWidth = 64;
 constexpr int kHeight = 48;
 const std::string kSmall = " --size 64x48 --spp 1 --threads 1 --quiet";
-
-struct RunResult {
-  int code = -1;
-  std::string err;
-};
 
 fs::path tmp(const std::string& name) {
   return fs::temp_directory_path() /
@@ -49,27 +46,10 @@ fs::path tmp(const std::string& name) {
           ::testing::UnitTest::GetInstance()->current_test_info()->name() + "_" + name);
 }
 
-/// Runs faceanim with `args` (a shell-quoted string), capturing stderr; `tag` keeps the
-/// stderr files of concurrent runs apart.
-RunResult faceanim(const std::string& args, const std::string& tag = "err") {
-  const fs::path errFile = tmp(tag + ".stderr");
-  const std::string cmd = kBin + " " + args + " 2>" + errFile.string();
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  std::ifstream in(errFile);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  fs::remove(errFile);
-  return r;
-}
-
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+/// Runs faceanim with `args` (a shell-quoted string); `tag` keeps the captures of
+/// concurrent runs apart.
+RunResult faceanim(const std::string& args, const std::string& tag = "run") {
+  return e2e::faceanim(args, e2e::testDir("faceanim_outdir_run"), tag);
 }
 
 /// Every entry of a folder, name → bytes ("<folder>" for a folder, "-> target" for a link).

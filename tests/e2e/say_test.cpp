@@ -8,53 +8,35 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <array>
 #include <map>
-#include <set>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
+
+#include "run.h"
 
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kBin = FACEANIM_BIN;
-const fs::path kSource = FACEANIM_SOURCE_ROOT;
+using e2e::kBin;
+using e2e::kSource;
+using e2e::readBytes;
+using RunResult = e2e::Run;
 const std::string kSmall = " --size 64x48 --spp 1 --quiet";
 
-struct RunResult {
-  int code = -1;
-  std::string err;
-};
-
-/// Runs faceanim with `args` (a shell-quoted string), capturing stderr.
+/// Runs faceanim with `args` (a shell-quoted string).
 RunResult faceanim(const std::string& args) {
-  const fs::path errFile = fs::temp_directory_path() / ("faceanim_e2e_err_" + std::to_string(::getpid()));
-  const std::string cmd = kBin + " " + args + " 2>" + errFile.string();
-  const int status = std::system(cmd.c_str());
-  RunResult r;
-  r.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  std::ifstream in(errFile);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  r.err = ss.str();
-  fs::remove(errFile);
-  return r;
-}
-
-std::string readBytes(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  return e2e::faceanim(args, e2e::testDir("faceanim_say_run"));
 }
 
 nlohmann::json readJson(const fs::path& p) { return nlohmann::json::parse(readBytes(p)); }

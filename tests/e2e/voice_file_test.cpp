@@ -19,42 +19,21 @@
 #include <string>
 #include <vector>
 
+#include "run.h"
+
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-const std::string kBin = FACEANIM_BIN;
-const fs::path kSource = FACEANIM_SOURCE_ROOT;
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
+using e2e::faceanim;
+using e2e::kSource;
+using CliRun = e2e::Run;
+const auto& slurp = e2e::readBytes;
 
 /// A folder of this test's own (pid and test name).
 fs::path tempDir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() /
-                       ("faceanim_voice_e2e_" + std::to_string(::getpid()) + "_" + info->name());
-  fs::create_directories(dir);
-  return dir;
-}
-
-struct CliRun {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-CliRun faceanim(const std::string& args, const fs::path& dir) {
-  const std::string cmd = "cd '" + kSource.string() + "' && " + kBin + " " + args + " >" +
-                          (dir / "stdout").string() + " 2>" + (dir / "stderr").string();
-  const int status = std::system(cmd.c_str());
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(dir / "stdout"),
-          slurp(dir / "stderr")};
+  return e2e::testDir("faceanim_voice_e2e");
 }
 
 /// `say --audio --voice VOICE` of `input`: its speech.wav, a recording whose letter times
