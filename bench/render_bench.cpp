@@ -292,7 +292,7 @@ void BM_BundledFaceFramesWritten(benchmark::State& state) {
   fs::remove_all(dir);
 }
 BENCHMARK(BM_BundledFaceFramesWritten)
-    ->Args({640, 480, 1})->Args({640, 480, 2})->Args({1920, 1080, 2})
+    ->Args({640, 480, 1})->Args({640, 480, 2})->Args({1920, 1080, 1})->Args({1920, 1080, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 }  // namespace

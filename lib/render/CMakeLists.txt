@@ -36,3 +36,9 @@ target_sources(faceanim_render PRIVATE wrinkles.cpp)
 # The bundled scenes' framing of the default face.
 faceanim_add_test(faceanim_framing_test framing_test.cpp)
 target_link_libraries(faceanim_framing_test PRIVATE faceanim_render faceanim_face faceanim_core glm::glm)
+
+# The eyes: an analytic cornea that refracts and reflects, a procedural iris (eye.h).
+target_sources(faceanim_render PRIVATE eye.cpp)
+set_source_files_properties(eye.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")
+faceanim_add_test(faceanim_eye_test eye_test.cpp)
+target_link_libraries(faceanim_eye_test PRIVATE faceanim_render faceanim_face faceanim_core glm::glm)

@@ -83,8 +83,8 @@ FaceGeometry::FaceGeometry(const face::Face& face)
     RTCScene child = nullptr;
     for (std::size_t i = 0; i < 2; ++i) {
       eyeInst_[i] = addInstance(face.eyeball, child, eyePart_[i]);
-      // The cornea's centre of curvature is ~5.5 mm in front of a 12 mm eyeball's.
-      parts_[static_cast<std::size_t>(eyePart_[i])].corneaOffsetMm = 0.45f * face.eyes[i].radiusMm;
+      parts_[static_cast<std::size_t>(eyePart_[i])].eye =
+          measureEye(face.eyeball, face.eyes[i].radiusMm);
     }
   }
   Device::get().check("building the scene");
@@ -188,14 +188,7 @@ void FaceGeometry::commit() {
   Device::get().check("committing the scene");
 }
 
-glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary, face::Material material,
-                        glm::vec3 p) {
-  if (part.corneaOffsetMm > 0.0f &&
-      (material == face::Material::kIris || material == face::Material::kPupil)) {
-    // A flat or slightly domed iris seen through a curved cornea: shade it with the
-    // cornea's normal, which puts the key light's highlight near the pupil.
-    return p - glm::vec3(0.0f, 0.0f, part.corneaOffsetMm);
-  }
+glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary) {
   return bary.x * part.normals[tri.x] + bary.y * part.normals[tri.y] + bary.z * part.normals[tri.z];
 }
 
@@ -210,11 +203,25 @@ Hit FaceGeometry::surface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
   const glm::vec3 p2 = part.positions[tri.z];
   glm::vec3 p = w * p0 + u * p1 + v * p2;
   glm::vec3 ng = glm::cross(p1 - p0, p2 - p0);
-  const face::Material material = rh.hit.primID < part.mesh->materials.size()
-                                      ? part.mesh->materials[rh.hit.primID]
-                                      : face::Material::kSkin;
+  face::Material material = rh.hit.primID < part.mesh->materials.size()
+                                ? part.mesh->materials[rh.hit.primID]
+                                : face::Material::kSkin;
   const SurfaceAttributes attributes = part.attributes.interpolate(tri, {w, u, v});
-  glm::vec3 n = shadingNormal(part, tri, {w, u, v}, material, p);
+  glm::vec3 n = shadingNormal(part, tri, {w, u, v});
+  Hit h;
+  if (part.eye.valid) {
+    // The eye: what the ray sees through the cornea (render/eye.h), in the eye's frame.
+    const glm::mat4 toEye = glm::inverse(part.toWorld);
+    const glm::vec3 o(toEye * glm::vec4(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z, 1.0f));
+    const glm::vec3 d =
+        glm::normalize(glm::mat3(toEye) * glm::vec3(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z));
+    const EyeLook look = eyeLook(part.eye, o, d, p, glm::normalize(n));
+    material = look.material;
+    n = look.normal;
+    h.albedoScale = look.albedoScale;
+    h.cornea = look.cornea;
+    if (look.cornea) h.corneaNormal = glm::normalize(part.normalToWorld * look.corneaNormal);
+  }
   if (part.instanced) {
     p = glm::vec3(part.toWorld * glm::vec4(p, 1.0f));
     ng = part.normalToWorld * ng;
@@ -237,7 +244,6 @@ Hit FaceGeometry::surface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
     if (part.instanced) q = glm::vec3(part.toWorld * glm::vec4(q, 1.0f));
     *shadowOrigin = q + ng * kShadowOffsetMm;
   }
-  Hit h;
   // The wrinkle map tilts the skin's shading normal in the grooves and darkens their
   // floors a little (face::Wrinkle); it lies on the rest pose, so it moves with the skin.
   if (!wrinkles_.empty() && partIndex(rh) == skinPart_ &&

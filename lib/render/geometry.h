@@ -9,14 +9,14 @@
 #include <embree3/rtcore.h>
 
 #include <array>
-#include <vector>
-
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "deform/pose.h"
 #include "face/face.h"
+#include "render/eye.h"
 #include "render/hit.h"
 #include "render/vertex_attributes.h"
 #include "render/wrinkles.h"
@@ -32,9 +32,9 @@ struct Part {
   const glm::vec3* positions = nullptr;  ///< object space (Embree's buffer for the skin)
   std::vector<glm::vec3> normals;        ///< object space vertex normals
   bool instanced = false;
-  /// An eyeball: iris and pupil are shaded with the normal of the cornea's bulge,
-  /// a sphere centred this far in front of the eyeball's centre (its own +z).
-  float corneaOffsetMm = 0.0f;
+  /// An eyeball (eye.valid): its cornea, iris and pupil, which decide what a hit on it
+  /// looks like (eyeLook).
+  EyeShape eye;
   VertexAttributes attributes;   ///< per vertex, for shading (the skin's zones)
   bool occludable = false;       ///< gets per-vertex ambient occlusion (skin, teeth)
   std::vector<float> ao;         ///< per vertex, 1 = open; empty = no occlusion
@@ -113,11 +113,10 @@ class FaceGeometry {
 };
 
 /// The shading normal at barycentrics `bary` = (b₀, b₁, b₂) of triangle `tri` of
-/// `part`, in object space and not unit: the vertex normals blended, or on an eyeball's
-/// iris and pupil the normal of the cornea's bulge at object-space point `p`.
-/// FaceGeometry::surface then carries it to world space, normalises it, turns it to the
-/// geometric normal's side and, on the skin, tilts it in the wrinkle map's grooves.
-glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary, face::Material material,
-                        glm::vec3 p);
+/// `part`, in object space and not unit: the vertex normals blended (an eyeball's iris
+/// and pupil take eyeLook's instead). FaceGeometry::surface then carries it to world
+/// space, normalises it, turns it to the geometric normal's side and, on the skin, tilts
+/// it in the wrinkle map's grooves.
+glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary);
 
 }  // namespace faceanim::render

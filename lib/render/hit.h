@@ -17,6 +17,9 @@ struct Hit {
   bool backFacing = false;  ///< the ray sees the side the vertex normals point away from
   SurfaceAttributes attributes;  ///< the mesh's per-vertex attributes here (0: none)
   float ao = 1.0f;  ///< ambient occlusion (scene.ambient.occlusionMm), 1 = open
+  glm::vec3 albedoScale{1.0f};   ///< multiplies the material's colour (the iris's pattern)
+  bool cornea = false;           ///< seen through the eye's cornea (render/eye.h)
+  glm::vec3 corneaNormal{0.0f};  ///< then the cornea's normal there, unit, world space
 };
 
 }  // namespace faceanim::render

@@ -1,7 +1,7 @@
 #include "render/integrator.h"
 
+#include <algorithm>
 #include <cmath>
-
 #include <glm/geometric.hpp>
 
 #include "render/device.h"
@@ -76,8 +76,16 @@ bool Integrator::lightAt(std::uint32_t li, std::uint32_t k, bool sampled, std::u
 /// their own look).
 SurfaceLook Integrator::lookOf(face::Material material, const SurfaceAttributes& a) const {
   const bool zoned = material == face::Material::kSkin;
-  return lookAt(scene_.material(material), zoned ? a[VertexAttribute::kOil] : 0.0f,
-                zoned ? a[VertexAttribute::kFlush] : 0.0f);
+  SurfaceLook look = lookAt(scene_.material(material), zoned ? a[VertexAttribute::kOil] : 0.0f,
+                            zoned ? a[VertexAttribute::kFlush] : 0.0f);
+  // The eyes' wet margins and caruncles (eye.h), on the skin and the conjunctiva.
+  if (material == face::Material::kSkin || material == face::Material::kLips) {
+    const float tear = a[VertexAttribute::kTear], caruncle = a[VertexAttribute::kCaruncle];
+    look.gloss += kCaruncleGloss * caruncle;
+    look.albedo *= glm::vec3(1.0f) + tear * (glm::vec3(0.92f, 0.78f, 0.76f) - glm::vec3(1.0f));
+    look.albedo += caruncle * (kCaruncleColour - look.albedo);
+  }
+  return look;
 }
 
 /// Sample k shaded on its own, at its own light sample.
@@ -90,7 +98,11 @@ Integrator::ShadingPoint Integrator::samplePoint(const TileScratch& s, std::size
   sp.toEye = -rayDirection(s.rays[first + k].ray);
   sp.origin = s.origins[k];
   sp.look = lookOf(h.material, h.attributes);
+  sp.look.albedo *= h.albedoScale;
   sp.ao = h.ao;
+  sp.cornea = h.cornea;
+  sp.corneaNormal = h.corneaNormal;
+  sp.tear = h.material == face::Material::kSkin ? h.attributes[VertexAttribute::kTear] : 0.0f;
   sp.lightSample = k;
   sp.sampled = true;
   return sp;
@@ -111,6 +123,18 @@ Integrator::ShadingPoint Integrator::meanPoint(const TileScratch& s, std::size_t
     for (std::size_t i = 0; i < kVertexAttributeCount; ++i) attributes.values[i] += s.hits[k].attributes.values[i];
     ao += s.hits[k].ao;
   }
+  // The eye's pattern and cornea (eye.h): 1 and none on every other part.
+  const face::Material m0 = s.hits[0].material;
+  const bool onEye =
+      m0 == face::Material::kSclera || m0 == face::Material::kIris || m0 == face::Material::kPupil;
+  glm::vec3 albedoScale(static_cast<float>(spp_)), cornea(0.0f);
+  if (onEye) {
+    albedoScale = glm::vec3(0.0f);
+    for (std::uint32_t k = 0; k < spp_; ++k) {
+      albedoScale += s.hits[k].albedoScale;
+      cornea += s.hits[k].corneaNormal;  // 0 off the cornea
+    }
+  }
   const float invSpp = 1.0f / static_cast<float>(spp_);
   for (float& a : attributes.values) a *= invSpp;
   ShadingPoint sp;
@@ -119,7 +143,11 @@ Integrator::ShadingPoint Integrator::meanPoint(const TileScratch& s, std::size_t
   sp.toEye = glm::normalize(eye);
   sp.origin = origin / static_cast<float>(spp_);
   sp.look = lookOf(sp.material, attributes);
+  sp.look.albedo *= albedoScale * invSpp;
   sp.ao = ao * invSpp;
+  sp.tear = sp.material == face::Material::kSkin ? attributes[VertexAttribute::kTear] : 0.0f;
+  sp.cornea = glm::dot(cornea, cornea) > 0.0f;
+  if (sp.cornea) sp.corneaNormal = glm::normalize(cornea);
   sp.lightSample = 0;
   sp.sampled = false;
   return sp;
@@ -143,6 +171,11 @@ void Integrator::shadePixel(TileScratch& s, std::size_t first, std::uint32_t see
     }
     s.hits[k] = geometry_.surface(rh, &s.origins[k]);
     const int part = geometry_.partIndex(rh);
+    // The eyeball's own occlusion, per sample: its vertices are too few for the lids'
+    // shadow band on it (the skin's and teeth's are per vertex, occlusion.cpp).
+    if (scene_.ambient.occlusionMm > 0.0f &&
+        geometry_.parts()[static_cast<std::size_t>(part)].eye.valid)
+      s.hits[k].ao *= eyeOpenness(s.origins[k], s.hits[k].normal, seed, k);
     if (k == 0) {
       part0 = part;
     } else if (coherent && (part != part0 || s.hits[k].material != s.hits[0].material ||
@@ -169,6 +202,10 @@ void Integrator::shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k
                               std::uint32_t rot0) const {
   const MaterialParams& m = scene_.material(sp.material);
   const ShadeConstants& mk = constants_[static_cast<std::size_t>(sp.material)];
+  // Seen through the cornea, the gloss is the cornea's (corneaReflection, about its own
+  // normal), not the iris's or the sclera's; their broad sheen stays.
+  SurfaceLook look = sp.look;
+  if (sp.cornea) look.gloss = 0.0f;
   const Ambient& ambient = scene_.ambient;
   const float up = 0.5f + 0.5f * sp.normal.y;
   glm::vec3 base = sp.ao * sp.look.albedo * (ambient.ground + up * (ambient.sky - ambient.ground));
@@ -176,7 +213,15 @@ void Integrator::shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k
   for (std::uint32_t li = 0; li < lights_.size(); ++li) {
     LightSample ls;
     if (!lightAt(li, sp.lightSample, sp.sampled, seed, rot0, sp.origin, ls)) continue;
-    const glm::vec3 contribution = shade(m, mk, sp.look, sp.normal, ls.toLight, sp.toEye, ls.irradiance);
+    glm::vec3 contribution = shade(m, mk, look, sp.normal, ls.toLight, sp.toEye, ls.irradiance);
+    if (sp.cornea)
+      contribution += corneaReflection(m, mk, sp.corneaNormal, ls.toLight, sp.toEye, ls.irradiance);
+    // The tear meniscus on the lower lid: a film as smooth as the eye's, so a thin
+    // sharp line of light (the sclera's gloss lobe).
+    if (sp.tear > 0.0f)
+      contribution +=
+          sp.tear * corneaReflection(scene_.material(face::Material::kSclera), tearConstants(),
+                                     sp.normal, ls.toLight, sp.toEye, ls.irradiance);
     if (isBlack(contribution)) continue;
     if (!lights_[li].light->shadows) {
       base += sp.ao * contribution;
@@ -225,6 +270,34 @@ void Integrator::queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigi
   }
   queueShadowRay(s, liftedOrigin, toLight, dist, contribution, sample, light, normal,
                  h.backFacing ? glm::vec3(0.0f) : h.geometricNormal);
+}
+
+/// How open the space above an eyeball's sample is: the share of kEyeOcclusionRays
+/// cosine-distributed rays within the ambient occlusion distance (at most 15 mm: the
+/// lids and the brow over the eye, so that the upper lid shades the top of the eyeball)
+/// that nothing blocks. The pattern is turned per pixel and sample, so it does not depend
+/// on threads, and a pixel's samples together cast spp × kEyeOcclusionRays rays.
+float Integrator::eyeOpenness(glm::vec3 origin, glm::vec3 normal, std::uint32_t seed,
+                              std::uint32_t k) const {
+  constexpr std::uint32_t kEyeOcclusionRays = 4;
+  constexpr float kEyeOcclusionMaxMm = 15.0f;
+  glm::vec3 t, b;
+  orthonormalBasis(normal, t, b);
+  const glm::vec2 rot = patterns_.rotation(hash32(seed ^ (0xe7e0U + k)));
+  std::array<RTCRay, kEyeOcclusionRays> rays;
+  for (std::uint32_t i = 0; i < kEyeOcclusionRays; ++i) {
+    const glm::vec2 d =
+        rotate(rot, concentricDisc(cmj(i, kEyeOcclusionRays, hash32(kSceneSeed ^ 0xe7eU))));
+    const float z = std::sqrt(std::max(0.0f, 1.0f - glm::dot(d, d)));
+    rays[i] = makeRay(origin + normal * (4.0f * kShadowOffsetMm), d.x * t + d.y * b + z * normal,
+                      std::min(scene_.ambient.occlusionMm, kEyeOcclusionMaxMm), 0);
+  }
+  RTCIntersectContext ctx;
+  rtcInitIntersectContext(&ctx);
+  rtcOccluded1M(geometry_.scene(), &ctx, rays.data(), kEyeOcclusionRays, sizeof(RTCRay));
+  std::uint32_t open = 0;
+  for (const RTCRay& r : rays) open += r.tfar >= 0.0f ? 1U : 0U;
+  return static_cast<float>(open) * (1.0f / static_cast<float>(kEyeOcclusionRays));
 }
 
 void Integrator::queueShadowRay(TileScratch& s, glm::vec3 origin, glm::vec3 toLight, float dist,

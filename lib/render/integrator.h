@@ -88,6 +88,9 @@ class Integrator {
     glm::vec3 origin{0.0f};  ///< where the light is seen from
     SurfaceLook look;
     float ao = 1.0f;
+    bool cornea = false;            ///< seen through an eye's cornea, whose normal is
+    glm::vec3 corneaNormal{0.0f};   ///< this (unit): it reflects the lights (eye.h)
+    float tear = 0.0f;              ///< the tear meniscus here (VertexAttribute::kTear), 0..1
     std::uint32_t lightSample = 0;  ///< which of the pixel's light samples shades it,
     bool sampled = false;           ///< or (false) each light's centre
   };
@@ -102,6 +105,10 @@ class Integrator {
   void queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigin, glm::vec3 toLight,
                    float dist, glm::vec3 contribution, std::size_t sample, std::int32_t light,
                    glm::vec3 normal) const;
+  const ShadeConstants& tearConstants() const {
+    return constants_[static_cast<std::size_t>(face::Material::kSclera)];
+  }
+  float eyeOpenness(glm::vec3 origin, glm::vec3 normal, std::uint32_t seed, std::uint32_t k) const;
   void queueShadowRay(TileScratch& s, glm::vec3 origin, glm::vec3 toLight, float dist,
                       glm::vec3 contribution, std::size_t sample, std::int32_t light = -1,
                       glm::vec3 normal = glm::vec3(0.0f), glm::vec3 facet = glm::vec3(0.0f)) const;

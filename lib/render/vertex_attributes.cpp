@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "render/eye.h"
 
 namespace faceanim::render {
 
@@ -19,6 +20,7 @@ VertexAttributes skinAttributes(const face::Face& face) {
     a.set(v, VertexAttribute::kOil, face.skinZones[v].oil);
     a.set(v, VertexAttribute::kFlush, face.skinZones[v].flush);
   }
+  addEyeZones(face, a);
   return a;
 }
 

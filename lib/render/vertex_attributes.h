@@ -18,8 +18,10 @@
 namespace faceanim::render {
 
 enum class VertexAttribute : std::uint8_t {
-  kOil,    ///< face::SkinZone::oil: how much of the T-zone's oily gloss applies
-  kFlush,  ///< face::SkinZone::flush: how much of the flush colour applies
+  kOil,       ///< face::SkinZone::oil: how much of the T-zone's oily gloss applies
+  kFlush,     ///< face::SkinZone::flush: how much of the flush colour applies
+  kTear,      ///< the lower lid's wet margin, the tear meniscus (eyeZones, eye.h)
+  kCaruncle,  ///< the caruncle at the eye's inner corner (eyeZones, eye.h)
   kCount
 };
 
