@@ -441,6 +441,28 @@ TEST_F(Say, RateSpeaksFasterAndIsARunSetting) {
   fs::remove_all(d);
 }
 
+TEST_F(Say, PreviewIsOneSampleWithoutOcclusionAndARunSetting) {
+  const fs::path d = tmp("preview");
+  fs::remove_all(d);
+  const std::string small = " --size 64x48 --quiet --frames 1-1";
+  const RunResult r = faceanim("say " + paper() + " -o " + d.string() + small + " --preview");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json preview = readJson(d / "timing.json");
+  EXPECT_EQ(preview["settings"]["preview"], true);
+  EXPECT_EQ(preview["settings"]["spp"], 1);
+  // One sample as the full run has, but no ambient occlusion: other pixels.
+  EXPECT_FALSE(readBytes(d / "frame_00001.png") == readBytes(Say::full() / "frame_00001.png"));
+  // A full-quality run does not resume a preview, and says why.
+  const RunResult resumed = faceanim("say " + paper() + " -o " + d.string() + small + " --spp 1 --resume");
+  EXPECT_EQ(resumed.code, 1);
+  EXPECT_THAT(resumed.err, HasSubstr("preview"));
+  // An explicit --spp wins over the preview's one sample.
+  fs::remove_all(d);
+  ASSERT_EQ(faceanim("say " + paper() + " -o " + d.string() + small + " --preview --spp 2").code, 0);
+  EXPECT_EQ(readJson(d / "timing.json")["settings"]["spp"], 2);
+  fs::remove_all(d);
+}
+
 namespace {
 
 /// The blinks of a sidecar: how many start (blink rises from 0) and the blink of every frame.
