@@ -295,6 +295,33 @@ BENCHMARK(BM_BundledFaceFramesWritten)
     ->Args({640, 480, 1})->Args({640, 480, 2})->Args({1920, 1080, 1})->Args({1920, 1080, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// The bundled face's skin subdivision (scene [skin] subdivision = levels): a frame of a
+// posed face (setPose, which subdivides the deformed cage, and render) at width ×
+// height, 4 spp, on this thread alone, so that CPU time is the frame's.
+void BM_SkinSubdivision(benchmark::State& state) {
+  static const face::Face f = face::loadFace(face::defaultFacePath());
+  const int w = static_cast<int>(state.range(0));
+  const int h = static_cast<int>(state.range(1));
+  render::Scene s = benchScene(w, h, 1);
+  s.skin.subdivisionLevels = static_cast<int>(state.range(2));
+  render::Renderer r(f, s);
+  std::vector<deform::Pose> poses(4);
+  for (int i = 0; i < 4; ++i) deformPose(f, i, poses[static_cast<std::size_t>(i)]);
+  core::Image img;
+  int frame = 0;
+  for (auto _ : state) {
+    r.setPose(poses[static_cast<std::size_t>(frame++ % 4)]);
+    r.render(img);
+  }
+}
+BENCHMARK(BM_SkinSubdivision)
+    ->Args({640, 480, 0})
+    ->Args({640, 480, 1})
+    ->Args({640, 480, 2})
+    ->Args({1920, 1080, 0})
+    ->Args({1920, 1080, 1})
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -9,6 +9,7 @@ add_library(faceanim_render STATIC
   renderer.cpp
   sampling.cpp
   scene.cpp
+  subdivision.cpp
   tiles.cpp
   vertex_attributes.cpp)
 target_include_directories(faceanim_render PUBLIC ${PROJECT_SOURCE_DIR}/lib)
@@ -20,7 +21,8 @@ faceanim_add_test(faceanim_render_test
   camera_test.cpp
   renderer_test.cpp
   scene_test.cpp
-  sampling_test.cpp)
+  sampling_test.cpp
+  subdivision_test.cpp)
 target_link_libraries(faceanim_render_test PRIVATE faceanim_render faceanim_test_face)
 
 # The tracing loop: -O3 and no errno from sqrt (its result is IEEE-exact either way), so

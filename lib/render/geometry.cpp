@@ -51,18 +51,24 @@ glm::mat3 normalMatrixOf(const glm::mat4& m) { return glm::transpose(glm::invers
 
 }  // namespace
 
-FaceGeometry::FaceGeometry(const face::Face& face)
+FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels)
     : face_(face), wrinkles_(face), device_(Device::get().handle()) {
+  if (skinSubdivisionLevels > 0 && !face.skin.triangles.empty()) {
+    skinSubdivision_ = loopSubdivide(face.skin, skinSubdivisionLevels, kSkinCreaseAngleDeg);
+  }
   top_ = rtcNewScene(device_);
   rtcSetSceneFlags(top_, RTC_SCENE_FLAG_DYNAMIC);
   rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);
 
   if (!face.skin.triangles.empty()) {
     // Refit beats a rebuild for a deforming mesh of fixed topology (docs/performance.md, "Renderer stages").
-    skinGeom_ = newTriangles(device_, face.skin, RTC_BUILD_QUALITY_REFIT, &skinVertices_);
+    const face::TriMesh& skin = skinRest();
+    skinGeom_ = newTriangles(device_, skin, RTC_BUILD_QUALITY_REFIT, &skinVertices_);
     geometries_.push_back(skinGeom_);
-    skinPart_ = addPart(face.skin, reinterpret_cast<const glm::vec3*>(skinVertices_), false);
-    parts_[static_cast<std::size_t>(skinPart_)].attributes = skinAttributes(face);
+    skinPart_ = addPart(skin, reinterpret_cast<const glm::vec3*>(skinVertices_), false);
+    parts_[static_cast<std::size_t>(skinPart_)].attributes =
+        subdivided() ? subdivideAttributes(skinAttributes(face), skinSubdivision_)
+                     : skinAttributes(face);
     attachTop(skinGeom_, skinPart_);
     parts_[static_cast<std::size_t>(skinPart_)].occludable = true;
   }
@@ -150,9 +156,18 @@ void FaceGeometry::setPose(const deform::Pose& pose) {
           "pose has {} positions and {} normals for a skin of {} vertices",
           pose.skinPositions.size(), pose.skinNormals.size(), face_.skin.positions.size()));
     }
-    std::memcpy(skinVertices_, pose.skinPositions.data(),
-                pose.skinPositions.size() * sizeof(glm::vec3));
-    parts_[static_cast<std::size_t>(skinPart_)].normals = pose.skinNormals;
+    std::vector<glm::vec3>& normals = parts_[static_cast<std::size_t>(skinPart_)].normals;
+    if (subdivided()) {
+      // The deformed cage's limit surface, with its own area-weighted normals.
+      auto* v = reinterpret_cast<glm::vec3*>(skinVertices_);
+      skinSubdivision_.apply(pose.skinPositions, v);
+      deform::computeVertexNormals({v, skinSubdivision_.vertexCount()},
+                                   skinSubdivision_.mesh.triangles, normals);
+    } else {
+      std::memcpy(skinVertices_, pose.skinPositions.data(),
+                  pose.skinPositions.size() * sizeof(glm::vec3));
+      normals = pose.skinNormals;
+    }
     wrinkleStrengths_ = pose.wrinkles;
     rtcUpdateGeometryBuffer(skinGeom_, RTC_BUFFER_TYPE_VERTEX, 0);
     rtcCommitGeometry(skinGeom_);
@@ -248,7 +263,7 @@ Hit FaceGeometry::surface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
   // floors a little (face::Wrinkle); it lies on the rest pose, so it moves with the skin.
   if (!wrinkles_.empty() && partIndex(rh) == skinPart_ &&
       (material == face::Material::kSkin || material == face::Material::kBrow)) {
-    const auto& rest = face_.skin.positions;
+    const auto& rest = skinRest().positions;
     const WrinkleShade ws = wrinkles_.shade(w * rest[tri.x] + u * rest[tri.y] + v * rest[tri.z], n, wrinkleStrengths_);
     n = ws.normal;
     h.ao *= 1.0f - kWrinkleCreaseOcclusion * ws.crease;

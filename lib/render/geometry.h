@@ -18,6 +18,7 @@
 #include "face/face.h"
 #include "render/eye.h"
 #include "render/hit.h"
+#include "render/subdivision.h"
 #include "render/vertex_attributes.h"
 #include "render/wrinkles.h"
 
@@ -46,9 +47,10 @@ struct Part {
 /// trace it (Embree builds with TBB).
 class FaceGeometry {
  public:
-  /// Builds the scene of `face` (which must outlive it); core::InternalError if Embree
-  /// fails.
-  explicit FaceGeometry(const face::Face& face);
+  /// Builds the scene of `face` (which must outlive it), its skin Loop-subdivided
+  /// `skinSubdivisionLevels` times (0: the mesh's own triangles); core::InternalError
+  /// if Embree fails.
+  explicit FaceGeometry(const face::Face& face, int skinSubdivisionLevels = 0);
   ~FaceGeometry();
   FaceGeometry(const FaceGeometry&) = delete;
   FaceGeometry& operator=(const FaceGeometry&) = delete;
@@ -85,8 +87,16 @@ class FaceGeometry {
   int addPart(const face::TriMesh& mesh, const glm::vec3* positions, bool instanced);
   RTCGeometry addInstance(const face::TriMesh& mesh, RTCScene& child, int& part);
   void setTransform(RTCGeometry inst, int part, const glm::mat4& m);
+  bool subdivided() const { return skinSubdivision_.levels > 0; }
+  /// The skin's rendered mesh at rest: the face's, or its subdivision.
+  const face::TriMesh& skinRest() const {
+    return subdivided() ? skinSubdivision_.mesh : face_.skin;
+  }
 
   const face::Face& face_;
+  /// The skin as rendered when subdivided (levels > 0): the refined mesh, whose
+  /// positions are the rest limit surface, and the map from the deformed cage.
+  LoopSubdivision skinSubdivision_;
   WrinkleField wrinkles_;                ///< the face's wrinkle map
   std::vector<float> wrinkleStrengths_;  ///< this pose's, one per face wrinkle
   RTCDevice device_ = nullptr;

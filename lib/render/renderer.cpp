@@ -24,8 +24,20 @@ struct Renderer::Impl {
   AmbientOcclusion occlusion;
   SamplePatterns patterns;
   TileRenderer tiles;
+  int subdivisionLevels = 0;  ///< the geometry's skin subdivision
+  deform::Pose pose;          ///< the current pose, for a geometry rebuilt by setScene
 
   explicit Impl(const face::Face& f) : face(f) {}
+
+  /// (Re)builds the Embree scene at the current pose; in the arena that traces it.
+  void build(int levels) {
+    geometry.reset();
+    geometry = std::make_unique<FaceGeometry>(face, levels);
+    subdivisionLevels = levels;
+    geometry->setPose(pose);
+    occlusion.invalidate();
+    geometry->commit();
+  }
 
   /// The task arena of `threads` threads (0 = all cores) that builds and traces.
   tbb::task_arena& arenaFor(int threads) {
@@ -38,24 +50,27 @@ struct Renderer::Impl {
     return *arena;
   }
 
-  void setPose(const deform::Pose& pose) {
-    geometry->setPose(pose);
+  void setPose(const deform::Pose& p) {
+    geometry->setPose(p);
+    pose = p;
     occlusion.invalidate();
   }
 };
 
 Renderer::Renderer(const face::Face& face, const Scene& scene)
     : scene_(scene), impl_(std::make_unique<Impl>(face)) {
-  impl_->arenaFor(scene_.threads).execute([&] {
-    impl_->geometry = std::make_unique<FaceGeometry>(face);
-    impl_->setPose(deform::restPose(face));
-    impl_->geometry->commit();
-  });
+  impl_->pose = deform::restPose(face);
+  impl_->arenaFor(scene_.threads).execute([&] { impl_->build(scene_.skin.subdivisionLevels); });
 }
 
 Renderer::~Renderer() = default;
 
-void Renderer::setScene(const Scene& scene) { scene_ = scene; }
+void Renderer::setScene(const Scene& scene) {
+  scene_ = scene;
+  if (scene_.skin.subdivisionLevels != impl_->subdivisionLevels) {
+    impl_->arenaFor(scene_.threads).execute([&] { impl_->build(scene_.skin.subdivisionLevels); });
+  }
+}
 
 void Renderer::setPose(const deform::Pose& pose) {
   impl_->setPose(pose);

@@ -50,6 +50,9 @@ Scene lambertScene(glm::vec3 toLight) {
   m.gloss = 0.0f;
   m.oilyGloss = -1.0f;
   m.flushColour = glm::vec3(1.0f);
+  // The mesh's own triangles: these tests' answers are for the exact meshes (and the
+  // terminator tests set the cage's normals); the subdivision has its own tests.
+  s.skin.subdivisionLevels = 0;
   return s;
 }
 
@@ -383,6 +386,35 @@ TEST(Renderer, SameBitsWhateverTheThreadCount) {
   two.render(b);
   ASSERT_EQ(a.pixels.size(), b.pixels.size());
   EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)), 0);
+}
+
+TEST(Renderer, SubdivisionLevelSetBySetSceneRendersAsAFreshRenderer) {
+  // The subdivided skin differs from the cage's, and a renderer switched between
+  // levels by setScene keeps the pose and gives a fresh renderer's bits.
+  const face::Face f = fixtures::makeTestFace();
+  Scene s = defaultScene();
+  s.width = 40;
+  s.height = 30;
+  s.spp = 2;
+  s.skin.subdivisionLevels = 0;
+  Renderer switched(f, s);
+  deform::Pose pose = deform::restPose(f);
+  for (glm::vec3& p : pose.skinPositions) p.y -= 0.02f * std::max(0.0f, -p.y);
+  deform::computeVertexNormals(pose.skinPositions, f.skin.triangles, pose.skinNormals);
+  switched.setPose(pose);
+  Image cage;
+  switched.render(cage);
+  s.skin.subdivisionLevels = 1;
+  switched.setScene(s);
+  Image a;
+  switched.render(a);
+  Renderer fresh(f, s);
+  fresh.setPose(pose);
+  Image b;
+  fresh.render(b);
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)), 0);
+  EXPECT_NE(std::memcmp(a.pixels.data(), cage.pixels.data(), a.pixels.size() * sizeof(float)), 0);
 }
 
 TEST(Renderer, CancelStopsBetweenTilesAndReportsAnIncompleteFrame) {

@@ -154,6 +154,11 @@ Scene parseSceneOver(Scene scene, std::string_view text, const std::string& sour
     t->finish();
   }
 
+  if (auto t = r.table("skin")) {
+    t->read("subdivision", scene.skin.subdivisionLevels, {0, kMaxSubdivisionLevels});
+    t->finish();
+  }
+
   if (auto t = r.table("output")) {
     t->read("png_compression", scene.output.pngCompression, {0, 9});
     t->finish();

@@ -4,14 +4,14 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <glm/vec3.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
-#include <glm/vec3.hpp>
-
 #include "face/face.h"
+#include "render/subdivision.h"
 
 namespace faceanim::render {
 
@@ -78,6 +78,13 @@ struct Background {
   glm::vec3 colour{0.0f};    ///< linear RGB, used when not transparent
 };
 
+/// How the skin is rendered (the scene file's [skin] table).
+struct SkinSettings {
+  /// Loop subdivision levels of the skin mesh, 0..2 (render/subdivision.h): 0 renders
+  /// the mesh's own triangles (a fast preview), each level makes 4× the triangles.
+  int subdivisionLevels = 0;
+};
+
 /// Options that the output module reads (lib/output); kept here so one file says all.
 struct OutputSettings {
   int pngCompression = 1;  ///< zlib level 0..9 (1 by default; docs/performance.md, "Image writing")
@@ -97,6 +104,7 @@ struct Scene {
   Ambient ambient;
   std::array<MaterialParams, static_cast<std::size_t>(face::Material::kCount)> materials{};
   Background background;
+  SkinSettings skin;
   OutputSettings output;
 
   const MaterialParams& material(face::Material m) const {

@@ -114,8 +114,9 @@ INSTANTIATE_TEST_SUITE_P(
                   "s.toml:2:12: [camera] position must be an array of 3 numbers, not 2 elements"},
         ErrorCase{"[materials.lip]\ncolour = [1, 0, 0]\n",
                   "s.toml:1:12: unknown material \"lip\" in [materials] (did you mean \"lips\"?)"},
-        ErrorCase{"[materials.skin]\ncolor = [1, 0, 0]\n",
-                  "s.toml:2:1: unknown key \"color\" in [materials.skin] (did you mean \"colour\"?)"},
+        ErrorCase{
+            "[materials.skin]\ncolor = [1, 0, 0]\n",
+            "s.toml:2:1: unknown key \"color\" in [materials.skin] (did you mean \"colour\"?)"},
         ErrorCase{"[materials.skin]\ncolour = [1, 2, 0]\n",
                   "s.toml:2:14: [materials.skin] colour[1] = 2 is out of range (0 to 1)"},
         ErrorCase{"[materials.lips]\noily_gloss = 0.1\n",
@@ -128,15 +129,26 @@ INSTANTIATE_TEST_SUITE_P(
                   "s.toml:2:1: unknown key \"glos\" in [materials.skin] (did you mean \"gloss\"?)"},
         ErrorCase{"[ambient]\nocclusion_mm = -1\n",
                   "s.toml:2:16: [ambient] occlusion_mm = -1 is out of range (0 to 200)"},
-        ErrorCase{"[[light]]\nkind = \"spot\"\ndirection = [0, 0, 1]\n",
-                  "s.toml:2:8: [light #1] kind = \"spot\" is not one of \"directional\", \"point\""},
+        ErrorCase{
+            "[[light]]\nkind = \"spot\"\ndirection = [0, 0, 1]\n",
+            "s.toml:2:8: [light #1] kind = \"spot\" is not one of \"directional\", \"point\""},
         ErrorCase{"[[light]]\nkind = \"point\"\n",
                   "s.toml:1:1: [light #1] a point light needs a position"},
         ErrorCase{"[output]\npng_compression = 12\n",
                   "s.toml:2:19: [output] png_compression = 12 is out of range (0 to 9)"},
-        ErrorCase{"samples = 4\n", "s.toml:1:1: unknown key \"samples\"; expected one of: camera, image, "
-                                 "background, ambient, light, materials, output"},
-        ErrorCase{"[camera\n", "s.toml:1:8: invalid TOML in table header: expected ']', saw '\\n'"}));
+        ErrorCase{"[skin]\nsubdivision = 3\n",
+                  "s.toml:2:15: [skin] subdivision = 3 is out of range (0 to 2)"},
+        ErrorCase{
+            "[skin]\nsubdivision = 1.5\n",
+            "s.toml:2:15: [skin] subdivision must be an integer, not a floating-point number"},
+        ErrorCase{
+            "[skin]\nsubdivisions = 1\n",
+            "s.toml:2:1: unknown key \"subdivisions\" in [skin] (did you mean \"subdivision\"?)"},
+        ErrorCase{"samples = 4\n",
+                  "s.toml:1:1: unknown key \"samples\"; expected one of: camera, image, "
+                  "background, ambient, light, materials, skin, output"},
+        ErrorCase{"[camera\n",
+                  "s.toml:1:8: invalid TOML in table header: expected ']', saw '\\n'"}));
 
 TEST(Scene, ReadsTheSkinLookKeys) {
   const Scene s = parseScene(

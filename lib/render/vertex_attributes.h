@@ -45,6 +45,9 @@ class VertexAttributes {
   void set(std::size_t vertex, VertexAttribute a, float value) {
     values_[vertex * kVertexAttributeCount + static_cast<std::size_t>(a)] = value;
   }
+  float get(std::size_t vertex, VertexAttribute a) const {
+    return values_[vertex * kVertexAttributeCount + static_cast<std::size_t>(a)];
+  }
 
   /// b₀·A(tri.x) + b₁·A(tri.y) + b₂·A(tri.z) for `bary` = (b₀, b₁, b₂); zeros when empty.
   SurfaceAttributes interpolate(glm::uvec3 tri, glm::vec3 bary) const {
