@@ -155,8 +155,8 @@ struct Overrides {
   /// --alpha: the background is transparent (alpha = coverage) whatever the scene file
   /// says; false leaves the scene's own `background.transparent`.
   bool transparentBackground = false;
-  /// --preview: fast iteration: 1 sample per pixel (unless `spp` is given) and no
-  /// ambient occlusion.
+  /// --preview: fast iteration: 1 sample per pixel (unless `spp` is given), no
+  /// ambient occlusion and the skin's own triangles (no subdivision).
   bool preview = false;
 };
 
