@@ -322,6 +322,31 @@ BENCHMARK(BM_SkinSubdivision)
     ->Args({1920, 1080, 1})
     ->Unit(benchmark::kMillisecond);
 
+// The bundled face's frame (pose update, fibre curves and render) at width × height, 4
+// spp, on one thread, with its hair, brows and lashes (arg 1) or with [fibres] enabled =
+// false (arg 0). CPU time: the cost of the fibres (docs/performance.md, "Fibres").
+void BM_BundledFaceFibres(benchmark::State& state) {
+  static const face::Face f = face::loadFace(face::defaultFacePath());
+  render::Scene s =
+      benchScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 1);
+  s.fibres.enabled = state.range(2) != 0;
+  render::Renderer r(f, s);
+  const deform::Pose pose = deform::restPose(f);
+  core::Image img;
+  for (auto _ : state) {
+    r.setPose(pose);
+    r.render(img);
+  }
+  state.SetLabel(s.fibres.enabled ? std::to_string(f.fibres.fibres.size()) + " fibres"
+                                  : "no fibres");
+}
+BENCHMARK(BM_BundledFaceFibres)
+    ->Args({640, 480, 0})
+    ->Args({640, 480, 1})
+    ->Args({1920, 1080, 0})
+    ->Args({1920, 1080, 1})
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

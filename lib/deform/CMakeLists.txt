@@ -1,5 +1,6 @@
 add_library(faceanim_deform STATIC
   deform.cpp
+  fibres.cpp
   muscle.cpp
   normals.cpp)
 target_include_directories(faceanim_deform PUBLIC ${PROJECT_SOURCE_DIR}/lib)
@@ -15,4 +16,8 @@ target_link_libraries(faceanim_deform_face_test PRIVATE faceanim_deform faceanim
 
 # The head's turn about the neck: on a synthetic face and the bundled one.
 faceanim_add_test(faceanim_head_test head_test.cpp)
+
+# The fibres follow the skin under every muscle and never pass through it.
+faceanim_add_test(faceanim_fibres_test fibres_test.cpp)
+target_link_libraries(faceanim_fibres_test PRIVATE faceanim_deform)
 target_link_libraries(faceanim_head_test PRIVATE faceanim_deform)

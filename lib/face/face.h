@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+#include "face/fibres.h"
+
 namespace faceanim::face {
 
 // Coordinate frame of every face (ours, and Waters' after import): millimetres,
@@ -241,6 +243,9 @@ struct Face {
   Tongue tongue;  ///< present false when the face has none
   std::vector<Fold> folds;        ///< none in a Waters import
   std::vector<Wrinkle> wrinkles;  ///< none in a Waters import
+  /// Hair, brows and lashes rooted on the skin (rig.toml's `fibres` file); empty when
+  /// the face has none (a Waters import).
+  Fibres fibres;
 
   /// Index of a muscle by name, or -1.
   int findMuscle(std::string_view name) const;

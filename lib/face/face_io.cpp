@@ -1,11 +1,13 @@
 #include "face/face_io.h"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <array>
 #include <cmath>
 #include <glm/geometric.hpp>
-#include <toml++/toml.h>
+#include <optional>
+#include <vector>
 
 #include "core/error.h"
 #include "core/file_io.h"
@@ -458,6 +460,25 @@ std::filesystem::path geometryPath(core::TomlDocument& doc, const std::filesyste
   return obj;
 }
 
+/// The fibres file a parsed rig names (`fibres`, relative to the rig's folder), if it
+/// names one; an empty name or a folder is a located core::InputError.
+std::optional<std::filesystem::path> fibresPath(core::TomlDocument& doc,
+                                                const std::filesystem::path& rig) {
+  const toml::node* n = doc.rootTable().get("fibres");
+  if (n == nullptr) return std::nullopt;
+  const auto* s = n->as_string();
+  if (s == nullptr) return std::nullopt;  // parseFaceDocument reported the type
+  const std::string& name = s->get();
+  core::Diagnostics& d = doc.diagnostics();
+  const std::filesystem::path file = rig.parent_path() / name;
+  std::error_code ec;
+  if (name.empty() || std::filesystem::is_directory(file, ec)) {
+    doc.error(*n, fmt::format("fibres = \"{}\" must name the face's fibres file", name));
+    throw core::InputError(std::move(d));
+  }
+  return file;
+}
+
 /// parseFace on a rig already parsed without a syntax error (`doc`, reporting into
 /// `d`).
 Face parseFaceDocument(core::TomlDocument& doc, core::Diagnostics& d, std::string_view objText,
@@ -477,6 +498,8 @@ Face parseFaceDocument(core::TomlDocument& doc, core::Diagnostics& d, std::strin
   root.require("name", face.name);
   std::string geometry;
   root.require("geometry", geometry);
+  std::string fibresFile;  // read by loadFace (fibresPath)
+  root.read("fibres", fibresFile);
 
   if (auto jaw = root.table("jaw", core::Need::kRequired)) {
     bool ok = jaw->require("joint_right", face.jaw.jointRight);
@@ -569,6 +592,10 @@ Face loadFace(const std::filesystem::path& path) {
   const std::string objTextStr = core::readDataFile(obj, kMaxObjBytes, "an OBJ face geometry");
   Face face = parseFaceDocument(doc, d, objTextStr, obj.string());
   face.source = path.string();
+  if (const std::optional<std::filesystem::path> fibres = fibresPath(doc, rig)) {
+    const std::string text = core::readDataFile(*fibres, kMaxFibresBytes, "a fibres file");
+    face.fibres = parseFibres(text, fibres->string(), face.skin);
+  }
   return face;
 }
 
@@ -594,7 +621,10 @@ std::string rigText(const Face& face, const std::string& geometryFile) {
   o += "# faceanim face rig: see data/face/README.md for every key.\n";
   o += fmt::format("format = \"{}\"\n", kFormat);
   o += fmt::format("name = \"{}\"\n", face.name);
-  o += fmt::format("geometry = \"{}\"\n\n", geometryFile);
+  o += fmt::format("geometry = \"{}\"\n", geometryFile);
+  if (!face.fibres.empty())
+    o += "# Hair, brows and lashes rooted on the skin.\nfibres = \"fibres.txt\"\n";
+  o += "\n";
   auto v3 = [](const glm::vec3& p) { return fmt::format("[{}, {}, {}]", p.x, p.y, p.z); };
   o += "# The lower jaw turns about the axis through the two condyles (paper section 4.3).\n";
   o += "[jaw]\n";
@@ -703,8 +733,9 @@ void writeFace(const Face& face, const std::filesystem::path& folder) {
   std::error_code ec;
   std::filesystem::create_directories(folder, ec);
   if (ec) throw core::IoError(fmt::format("{}: cannot create folder: {}", folder.string(), ec.message()));
-  const std::array<std::pair<std::string, std::string>, 2> files{
+  std::vector<std::pair<std::string, std::string>> files{
       {{"face.obj", objText(face)}, {"rig.toml", rigText(face, "face.obj")}}};
+  if (!face.fibres.empty()) files.emplace_back("fibres.txt", fibresText(face.fibres));
   for (const auto& [name, text] : files) core::writeFileAtomically(folder / name, text);
 }
 

@@ -3,6 +3,7 @@ add_library(faceanim_render STATIC
   camera.cpp
   device.cpp
   geometry.cpp
+  hair.cpp
   integrator.cpp
   lights.cpp
   occlusion.cpp
@@ -22,13 +23,16 @@ faceanim_add_test(faceanim_render_test
   renderer_test.cpp
   scene_test.cpp
   sampling_test.cpp
-  subdivision_test.cpp)
+  subdivision_test.cpp
+
+  hair_test.cpp
+  fibres_render_test.cpp)
 target_link_libraries(faceanim_render_test PRIVATE faceanim_render faceanim_test_face)
 
 # The tracing loop: -O3 and no errno from sqrt (its result is IEEE-exact either way), so
 # sqrtss needs no branch to libm. Neither changes a bit of the output (no fast-math, no
 # FMA contraction on x86-64's SSE2 baseline); checked against a build without them.
-set_source_files_properties(brdf.cpp geometry.cpp integrator.cpp lights.cpp occlusion.cpp
+set_source_files_properties(brdf.cpp geometry.cpp hair.cpp integrator.cpp lights.cpp occlusion.cpp
   renderer.cpp sampling.cpp tiles.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")
 

@@ -3,11 +3,11 @@
 #include <fmt/format.h>
 
 #include <cstring>
-
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
 
 #include "core/error.h"
+#include "deform/fibres.h"
 #include "deform/normals.h"
 #include "render/device.h"
 #include "render/terminator.h"
@@ -51,7 +51,7 @@ glm::mat3 normalMatrixOf(const glm::mat4& m) { return glm::transpose(glm::invers
 
 }  // namespace
 
-FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels)
+FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels, bool fibres)
     : face_(face), wrinkles_(face), device_(Device::get().handle()) {
   if (skinSubdivisionLevels > 0 && !face.skin.triangles.empty()) {
     skinSubdivision_ = loopSubdivide(face.skin, skinSubdivisionLevels, kSkinCreaseAngleDeg);
@@ -93,7 +93,56 @@ FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels)
           measureEye(face.eyeball, face.eyes[i].radiusMm);
     }
   }
+  if (!face.fibres.empty() && !face.skin.triangles.empty()) {
+    const std::size_t n = face.fibres.fibres.size();
+    fibreGeom_ = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE);
+    fibreVertices_ = static_cast<glm::vec4*>(
+        rtcSetNewGeometryBuffer(fibreGeom_, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
+                                sizeof(glm::vec4), n * deform::kFibreControlPoints));
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        fibreGeom_, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned), n));
+    if (fibreVertices_ == nullptr || idx == nullptr) {
+      rtcReleaseGeometry(fibreGeom_);
+      fibreGeom_ = nullptr;
+      Device::get().check("allocating fibre buffers");
+      throw core::InternalError("Embree returned no fibre buffer");
+    }
+    for (std::size_t i = 0; i < n; ++i)
+      idx[i] = static_cast<unsigned>(i * deform::kFibreControlPoints);
+    geometries_.push_back(fibreGeom_);
+    // Rebuilt each frame (the curves' bounds change more than a refit suits).
+    rtcSetGeometryBuildQuality(fibreGeom_, RTC_BUILD_QUALITY_LOW);
+    std::memset(fibreVertices_, 0, n * deform::kFibreControlPoints * sizeof(glm::vec4));
+    // The fibres stand on the cage (the deformed mesh), not on its subdivided limit.
+    skinCage_ = face.skin.positions;
+    deform::computeVertexNormals(face.skin.positions, face.skin.triangles, skinNormals_);
+    fibresOn_ = fibres;
+    updateFibres();
+    fibreTopId_ = rtcAttachGeometry(top_, fibreGeom_);
+    if (partOfTopGeom_.size() <= fibreTopId_) partOfTopGeom_.resize(fibreTopId_ + 1, -1);
+    if (!fibresOn_) rtcDisableGeometry(fibreGeom_);
+  }
   Device::get().check("building the scene");
+}
+
+void FaceGeometry::updateFibres() {
+  if (fibreGeom_ == nullptr || !fibresOn_) return;
+  deform::fibreCurves(face_, skinCage_, skinNormals_, fibreCurves_);
+  std::memcpy(fibreVertices_, fibreCurves_.data(), fibreCurves_.size() * sizeof(glm::vec4));
+  rtcUpdateGeometryBuffer(fibreGeom_, RTC_BUFFER_TYPE_VERTEX, 0);
+  rtcCommitGeometry(fibreGeom_);
+}
+
+void FaceGeometry::setFibresEnabled(bool enabled) {
+  if (fibreGeom_ == nullptr || enabled == fibresOn_) return;
+  fibresOn_ = enabled;
+  if (enabled) {
+    updateFibres();
+    rtcEnableGeometry(fibreGeom_);
+  } else {
+    fibreCurves_.clear();
+    rtcDisableGeometry(fibreGeom_);
+  }
 }
 
 FaceGeometry::~FaceGeometry() {
@@ -171,6 +220,11 @@ void FaceGeometry::setPose(const deform::Pose& pose) {
     wrinkleStrengths_ = pose.wrinkles;
     rtcUpdateGeometryBuffer(skinGeom_, RTC_BUFFER_TYPE_VERTEX, 0);
     rtcCommitGeometry(skinGeom_);
+    if (fibreGeom_ != nullptr) {
+      skinCage_ = pose.skinPositions;
+      skinNormals_ = pose.skinNormals;
+      updateFibres();
+    }
   }
   if (upperTeethGeom_ != nullptr && pose.head != upperTeethHead_) {
     // The upper teeth turn with the head; back at the identity they get the rest
@@ -207,7 +261,36 @@ glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary) {
   return bary.x * part.normals[tri.x] + bary.y * part.normals[tri.y] + bary.z * part.normals[tri.z];
 }
 
+Hit FaceGeometry::fibreSurface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
+  const glm::vec4* cp =
+      &fibreCurves_[static_cast<std::size_t>(rh.hit.primID) * deform::kFibreControlPoints];
+  const float u = rh.hit.u;
+  const glm::vec3 dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
+  glm::vec3 t = deform::bezierTangent(cp, u);
+  const float tl = glm::length(t);
+  t = tl > 0.0f ? t / tl : glm::vec3(0.0f, 1.0f, 0.0f);
+  // The ribbon's normal: towards the ray's origin, across the fibre.
+  const glm::vec3 toEye = -dir / glm::length(dir);
+  glm::vec3 n = toEye - glm::dot(toEye, t) * t;
+  const float nl = glm::length(n);
+  n = nl > 1e-6f ? n / nl : toEye;
+  Hit h;
+  h.distance = rh.ray.tfar;
+  h.position = glm::vec3(rh.ray.org_x, rh.ray.org_y, rh.ray.org_z) + rh.ray.tfar * dir;
+  h.normal = n;
+  h.geometricNormal = n;
+  h.material = face::Material::kHair;
+  h.fibre = true;
+  h.fibreKind = face_.fibres.fibres[rh.hit.primID].kind;
+  h.tangent = t;
+  // The fibres near the root lie under the others: less of the sky reaches them.
+  h.ao = 0.35f + 0.65f * u;
+  if (shadowOrigin != nullptr) *shadowOrigin = h.position;
+  return h;
+}
+
 Hit FaceGeometry::surface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
+  if (hitFibre(rh)) return fibreSurface(rh, shadowOrigin);
   const Part& part = parts_[static_cast<std::size_t>(partIndex(rh))];
   const glm::uvec3 tri = part.mesh->triangles[rh.hit.primID];
   const float u = rh.hit.u;
@@ -280,6 +363,8 @@ Hit FaceGeometry::surface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
 }
 
 glm::vec3 FaceGeometry::outwardFacetNormal(const RTCRayHit& rh) const {
+  // A fibre is always a front face: whatever it is in the way of shadows.
+  if (hitFibre(rh)) return -glm::vec3(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
   const Part& part = parts_[static_cast<std::size_t>(partIndex(rh))];
   const glm::uvec3 tri = part.mesh->triangles[rh.hit.primID];
   const glm::vec3 p0 = part.positions[tri.x];

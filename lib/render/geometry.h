@@ -12,6 +12,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 #include <vector>
 
 #include "deform/pose.h"
@@ -48,9 +49,10 @@ struct Part {
 class FaceGeometry {
  public:
   /// Builds the scene of `face` (which must outlive it), its skin Loop-subdivided
-  /// `skinSubdivisionLevels` times (0: the mesh's own triangles); core::InternalError
+  /// `skinSubdivisionLevels` times (0: the mesh's own triangles), with its fibres as
+  /// Embree Bézier ribbons when `fibres` (and the face has any); core::InternalError
   /// if Embree fails.
-  explicit FaceGeometry(const face::Face& face, int skinSubdivisionLevels = 0);
+  explicit FaceGeometry(const face::Face& face, int skinSubdivisionLevels = 0, bool fibres = true);
   ~FaceGeometry();
   FaceGeometry(const FaceGeometry&) = delete;
   FaceGeometry& operator=(const FaceGeometry&) = delete;
@@ -60,15 +62,27 @@ class FaceGeometry {
   void setPose(const deform::Pose& pose);
   /// Rebuilds the top-level scene after setPose.
   void commit();
+  /// Shows or hides the fibres (scene [fibres] enabled); they follow the pose while
+  /// shown. commit() before tracing.
+  void setFibresEnabled(bool enabled);
+  bool fibresEnabled() const { return fibresOn_; }
+  /// This pose's fibre control points (deform::fibreCurves: 4 per fibre, w the radius);
+  /// empty while the fibres are hidden.
+  const std::vector<glm::vec4>& fibreControlPoints() const { return fibreCurves_; }
 
   RTCScene scene() const { return top_; }
   std::vector<Part>& parts() { return parts_; }
   const std::vector<Part>& parts() const { return parts_; }
 
-  /// The part a ray hit.
+  /// The part a ray hit; -1 for a fibre.
   int partIndex(const RTCRayHit& rh) const {
     const unsigned topId = rh.hit.instID[0] != RTC_INVALID_GEOMETRY_ID ? rh.hit.instID[0] : rh.hit.geomID;
     return partOfTopGeom_[topId];
+  }
+  /// Whether a ray hit a fibre.
+  bool hitFibre(const RTCRayHit& rh) const {
+    return fibreGeom_ != nullptr && rh.hit.instID[0] == RTC_INVALID_GEOMETRY_ID &&
+           rh.hit.geomID == fibreTopId_;
   }
 
   /// The surface at a hit, in world space. `shadowOrigin`, when given, receives where
@@ -83,6 +97,9 @@ class FaceGeometry {
   glm::vec3 outwardFacetNormal(const RTCRayHit& rh) const;
 
  private:
+  Hit fibreSurface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const;
+  void updateFibres();
+
   void attachTop(RTCGeometry g, int part);
   int addPart(const face::TriMesh& mesh, const glm::vec3* positions, bool instanced);
   RTCGeometry addInstance(const face::TriMesh& mesh, RTCScene& child, int& part);
@@ -120,6 +137,15 @@ class FaceGeometry {
   std::array<int, 2> eyePart_{-1, -1};
   std::array<RTCGeometry, 2> eyeInst_{nullptr, nullptr};
   RTCGeometry lowerTeethInst_ = nullptr;
+  /// The fibres: one flat cubic Bézier curve each (RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE),
+  /// its control points recomputed from the skin at every pose while shown.
+  RTCGeometry fibreGeom_ = nullptr;
+  unsigned fibreTopId_ = RTC_INVALID_GEOMETRY_ID;
+  glm::vec4* fibreVertices_ = nullptr;
+  bool fibresOn_ = false;
+  std::vector<glm::vec4> fibreCurves_;
+  std::vector<glm::vec3> skinCage_;     ///< the pose's skin (not subdivided), for the fibres
+  std::vector<glm::vec3> skinNormals_;  ///< its normals, for the fibres' frames
 };
 
 /// The shading normal at barycentrics `bary` = (b₀, b₁, b₂) of triangle `tri` of

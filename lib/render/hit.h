@@ -20,6 +20,11 @@ struct Hit {
   glm::vec3 albedoScale{1.0f};   ///< multiplies the material's colour (the iris's pattern)
   bool cornea = false;           ///< seen through the eye's cornea (render/eye.h)
   glm::vec3 corneaNormal{0.0f};  ///< then the cornea's normal there, unit, world space
+  /// A fibre (hair, brow, lash) rather than a surface: `normal` and `geometricNormal`
+  /// then face the ray across the fibre, `tangent` runs along it from root to tip.
+  bool fibre = false;
+  face::FibreKind fibreKind = face::FibreKind::kHair;
+  glm::vec3 tangent{0.0f};  ///< unit, fibres only
 };
 
 }  // namespace faceanim::render

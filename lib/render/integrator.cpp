@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 
 #include "render/device.h"
+#include "render/hair.h"
 #include "render/terminator.h"
 
 namespace faceanim::render {
@@ -105,6 +106,9 @@ Integrator::ShadingPoint Integrator::samplePoint(const TileScratch& s, std::size
   sp.tear = h.material == face::Material::kSkin ? h.attributes[VertexAttribute::kTear] : 0.0f;
   sp.lightSample = k;
   sp.sampled = true;
+  sp.fibre = h.fibre;
+  sp.fibreKind = h.fibreKind;
+  sp.tangent = h.tangent;
   return sp;
 }
 
@@ -171,9 +175,10 @@ void Integrator::shadePixel(TileScratch& s, std::size_t first, std::uint32_t see
     }
     s.hits[k] = geometry_.surface(rh, &s.origins[k]);
     const int part = geometry_.partIndex(rh);
+    if (s.hits[k].fibre) coherent = false;  // fibres are thinner than a pixel
     // The eyeball's own occlusion, per sample: its vertices are too few for the lids'
     // shadow band on it (the skin's and teeth's are per vertex, occlusion.cpp).
-    if (scene_.ambient.occlusionMm > 0.0f &&
+    if (scene_.ambient.occlusionMm > 0.0f && part >= 0 &&
         geometry_.parts()[static_cast<std::size_t>(part)].eye.valid)
       s.hits[k].ao *= eyeOpenness(s.origins[k], s.hits[k].normal, seed, k);
     if (k == 0) {
@@ -189,8 +194,40 @@ void Integrator::shadePixel(TileScratch& s, std::size_t first, std::uint32_t see
   }
   for (std::uint32_t k = 0; k < spp_; ++k) {
     if (s.rays[first + k].hit.geomID == kInvalidId) continue;
-    shadeSamples(s, first, k, 1, samplePoint(s, first, k), seed, rot0);
+    const ShadingPoint sp = samplePoint(s, first, k);
+    if (sp.fibre) {
+      shadeFibreSample(s, first, k, sp, seed, rot0);
+    } else {
+      shadeSamples(s, first, k, 1, sp, seed, rot0);
+    }
   }
+}
+
+/// Sample k on a fibre: the ambient light, dimmed towards the root, and each light by
+/// the fibre model (hair.h), the shadowed ones by a shadow ray from just off the fibre.
+void Integrator::shadeFibreSample(TileScratch& s, std::size_t first, std::uint32_t k,
+                                  const ShadingPoint& sp, std::uint32_t seed,
+                                  std::uint32_t rot0) const {
+  const FibreLook& look = scene_.fibres.look(sp.fibreKind);
+  const Ambient& ambient = scene_.ambient;
+  const float up = 0.5f + 0.5f * sp.normal.y;
+  glm::vec3 c = sp.ao * look.colour * (ambient.ground + up * (ambient.sky - ambient.ground));
+  for (std::uint32_t li = 0; li < lights_.size(); ++li) {
+    LightSample ls;
+    if (!lightAt(li, k, true, seed, rot0, sp.origin, ls)) continue;
+    const glm::vec3 contribution =
+        shadeFibre(look, sp.tangent, sp.normal, ls.toLight, sp.toEye, ls.irradiance);
+    if (isBlack(contribution)) continue;
+    if (!lights_[li].light->shadows) {
+      c += sp.ao * contribution;
+    } else {
+      const float dist =
+          std::isinf(ls.distanceMm) ? ls.distanceMm : ls.distanceMm - kFibreShadowOffsetMm;
+      queueShadowRay(s, sp.origin + kFibreShadowOffsetMm * ls.toLight, ls.toLight, dist,
+                     contribution, first + k);
+    }
+  }
+  s.colour[first + k] = c;
 }
 
 /// Samples k0 .. k0 + count − 1 of the pixel, shaded at `sp`: the ambient light and the

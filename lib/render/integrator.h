@@ -25,6 +25,10 @@ namespace faceanim::render {
 /// leave it again within this distance and still count as lit.
 constexpr float kMaxTerminatorExitMm = 12.0f;
 
+/// Shadow rays from a fibre start this far towards the light, clear of the fibre's own
+/// ribbon (the thickest fibre's radius is 0.09 mm).
+constexpr float kFibreShadowOffsetMm = 0.2f;
+
 /// One thread's buffers for one tile: its camera samples, their colours, and the shadow
 /// rays queued while shading them.
 struct TileScratch {
@@ -93,6 +97,9 @@ class Integrator {
     float tear = 0.0f;              ///< the tear meniscus here (VertexAttribute::kTear), 0..1
     std::uint32_t lightSample = 0;  ///< which of the pixel's light samples shades it,
     bool sampled = false;           ///< or (false) each light's centre
+    bool fibre = false;             ///< a fibre: shaded by shadeFibre along `tangent`
+    face::FibreKind fibreKind = face::FibreKind::kHair;
+    glm::vec3 tangent{0.0f};
   };
 
   SurfaceLook lookOf(face::Material material, const SurfaceAttributes& a) const;
@@ -100,6 +107,8 @@ class Integrator {
   ShadingPoint meanPoint(const TileScratch& s, std::size_t first) const;
   void shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k0, std::uint32_t count,
                     const ShadingPoint& sp, std::uint32_t seed, std::uint32_t rot0) const;
+  void shadeFibreSample(TileScratch& s, std::size_t first, std::uint32_t k, const ShadingPoint& sp,
+                        std::uint32_t seed, std::uint32_t rot0) const;
   bool lightAt(std::uint32_t li, std::uint32_t k, bool sampled, std::uint32_t seed,
                std::uint32_t rot0, glm::vec3 origin, LightSample& out) const;
   void queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigin, glm::vec3 toLight,

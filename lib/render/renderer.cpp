@@ -30,9 +30,9 @@ struct Renderer::Impl {
   explicit Impl(const face::Face& f) : face(f) {}
 
   /// (Re)builds the Embree scene at the current pose; in the arena that traces it.
-  void build(int levels) {
+  void build(int levels, bool fibres) {
     geometry.reset();
-    geometry = std::make_unique<FaceGeometry>(face, levels);
+    geometry = std::make_unique<FaceGeometry>(face, levels, fibres);
     subdivisionLevels = levels;
     geometry->setPose(pose);
     occlusion.invalidate();
@@ -60,7 +60,7 @@ struct Renderer::Impl {
 Renderer::Renderer(const face::Face& face, const Scene& scene)
     : scene_(scene), impl_(std::make_unique<Impl>(face)) {
   impl_->pose = deform::restPose(face);
-  impl_->arenaFor(scene_.threads).execute([&] { impl_->build(scene_.skin.subdivisionLevels); });
+  impl_->arenaFor(scene_.threads).execute([&] { impl_->build(scene_.skin.subdivisionLevels, scene_.fibres.enabled); });
 }
 
 Renderer::~Renderer() = default;
@@ -68,7 +68,13 @@ Renderer::~Renderer() = default;
 void Renderer::setScene(const Scene& scene) {
   scene_ = scene;
   if (scene_.skin.subdivisionLevels != impl_->subdivisionLevels) {
-    impl_->arenaFor(scene_.threads).execute([&] { impl_->build(scene_.skin.subdivisionLevels); });
+    impl_->arenaFor(scene_.threads).execute([&] { impl_->build(scene_.skin.subdivisionLevels, scene_.fibres.enabled); });
+  } else if (impl_->geometry->fibresEnabled() != scene_.fibres.enabled) {
+    impl_->arenaFor(scene_.threads).execute([&] {
+      impl_->geometry->setFibresEnabled(scene_.fibres.enabled);
+      impl_->geometry->commit();
+    });
+    impl_->occlusion.invalidate();
   }
 }
 

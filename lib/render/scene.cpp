@@ -154,6 +154,22 @@ Scene parseSceneOver(Scene scene, std::string_view text, const std::string& sour
     t->finish();
   }
 
+  if (auto t = r.table("fibres")) {
+    FibreSettings& f = scene.fibres;
+    t->read("enabled", f.enabled);
+    float specular = f.looks[0].specular, shift = f.looks[0].shiftDeg;
+    t->read("specular", specular, {0.0, 1.0});
+    t->read("shift_deg", shift, {0.0, 20.0});
+    t->read("hair_colour", f.looks[0].colour, {0.0, 1.0});
+    t->read("brow_colour", f.looks[1].colour, {0.0, 1.0});
+    t->read("lash_colour", f.looks[2].colour, {0.0, 1.0});
+    for (FibreLook& l : f.looks) {
+      l.specular = specular;
+      l.shiftDeg = shift;
+    }
+    t->finish();
+  }
+
   if (auto t = r.table("skin")) {
     t->read("subdivision", scene.skin.subdivisionLevels, {0, kMaxSubdivisionLevels});
     t->finish();

@@ -12,6 +12,7 @@
 
 #include "face/face.h"
 #include "render/subdivision.h"
+#include "render/hair.h"
 
 namespace faceanim::render {
 
@@ -85,6 +86,14 @@ struct SkinSettings {
   int subdivisionLevels = 0;
 };
 
+/// The face's fibres (hair, brows, lashes: face::Fibres): whether they are drawn and the
+/// look of each kind (index face::FibreKind).
+struct FibreSettings {
+  bool enabled = true;  ///< false: no fibres, a fast preview (the scalp shows bare)
+  std::array<FibreLook, 3> looks{};
+  const FibreLook& look(face::FibreKind k) const { return looks[static_cast<std::size_t>(k)]; }
+};
+
 /// Options that the output module reads (lib/output); kept here so one file says all.
 struct OutputSettings {
   int pngCompression = 1;  ///< zlib level 0..9 (1 by default; docs/performance.md, "Image writing")
@@ -105,6 +114,7 @@ struct Scene {
   std::array<MaterialParams, static_cast<std::size_t>(face::Material::kCount)> materials{};
   Background background;
   SkinSettings skin;
+  FibreSettings fibres;
   OutputSettings output;
 
   const MaterialParams& material(face::Material m) const {

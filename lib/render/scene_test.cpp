@@ -146,7 +146,7 @@ INSTANTIATE_TEST_SUITE_P(
             "s.toml:2:1: unknown key \"subdivisions\" in [skin] (did you mean \"subdivision\"?)"},
         ErrorCase{"samples = 4\n",
                   "s.toml:1:1: unknown key \"samples\"; expected one of: camera, image, "
-                  "background, ambient, light, materials, skin, output"},
+                  "background, ambient, light, materials, fibres, skin, output"},
         ErrorCase{"[camera\n",
                   "s.toml:1:8: invalid TOML in table header: expected ']', saw '\\n'"}));
 

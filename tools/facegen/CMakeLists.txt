@@ -4,6 +4,7 @@
 add_library(faceanim_facegen_lib STATIC
   ear.cpp
   eyes.cpp
+  fibres.cpp
   grid.cpp
   half_mesh.cpp
   holes.cpp
@@ -19,7 +20,7 @@ add_library(faceanim_facegen_lib STATIC
   sculpt.cpp
   tongue.cpp)
 target_include_directories(faceanim_facegen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(faceanim_facegen_lib PUBLIC faceanim_options faceanim_face faceanim_core
+target_link_libraries(faceanim_facegen_lib PUBLIC faceanim_options faceanim_face faceanim_deform faceanim_core
   PRIVATE OpenImageIO::OpenImageIO fmt::fmt glm::glm)
 
 add_executable(faceanim_facegen main.cpp)

@@ -37,6 +37,9 @@ void buildTongue(face::Face& face);
 /// The lips' seal weights (Face::lipSealWeights): 1 on the lips, fading towards the chin.
 void buildLipSeal(face::Face& face);
 
+/// The hair, brows and lashes (face::Fibres, fibres.cpp), rooted on the finished skin.
+void buildFibres(face::Face& face);
+
 /// Renders front, three-quarter and profile views of `face` at rest into `folder` as
 /// PNG files with a small z-buffer rasteriser (preview.cpp): a check of the geometry
 /// that does not need the Embree renderer. `jawDeg` opens the jaw (lower skin by its

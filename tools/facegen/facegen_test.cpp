@@ -42,6 +42,14 @@ TEST(Facegen, CommittedFaceIsUpToDate) {
     EXPECT_EQ(made.muscles[i].name, stored.muscles[i].name);
     EXPECT_LT(glm::length(made.muscles[i].v2 - stored.muscles[i].v2), 1e-3f) << made.muscles[i].name;
   }
+  ASSERT_EQ(made.fibres.fibres.size(), stored.fibres.fibres.size()) << "rerun faceanim_facegen";
+  for (std::size_t i = 0; i < made.fibres.fibres.size(); ++i) {
+    const face::Fibre &a = made.fibres.fibres[i], &b = stored.fibres.fibres[i];
+    ASSERT_EQ(a.kind, b.kind) << i;
+    ASSERT_EQ(a.triangle, b.triangle) << i;
+    ASSERT_NEAR(a.lengthMm, b.lengthMm, 0.01f) << i;
+    ASSERT_NEAR(a.azimuthDeg, b.azimuthDeg, 0.1f) << i;
+  }
 }
 
 /// The largest |x| of the skin's vertices inside a box.

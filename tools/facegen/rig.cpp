@@ -465,6 +465,7 @@ face::Face buildFace() {
   buildLipSeal(face);
   // The skin's look: oily T-zone and flushed cheeks, from the eyes' landmarks.
   face.skinZones = face::skinZonesFromLandmarks(face);
+  buildFibres(face);
   return face;
 }
 

@@ -1,0 +1,212 @@
+#include "deform/fibres.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <glm/geometric.hpp>
+#include <string>
+
+#include "core/face_state.h"
+#include "deform/deform.h"
+#include "face/face_io.h"
+
+namespace faceanim::deform {
+namespace {
+
+using face::FibreKind;
+
+const face::Face& bundled() {
+  static const face::Face f = face::loadFace(face::defaultFacePath());
+  return f;
+}
+
+/// The skin's outer surface (not the mouth's lining), as the generator checks it.
+std::vector<glm::uvec3> outerTriangles(const face::Face& f) {
+  std::vector<glm::uvec3> out;
+  for (std::size_t t = 0; t < f.skin.triangles.size(); ++t) {
+    const face::Material m = f.skin.materials[t];
+    if (m != face::Material::kCavity && m != face::Material::kTongue && m != face::Material::kGums)
+      out.push_back(f.skin.triangles[t]);
+  }
+  return out;
+}
+
+/// The fibres checked: every brow and lash, every 4th hair.
+bool checked(const face::Face& f, std::size_t i) {
+  return f.fibres.fibres[i].kind != FibreKind::kHair || i % 4 == 0;
+}
+
+/// Checks, for `pose`, that every fibre's root is its triangle's point and its frame is
+/// orthonormal, and that no checked fibre comes inside the skin past its first fifth.
+void expectAttachedAndOutside(const face::Face& f, const Pose& pose, const std::string& what) {
+  std::vector<glm::vec4> cps;
+  fibreCurves(f, pose.skinPositions, pose.skinNormals, cps);
+  ASSERT_EQ(cps.size(), f.fibres.fibres.size() * kFibreControlPoints);
+  const std::vector<glm::uvec3> outer = outerTriangles(f);
+  const SurfaceDistance dist(pose.skinPositions, outer);
+  int inside = 0;
+  for (std::size_t i = 0; i < f.fibres.fibres.size(); ++i) {
+    const face::Fibre& fb = f.fibres.fibres[i];
+    const glm::uvec3 t = f.skin.triangles[fb.triangle];
+    const glm::vec3 root = (1.0f - fb.bary.x - fb.bary.y) * pose.skinPositions[t.x] +
+                           fb.bary.x * pose.skinPositions[t.y] +
+                           fb.bary.y * pose.skinPositions[t.z];
+    const glm::vec4* cp = &cps[i * kFibreControlPoints];
+    ASSERT_LT(glm::length(glm::vec3(cp[0]) - root), 1e-4f)
+        << what << ": fibre " << i << " left its root";
+    const FibreFrame fr = fibreFrame(f, fb, pose.skinPositions, pose.skinNormals);
+    ASSERT_NEAR(glm::dot(fr.normal, fr.tangent), 0.0f, 1e-4f);
+    ASSERT_NEAR(glm::length(fr.bitangent), 1.0f, 1e-4f);
+    if (!checked(f, i)) continue;
+    for (int k = 2; k <= 10; ++k) {
+      const float u = 0.1f * static_cast<float>(k);
+      const float d = dist.signedDistance(bezierPoint(cp, u));
+      if (d < -0.05f) {
+        if (++inside <= 5)
+          ADD_FAILURE() << what << ": " << face::fibreKindName(fb.kind) << " fibre " << i << " is "
+                        << -d << " mm inside the skin at u = " << u;
+        break;
+      }
+    }
+  }
+  EXPECT_EQ(inside, 0) << what;
+}
+
+TEST(Fibres, BundledFaceHasHairBrowsAndLashes) {
+  const face::Face& f = bundled();
+  std::array<int, 3> count{};
+  for (const face::Fibre& fb : f.fibres.fibres) ++count[static_cast<std::size_t>(fb.kind)];
+  EXPECT_GT(count[0], 15000);
+  EXPECT_GT(count[1], 1000);
+  EXPECT_GT(count[2], 300);
+}
+
+TEST(Fibres, AttachedAndOutsideAtRest) {
+  const face::Face& f = bundled();
+  expectAttachedAndOutside(f, deform(f, core::FaceState{}), "rest");
+}
+
+TEST(Fibres, AttachedAndOutsideUnderEveryMuscleAtFullContraction) {
+  const face::Face& f = bundled();
+  for (std::size_t m = 0; m < f.muscles.size(); ++m) {
+    core::FaceState s;
+    s.contractions.assign(f.muscles.size(), 0.0f);
+    s.contractions[m] = f.muscles[m].clampMax;
+    expectAttachedAndOutside(f, deform(f, s), f.muscles[m].name);
+  }
+}
+
+TEST(Fibres, AttachedAndOutsideWithLidsAndJawAtTheirLimits) {
+  const face::Face& f = bundled();
+  for (float upper : {-1.0f, 1.0f})
+    for (float lower : {-1.0f, 1.0f}) {
+      core::FaceState s;
+      s.lids = {{{upper, lower}, {upper, lower}}};
+      s.jawDeg = f.jaw.maxOpenDeg;
+      expectAttachedAndOutside(f, deform(f, s),
+                               "lids " + std::to_string(upper) + " " + std::to_string(lower));
+    }
+}
+
+/// The mean root and tip of the fibres of `kind` on the face's side `side` (−1 right, +1 left).
+std::pair<glm::vec3, glm::vec3> meanRootAndTip(const face::Face& f, const Pose& p, FibreKind kind,
+                                               float side) {
+  std::vector<glm::vec4> cps;
+  fibreCurves(f, p.skinPositions, p.skinNormals, cps);
+  glm::vec3 root(0.0f), tip(0.0f);
+  int n = 0;
+  for (std::size_t i = 0; i < f.fibres.fibres.size(); ++i) {
+    if (f.fibres.fibres[i].kind != kind || cps[i * kFibreControlPoints].x * side <= 0.0f) continue;
+    root += glm::vec3(cps[i * kFibreControlPoints]);
+    tip += glm::vec3(cps[i * kFibreControlPoints + 3]);
+    ++n;
+  }
+  return {root / static_cast<float>(n), tip / static_cast<float>(n)};
+}
+
+core::FaceState contract(const face::Face& f, std::initializer_list<const char*> names) {
+  core::FaceState s;
+  s.contractions.assign(f.muscles.size(), 0.0f);
+  for (const char* name : names) {
+    const int m = f.findMuscle(name);
+    EXPECT_GE(m, 0) << name;
+    if (m >= 0) s.contractions[static_cast<std::size_t>(m)] = 1.0f;
+  }
+  return s;
+}
+
+TEST(Fibres, BrowsRiseWithFrontalis) {
+  const face::Face& f = bundled();
+  const Pose rest = deform(f, core::FaceState{});
+  const Pose raised = deform(f, contract(f, {"frontalis_inner_l", "frontalis_inner_r",
+                                             "frontalis_outer_l", "frontalis_outer_r"}));
+  for (float side : {-1.0f, 1.0f}) {
+    const auto [r0, t0] = meanRootAndTip(f, rest, FibreKind::kBrow, side);
+    const auto [r1, t1] = meanRootAndTip(f, raised, FibreKind::kBrow, side);
+    EXPECT_GT(r1.y - r0.y, 1.5f) << "side " << side;
+    EXPECT_GT(t1.y - t0.y, 1.5f) << "side " << side;
+    // The hair moves with its skin, not the scalp's: the scalp hair barely moves.
+    const auto [h0, ht0] = meanRootAndTip(f, rest, FibreKind::kHair, side);
+    const auto [h1, ht1] = meanRootAndTip(f, raised, FibreKind::kHair, side);
+    EXPECT_LT(h1.y - h0.y, r1.y - r0.y);
+  }
+}
+
+TEST(Fibres, BrowsDrawTogetherWithCorrugator) {
+  const face::Face& f = bundled();
+  const Pose rest = deform(f, core::FaceState{});
+  const Pose frown = deform(f, contract(f, {"corrugator_supercilii_l", "corrugator_supercilii_r"}));
+  for (float side : {-1.0f, 1.0f}) {
+    const auto [r0, t0] = meanRootAndTip(f, rest, FibreKind::kBrow, side);
+    const auto [r1, t1] = meanRootAndTip(f, frown, FibreKind::kBrow, side);
+    EXPECT_LT(std::abs(r1.x), std::abs(r0.x) - 0.3f) << "side " << side;
+  }
+}
+
+TEST(Fibres, LashesFollowTheLids) {
+  const face::Face& f = bundled();
+  const Pose rest = deform(f, core::FaceState{});
+  core::FaceState shut;
+  shut.lids = {{{-1.0f, 0.0f}, {-1.0f, 0.0f}}};
+  const Pose closed = deform(f, shut);
+  for (float side : {-1.0f, 1.0f}) {
+    const auto [r0, t0] = meanRootAndTip(f, rest, FibreKind::kLash, side);
+    const auto [r1, t1] = meanRootAndTip(f, closed, FibreKind::kLash, side);
+    EXPECT_LT(r1.y, r0.y - 1.5f) << "side " << side;
+    EXPECT_LT(t1.y, t0.y - 1.5f) << "side " << side;
+  }
+}
+
+TEST(Fibres, ArcMatchesItsParameters) {
+  // A fibre on a flat skin: its Bézier ends where the arc of its length and curvature
+  // ends, and a straight one is a segment of its length.
+  FibreFrame fr;
+  face::Fibre fb;
+  fb.lengthMm = 10.0f;
+  fb.elevationDeg = 90.0f;
+  glm::vec4 cp[kFibreControlPoints];
+  fibreCurve(fb, 0.1f, 0.05f, fr, cp);
+  EXPECT_NEAR(glm::length(glm::vec3(cp[3]) - glm::vec3(0, 0, 10)), 0.0f, 1e-4f);
+  EXPECT_FLOAT_EQ(cp[0].w, 0.1f);
+  EXPECT_FLOAT_EQ(cp[3].w, 0.05f);
+  // A half turn of radius 5 along +t: up from the root, back down 10 mm along +t.
+  fb.elevationDeg = 90.0f;
+  fb.curvaturePerMm = 0.2f;
+  fb.lengthMm = 3.14159265f * 5.0f;
+  fibreCurve(fb, 0.1f, 0.05f, fr, cp);
+  EXPECT_NEAR(glm::length(glm::vec3(cp[3]) - glm::vec3(10, 0, 0)), 0.0f, 1e-3f);
+  // The curve's middle lies on the circle (the cubic's error is small).
+  EXPECT_NEAR(glm::length(bezierPoint(cp, 0.5f) - glm::vec3(5, 0, 0)), 5.0f, 0.03f);
+}
+
+TEST(Fibres, SurfaceDistanceIsSigned) {
+  const std::vector<glm::vec3> p{{-10, -10, 0}, {10, -10, 0}, {10, 10, 0}, {-10, 10, 0}};
+  const std::vector<glm::uvec3> t{{0, 1, 2}, {0, 2, 3}};
+  const SurfaceDistance d(p, t, 4.0f, 8.0f);
+  EXPECT_NEAR(d.signedDistance({1, 2, 3}), 3.0f, 1e-5f);
+  EXPECT_NEAR(d.signedDistance({1, 2, -2}), -2.0f, 1e-5f);
+  EXPECT_NEAR(d.signedDistance({0, 0, 50}), 8.0f, 1e-5f);
+}
+
+}  // namespace
+}  // namespace faceanim::deform

@@ -1,0 +1,178 @@
+// The fibres in the renderer: hit as fibres, casting shadows, following the scene's
+// switch, the same bits on one and two threads.
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <glm/geometric.hpp>
+#include <string>
+
+#include "core/error.h"
+#include "deform/deform.h"
+#include "deform/fibres.h"
+#include "deform/normals.h"
+#include "face/face_io.h"
+#include "render/renderer.h"
+#include "tests/fixtures/test_face.h"
+
+namespace faceanim::render {
+namespace {
+
+/// A sphere of radius 50 with one straight fibre 20 mm long standing on its top.
+face::Face hairySphere() {
+  face::Face f;
+  f.skin = fixtures::makeSphere(glm::vec3(0.0f), glm::vec3(50.0f), 64, 32, face::Material::kSkin);
+  std::size_t top = 0;
+  float best = -1e9f;
+  for (std::size_t t = 0; t < f.skin.triangles.size(); ++t) {
+    const glm::uvec3 tri = f.skin.triangles[t];
+    const float y =
+        f.skin.positions[tri.x].y + f.skin.positions[tri.y].y + f.skin.positions[tri.z].y;
+    if (y > best) {
+      best = y;
+      top = t;
+    }
+  }
+  face::Fibre fb;
+  fb.kind = face::FibreKind::kBrow;
+  fb.triangle = static_cast<std::uint32_t>(top);
+  fb.bary = {1.0f / 3.0f, 1.0f / 3.0f};
+  fb.lengthMm = 20.0f;
+  fb.elevationDeg = 90.0f;
+  f.fibres.fibres.push_back(fb);
+  f.fibres.rootRadiusMm = {0.5f, 0.5f, 0.5f};
+  f.fibres.tipRadiusMm = {0.5f, 0.5f, 0.5f};
+  return f;
+}
+
+Scene smallScene() {
+  Scene s = defaultScene();
+  s.width = 24;
+  s.height = 24;
+  s.spp = 4;
+  return s;
+}
+
+/// The middle of the face's first fibre in `pose`.
+glm::vec3 fibreMiddle(const face::Face& f, const deform::Pose& pose) {
+  std::vector<glm::vec4> cps;
+  deform::fibreCurves(f, pose.skinPositions, pose.skinNormals, cps);
+  return deform::bezierPoint(cps.data(), 0.5f);
+}
+
+TEST(FibresRender, AFibreIsHitAsAFibreAlongItsTangent) {
+  const face::Face f = hairySphere();
+  Renderer r(f, smallScene());
+  const glm::vec3 mid = fibreMiddle(f, deform::restPose(f));
+  EXPECT_GT(mid.y, 55.0f);
+  const auto hit = r.intersect(mid + glm::vec3(0, 0, 100), glm::vec3(0, 0, -1));
+  ASSERT_TRUE(hit.has_value());
+  EXPECT_TRUE(hit->fibre);
+  EXPECT_EQ(hit->fibreKind, face::FibreKind::kBrow);
+  EXPECT_NEAR(std::abs(hit->tangent.y), 1.0f, 0.02f);
+  EXPECT_NEAR(hit->distance, 100.0f, 1.0f);
+  // Shadows: the fibre stands between two points on either side of it.
+  const glm::vec3 a = mid - glm::vec3(5, 0, 0), b = mid + glm::vec3(5, 0, 0);
+  EXPECT_TRUE(r.occluded(a, b));
+  // Switched off, it is neither hit nor in the way.
+  Scene off = smallScene();
+  off.fibres.enabled = false;
+  r.setScene(off);
+  const auto miss = r.intersect(mid + glm::vec3(0, 0, 100), glm::vec3(0, 0, -1));
+  EXPECT_FALSE(miss.has_value() && miss->fibre);
+  EXPECT_FALSE(r.occluded(a, b));
+  r.setScene(smallScene());
+  EXPECT_TRUE(r.occluded(a, b));
+}
+
+TEST(FibresRender, AFibreFollowsItsSkin) {
+  face::Face f = hairySphere();
+  Renderer r(f, smallScene());
+  deform::Pose p = deform::restPose(f);
+  const glm::vec3 before = fibreMiddle(f, p);
+  for (glm::vec3& v : p.skinPositions) v += glm::vec3(7, 0, 0);
+  r.setPose(p);
+  const glm::vec3 mid = fibreMiddle(f, p);
+  EXPECT_NEAR(mid.x - before.x, 7.0f, 1e-4f);
+  EXPECT_TRUE(r.occluded(mid - glm::vec3(0, 0, 5), mid + glm::vec3(0, 0, 5)));
+  EXPECT_FALSE(r.occluded(before - glm::vec3(0, 0, 5), before + glm::vec3(0, 0, 5)));
+}
+
+/// The bundled face framed on its right brow and the hair above it.
+Scene browScene() {
+  Scene s = defaultScene();
+  s.camera.position = {-30.0f, 40.0f, 250.0f};
+  s.camera.target = {-30.0f, 30.0f, 0.0f};
+  s.camera.fovDeg = 22.0f;
+  s.width = 64;
+  s.height = 64;
+  s.spp = 4;
+  return s;
+}
+
+TEST(FibresRender, SameBitsOnOneAndTwoThreads) {
+  const face::Face f = face::loadFace(face::defaultFacePath());
+  ASSERT_FALSE(f.fibres.empty());
+  Scene s1 = browScene();
+  s1.threads = 1;
+  Scene s2 = browScene();
+  s2.threads = 2;
+  Renderer r1(f, s1);
+  Renderer r2(f, s2);
+  const deform::Pose pose = deform::deform(f, [&] {
+    core::FaceState st;
+    st.contractions.assign(f.muscles.size(), 0.0f);
+    st.contractions[static_cast<std::size_t>(f.findMuscle("frontalis_inner_r"))] = 1.0f;
+    return st;
+  }());
+  const Image a = r1.render(pose);
+  const Image b = r2.render(pose);
+  ASSERT_EQ(a.pixels.size(), b.pixels.size());
+  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(a.pixels[0])),
+            0);
+  // And the fibres are in the picture: without them it differs.
+  Scene off = s1;
+  off.fibres.enabled = false;
+  r1.setScene(off);
+  const Image c = r1.render(pose);
+  EXPECT_NE(std::memcmp(a.pixels.data(), c.pixels.data(), a.pixels.size() * sizeof(a.pixels[0])),
+            0);
+}
+
+std::string sceneError(const std::string& text) {
+  try {
+    parseScene(text, "s.toml");
+  } catch (const core::InputError& e) {
+    return format(e.diagnostics().all().at(0));
+  }
+  return "";
+}
+
+TEST(FibresRender, SceneKeysAreCheckedWithLocations) {
+  EXPECT_FALSE(parseScene("[fibres]\nenabled = false\n", "s.toml").fibres.enabled);
+  const Scene s = parseScene(
+      "[fibres]\nhair_colour = [0.5, 0.25, 0.125]\nspecular = 0.5\nshift_deg = 3\n", "s.toml");
+  EXPECT_FLOAT_EQ(s.fibres.look(face::FibreKind::kHair).colour.y, 0.25f);
+  EXPECT_FLOAT_EQ(s.fibres.look(face::FibreKind::kLash).specular, 0.5f);
+  EXPECT_FLOAT_EQ(s.fibres.look(face::FibreKind::kBrow).shiftDeg, 3.0f);
+  EXPECT_NE(
+      sceneError("[fibres]\nenabled = 1\n").find("s.toml:2:11: error: [fibres] enabled must be"),
+      std::string::npos)
+      << sceneError("[fibres]\nenabled = 1\n");
+  EXPECT_NE(sceneError("[fibres]\nhair_colour = [2, 0, 0]\n").find("s.toml:2:"), std::string::npos);
+  EXPECT_NE(sceneError("[fibres]\nhair_colour = [2, 0, 0]\n").find("out of range"),
+            std::string::npos);
+  EXPECT_NE(sceneError("[fibres]\nshift_deg = 30\n")
+                .find("s.toml:2:13: error: [fibres] shift_deg = 30 is out of range"),
+            std::string::npos)
+      << sceneError("[fibres]\nshift_deg = 30\n");
+  EXPECT_NE(sceneError("[fibres]\nspecular = -1\n").find("s.toml:2:12: error:"), std::string::npos);
+  EXPECT_NE(sceneError("[fibres]\nbrow_color = [0, 0, 0]\n")
+                .find("s.toml:2:1: error: unknown key \"brow_color\" in [fibres] (did you mean "
+                      "\"brow_colour\"?)"),
+            std::string::npos)
+      << sceneError("[fibres]\nbrow_color = [0, 0, 0]\n");
+}
+
+}  // namespace
+}  // namespace faceanim::render
