@@ -141,6 +141,12 @@ SurfaceDistance::SurfaceDistance(const std::vector<glm::vec3>& positions,
         for (int x = std::max(0, c0.x); x <= std::min(dims_.x - 1, c1.x); ++x)
           fn((static_cast<std::size_t>(z) * dims_.y + y) * dims_.x + x);
   };
+  bounds_.reserve(triangles.size());
+  for (const glm::uvec3& t : triangles) {
+    const glm::vec3 a = positions[t.x], b = positions[t.y], c = positions[t.z];
+    const glm::vec3 m = (a + b + c) / 3.0f;
+    bounds_.emplace_back(m, std::sqrt(std::max({glm::dot(a - m, a - m), glm::dot(b - m, b - m), glm::dot(c - m, c - m)})));
+  }
   for (const glm::uvec3& t : triangles) forCells(t, [&](std::size_t c) { ++count[c + 1]; });
   for (std::size_t c = 0; c < cells; ++c) count[c + 1] += count[c];
   cellStart_ = count;
@@ -162,6 +168,9 @@ float SurfaceDistance::signedDistance(glm::vec3 p) const {
       for (int x = std::max(0, c.x - r); x <= std::min(dims_.x - 1, c.x + r); ++x) {
         const std::size_t cell = (static_cast<std::size_t>(z) * dims_.y + y) * dims_.x + x;
         for (std::uint32_t k = cellStart_[cell]; k < cellStart_[cell + 1]; ++k) {
+          const glm::vec4 sphere = bounds_[cellTris_[k]];
+          const float toSphere = glm::length(p - glm::vec3(sphere)) - sphere.w;
+          if (toSphere > 0.0f && toSphere * toSphere > best * 1.0001f + 1e-10f) continue;
           const glm::uvec3 t = triangles_[cellTris_[k]];
           const glm::vec3 a = positions_[t.x], b = positions_[t.y], cc = positions_[t.z];
           const glm::vec3 q = closestOnTriangle(p, a, b, cc);

@@ -65,6 +65,7 @@ class SurfaceDistance {
   glm::ivec3 dims_{0};
   std::vector<std::uint32_t> cellStart_;  ///< CSR: triangles of each cell
   std::vector<std::uint32_t> cellTris_;
+  std::vector<glm::vec4> bounds_;  ///< per triangle: the centre of its corners and the radius round it
 };
 
 }  // namespace faceanim::deform

@@ -223,6 +223,7 @@ void Integrator::shadeFibreSample(TileScratch& s, std::size_t first, std::uint32
     } else {
       const float dist =
           std::isinf(ls.distanceMm) ? ls.distanceMm : ls.distanceMm - kFibreShadowOffsetMm;
+      // Not refined as a penumbra (light -1): rays through hair disagree everywhere.
       queueShadowRay(s, sp.origin + kFibreShadowOffsetMm * ls.toLight, ls.toLight, dist,
                      contribution, first + k);
     }

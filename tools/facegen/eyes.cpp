@@ -221,11 +221,18 @@ std::vector<Ring> addCup(HalfMesh& h, const Ring& margin) {
 }
 
 /// The material of the strip between eye loops k and k + 1 from index m to m + 1, whose
-/// corners are a b c d: the upper lid's margin carries the lashes' roots (a dark line
-/// along it). Otherwise plain skin: the brows are fibres (fibres.cpp).
-Material lidStripMaterial(int k, int m) {
+/// corners are a b c d: the upper lid's margin carries the lashes (a dark line along it),
+/// and the brow is the upper arcs of the strips between the 5th and 7th loops, only where
+/// the brow moved both ends of the strip onto its edges. Otherwise plain skin.
+Material lidStripMaterial(const HalfMesh& h, int k, int m, std::uint32_t a, std::uint32_t b,
+                          std::uint32_t c, std::uint32_t d) {
   if (k == 0 && upperLash(m)) return Material::kBrow;
-  return Material::kSkin;
+  const vec3 qc = 0.25f * (h.pos[a] + h.pos[b] + h.pos[c] + h.pos[d]);
+  const BrowEdges e = browEdges(std::abs(qc.x));
+  const float arc = std::min(browArc(eyeLoopPsi(m)), browArc(eyeLoopPsi(m + 1)));
+  const bool brow = (k == kBrowLowerLoop || k == kBrowMiddleLoop) && qc.y > 7.0f &&
+                    e.weight * arc > 0.5f && e.upper - e.lower > 1.0f;
+  return brow ? Material::kBrow : Material::kSkin;
 }
 
 }  // namespace
@@ -258,7 +265,7 @@ EyeRings buildEye(HalfMesh& h, face::Lids& lids) {
         h.quad(a, b, cc, d, Material::kLips);
         continue;
       }
-      const Material mat = lidStripMaterial(static_cast<int>(c) - 2, m);
+      const Material mat = lidStripMaterial(h, static_cast<int>(c) - 2, m, a, b, cc, d);
       if (mat == Material::kSkin)
         skinQuad(h, a, b, cc, d);
       else

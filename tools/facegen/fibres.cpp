@@ -12,6 +12,7 @@
 #include <cmath>
 #include <cstdint>
 #include <glm/geometric.hpp>
+#include <glm/vector_relational.hpp>
 #include <memory>
 #include <vector>
 
@@ -120,10 +121,14 @@ void quantise(Fibre& f) {
   f.curvaturePerMm = round(f.curvaturePerMm, 1e-4f);
 }
 
-/// A skin pose a fibre must clear: its positions, normals and distance field.
+/// A skin pose a fibre must clear: its positions, normals and distance field, and the
+/// box round the skin that moved from the rest pose (a fibre far from it is checked at
+/// rest only).
 struct CheckPose {
   std::vector<vec3> positions, normals;
   std::unique_ptr<deform::SurfaceDistance> distance;
+  bool rest = false;
+  vec3 movedLo{1e9f}, movedHi{-1e9f};
 };
 
 /// The smallest signed distance to the skin of `pose` along the fibre from fromU on,
@@ -240,7 +245,7 @@ void brows(const face::Face& face, const std::vector<vec3>& normals,
   };
   constexpr int kN = static_cast<int>(sizeof(kBrowX) / sizeof(kBrowX[0]));
   for (std::uint32_t t = 0; t < face.skin.triangles.size(); ++t) {
-    if (face.skin.materials[t] != Material::kSkin) continue;
+    if (face.skin.materials[t] != Material::kSkin && face.skin.materials[t] != Material::kBrow) continue;
     const glm::uvec3 tri = face.skin.triangles[t];
     const vec3 c =
         (face.skin.positions[tri.x] + face.skin.positions[tri.y] + face.skin.positions[tri.z]) /
@@ -363,10 +368,20 @@ void buildFibres(face::Face& face) {
     deform::Pose pose = deform::deform(face, state);
     p->positions = std::move(pose.skinPositions);
     p->normals = std::move(pose.skinNormals);
-    p->distance = std::make_unique<deform::SurfaceDistance>(p->positions, outer);
+    // A coarse field (3 mm reach): the fibres' samples lie 0.5–2.5 mm apart, so one that
+    // enters the skin has a sample within reach; faceanim_fibres_test checks the result
+    // with the full reach.
+    p->distance = std::make_unique<deform::SurfaceDistance>(p->positions, outer, 4.0f, 3.0f);
+    for (std::size_t i = 0; i < p->positions.size(); ++i) {
+      if (glm::length(p->positions[i] - face.skin.positions[i]) > 0.01f) {
+        p->movedLo = glm::min(p->movedLo, p->positions[i]);
+        p->movedHi = glm::max(p->movedHi, p->positions[i]);
+      }
+    }
     return p;
   };
   const std::unique_ptr<CheckPose> rest = checkPose(core::FaceState{});
+  rest->rest = true;
   // The lashes and brows clear the lids at the lids' limits too.
   std::vector<std::unique_ptr<CheckPose>> lidPoses;
   for (float upper : {-1.0f, 1.0f})
