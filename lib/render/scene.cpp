@@ -253,6 +253,7 @@ void applyOverrides(Scene& scene, const Overrides& o) {
     if (!o.spp) scene.spp = 1;
     scene.ambient.occlusionMm = 0.0f;
     scene.skin.subdivisionLevels = 0;
+    scene.fibres.enabled = false;
   }
 }
 

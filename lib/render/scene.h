@@ -166,7 +166,7 @@ struct Overrides {
   /// says; false leaves the scene's own `background.transparent`.
   bool transparentBackground = false;
   /// --preview: fast iteration: 1 sample per pixel (unless `spp` is given), no
-  /// ambient occlusion and the skin's own triangles (no subdivision).
+  /// ambient occlusion, the skin's own triangles (no subdivision) and no fibres.
   bool preview = false;
 };
 

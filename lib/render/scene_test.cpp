@@ -282,6 +282,7 @@ TEST(Overrides, PreviewIsOneSampleWithoutOcclusion) {
   ASSERT_GT(s.spp, 1);  // scenes/portrait.toml: 4 spp, occlusion on
   ASSERT_GT(s.ambient.occlusionMm, 0.0f);
   ASSERT_GT(s.skin.subdivisionLevels, 0);
+  ASSERT_TRUE(s.fibres.enabled);
   const Scene before = s;
   Overrides o;
   o.preview = true;
@@ -289,6 +290,7 @@ TEST(Overrides, PreviewIsOneSampleWithoutOcclusion) {
   EXPECT_EQ(s.spp, 1);
   EXPECT_EQ(s.ambient.occlusionMm, 0.0f);
   EXPECT_EQ(s.skin.subdivisionLevels, 0);
+  EXPECT_FALSE(s.fibres.enabled);
   EXPECT_EQ(s.width, before.width);  // nothing else changes
   EXPECT_EQ(s.lights.size(), before.lights.size());
   Scene t = defaultScene();
