@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <exception>
 #include <iostream>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,29 +47,36 @@ std::string usageProblem(const CLI::App& app, const CLI::ParseError& e, int argc
     return "a command is required: say, check, plan, pose, sheet or info";
   }
   const std::string what = e.what();
-  std::smatch m;
+  // CLI11's messages are matched by hand: std::regex trips GCC 12's
+  // -Wmaybe-uninitialized under the sanitizer build.
+  const std::size_t colon = what.find(": ");
+  const std::string option = what.starts_with("-") && colon != std::string::npos
+                                 ? what.substr(0, colon)
+                                 : std::string();
+  const std::string rest = colon != std::string::npos ? what.substr(colon + 2) : std::string();
   // "--output: 1 required TEXT missing"
-  if (std::regex_match(what, m, std::regex(R"((-[^:]+): \d+ required \S+ missing)"))) {
-    return fmt::format("{} needs a value", m[1].str());
+  if (!option.empty() && rest.find(" required ") != std::string::npos &&
+      rest.ends_with(" missing")) {
+    return fmt::format("{} needs a value", option);
   }
   // "--format: tiff not in {png,exr}"
-  if (std::regex_match(what, m, std::regex(R"((-[^:]+): (.*) not in \{(.*)\})"))) {
-    std::string choices = m[3].str();
+  if (const std::size_t in = rest.rfind(" not in {");
+      !option.empty() && in != std::string::npos && rest.ends_with("}")) {
+    std::string choices = rest.substr(in + 9, rest.size() - in - 10);
     for (std::size_t at = 0; (at = choices.find(',', at)) != std::string::npos; at += 2)
       choices.replace(at, 1, ", ");
-    return fmt::format("{} must be one of {}, not \"{}\"", m[1].str(), choices, m[2].str());
+    return fmt::format("{} must be one of {}, not \"{}\"", option, choices, rest.substr(0, in));
   }
   // "The following argument was not expected: --bogus" (or "arguments were")
-  if (std::regex_match(what, m,
-                       std::regex(R"(The following arguments? (?:was|were) not expected: (.*))"))) {
+  if (what.starts_with("The following argument") && what.find(" not expected: ") != std::string::npos) {
     // CLI11 lists them space-separated, not in command-line order: an unknown option
     // explains the rest (its value was taken for an argument), so it is named first.
     std::vector<std::string> extras;
-    std::istringstream words(m[1].str());
+    std::istringstream words(what.substr(what.find(" not expected: ") + 15));
     for (std::string w; words >> w;) extras.push_back(w);
-    const auto option = std::find_if(extras.begin(), extras.end(),
+    const auto dashed = std::find_if(extras.begin(), extras.end(),
                                      [](const std::string& w) { return w.starts_with("-"); });
-    const std::string first = option != extras.end() ? *option : extras.empty() ? "" : extras[0];
+    const std::string first = dashed != extras.end() ? *dashed : extras.empty() ? "" : extras[0];
     if (first.starts_with("-")) {
       std::vector<std::string> names;
       const CLI::App* cmd = app.get_subcommands().empty() ? &app : app.get_subcommands().back();
