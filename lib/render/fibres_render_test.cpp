@@ -174,5 +174,39 @@ TEST(FibresRender, SceneKeysAreCheckedWithLocations) {
       << sceneError("[fibres]\nbrow_color = [0, 0, 0]\n");
 }
 
+TEST(FibresRender, EachKindHasItsOwnColourAndSpecular) {
+  // `specular` sets every kind; a kind's own key then wins, whichever comes first.
+  const Scene s = parseScene(
+      "[fibres]\nlash_specular = 0.02\nspecular = 0.3\nlash_colour = [0.01, 0.02, 0.03]\n"
+      "brow_specular = 0.1\n",
+      "s.toml");
+  EXPECT_FLOAT_EQ(s.fibres.look(face::FibreKind::kHair).specular, 0.3f);
+  EXPECT_FLOAT_EQ(s.fibres.look(face::FibreKind::kBrow).specular, 0.1f);
+  EXPECT_FLOAT_EQ(s.fibres.look(face::FibreKind::kLash).specular, 0.02f);
+  EXPECT_FLOAT_EQ(s.fibres.look(face::FibreKind::kLash).colour.z, 0.03f);
+  // A file that sets one kind leaves the others as the base scene has them.
+  const Scene base = defaultScene();
+  const Scene one = parseScene("[fibres]\nhair_specular = 0.5\n", "s.toml");
+  EXPECT_FLOAT_EQ(one.fibres.look(face::FibreKind::kHair).specular, 0.5f);
+  EXPECT_FLOAT_EQ(one.fibres.look(face::FibreKind::kLash).specular,
+                  base.fibres.look(face::FibreKind::kLash).specular);
+  // The bundled scenes' lashes are darker and duller than the hair.
+  EXPECT_LT(base.fibres.look(face::FibreKind::kLash).specular,
+            base.fibres.look(face::FibreKind::kHair).specular);
+  EXPECT_NE(sceneError("[fibres]\nlash_specular = 1.5\n")
+                .find("s.toml:2:17: error: [fibres] lash_specular = 1.5 is out of range"),
+            std::string::npos)
+      << sceneError("[fibres]\nlash_specular = 1.5\n");
+  EXPECT_NE(sceneError("[fibres]\nbrow_specular = \"shiny\"\n")
+                .find("s.toml:2:17: error: [fibres] brow_specular must be"),
+            std::string::npos)
+      << sceneError("[fibres]\nbrow_specular = \"shiny\"\n");
+  EXPECT_NE(sceneError("[fibres]\nlash_speculr = 0.1\n")
+                .find("s.toml:2:1: error: unknown key \"lash_speculr\" in [fibres] (did you mean "
+                      "\"lash_specular\"?)"),
+            std::string::npos)
+      << sceneError("[fibres]\nlash_speculr = 0.1\n");
+}
+
 }  // namespace
 }  // namespace faceanim::render

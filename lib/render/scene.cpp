@@ -157,15 +157,17 @@ Scene parseSceneOver(Scene scene, std::string_view text, const std::string& sour
   if (auto t = r.table("fibres")) {
     FibreSettings& f = scene.fibres;
     t->read("enabled", f.enabled);
-    float specular = f.looks[0].specular, shift = f.looks[0].shiftDeg;
-    t->read("specular", specular, {0.0, 1.0});
-    t->read("shift_deg", shift, {0.0, 20.0});
-    t->read("hair_colour", f.looks[0].colour, {0.0, 1.0});
-    t->read("brow_colour", f.looks[1].colour, {0.0, 1.0});
-    t->read("lash_colour", f.looks[2].colour, {0.0, 1.0});
-    for (FibreLook& l : f.looks) {
-      l.specular = specular;
-      l.shiftDeg = shift;
+    // `specular` and `shift_deg` set every kind; HAIR_specular etc. then one kind's own.
+    float specular = 0.0f, shift = 0.0f;
+    const bool anySpecular = t->read("specular", specular, {0.0, 1.0});
+    const bool anyShift = t->read("shift_deg", shift, {0.0, 20.0});
+    for (std::size_t k = 0; k < f.looks.size(); ++k) {
+      FibreLook& l = f.looks[k];
+      const std::string kind(face::fibreKindName(static_cast<face::FibreKind>(k)));
+      if (anySpecular) l.specular = specular;
+      if (anyShift) l.shiftDeg = shift;
+      t->read(kind + "_colour", l.colour, {0.0, 1.0});
+      t->read(kind + "_specular", l.specular, {0.0, 1.0});
     }
     t->finish();
   }
