@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <ostream>
 
 #include "core/error.h"
@@ -53,51 +54,72 @@ Excerpt makeExcerpt(std::string_view line, std::size_t caretByte, int caretWidth
     --from;
     if (!continuationByte(line[from])) ++n;
   }
-  std::vector<char32_t> left;
-  for (std::size_t i = from; i < caretByte;) left.push_back(decodeNext(line, i));
-  std::vector<char32_t> right;
+  // The characters either side of the caret with their widths, on the stack, so that an
+  // excerpt allocates nothing but its text. From the caret on, at most
+  // kMaxExcerptColumns + 1 are read (each is at least one column wide). Before it, stray
+  // continuation bytes make characters of their own, so there may be more than
+  // kMaxExcerptColumns: `left` keeps the last ones, as a ring.
+  struct Cell {
+    char32_t c;
+    int width;
+  };
+  std::array<Cell, kMaxExcerptColumns> left;
+  std::size_t leftTotal = 0;
+  int leftWidth = 0;
+  for (std::size_t i = from; i < caretByte; ++leftTotal) {
+    const char32_t c = decodeNext(line, i);
+    const Cell cell{c, terminalWidth(c)};
+    left[leftTotal % left.size()] = cell;
+    leftWidth += cell.width;
+  }
+  const std::size_t leftCount = std::min(leftTotal, left.size());
+  // The k-th of the last leftCount characters before the caret (0 = the earliest kept).
+  const auto leftAt = [&](std::size_t k) -> const Cell& {
+    return left[(leftTotal - leftCount + k) % left.size()];
+  };
+  std::array<Cell, kMaxExcerptColumns + 1> right;
+  std::size_t rightCount = 0;
   std::size_t to = caretByte;
   for (int w = 0; to < line.size() && w <= kMaxExcerptColumns;) {
-    right.push_back(decodeNext(line, to));
-    w += terminalWidth(right.back());
+    const char32_t c = decodeNext(line, to);
+    right[rightCount++] = {c, terminalWidth(c)};
+    w += right[rightCount - 1].width;
   }
-  int leftWidth = 0;
-  for (char32_t c : left) leftWidth += terminalWidth(c);
 
   // The right side first (the caret and what follows), leaving room for the context
   // before it; then as much of the left as fits.
   const int rightBudget = kMaxExcerptColumns - std::min(leftWidth, kExcerptColumnsBefore);
   std::size_t rightKeep = 0;
-  for (int w = 0; rightKeep < right.size(); ++rightKeep) {
-    const int cw = terminalWidth(right[rightKeep]);
-    if (w + cw > rightBudget && rightKeep > 0) break;
-    w += cw;
-  }
   int rightWidth = 0;
-  for (std::size_t k = 0; k < rightKeep; ++k) rightWidth += terminalWidth(right[k]);
+  for (; rightKeep < rightCount; ++rightKeep) {
+    const int cw = right[rightKeep].width;
+    if (rightWidth + cw > rightBudget && rightKeep > 0) break;
+    rightWidth += cw;
+  }
   std::size_t leftKeep = 0;
-  for (int w = rightWidth; leftKeep < left.size(); ++leftKeep) {
-    const int cw = terminalWidth(left[left.size() - 1 - leftKeep]);
+  for (int w = rightWidth; leftKeep < leftCount; ++leftKeep) {
+    const int cw = leftAt(leftCount - 1 - leftKeep).width;
     if (w + cw > kMaxExcerptColumns) break;
     w += cw;
   }
-  const bool cutLeft = from > 0 || leftKeep < left.size();
-  const bool cutRight = to < line.size() || rightKeep < right.size();
+  const bool cutLeft = from > 0 || leftKeep < leftTotal;
+  const bool cutRight = to < line.size() || rightKeep < rightCount;
 
   Excerpt e;
+  e.text.reserve(4 * (leftKeep + rightKeep) + 6);
   int column = 1;
   if (cutLeft) {
     e.text += "\u2026";
     ++column;
   }
-  for (std::size_t k = left.size() - leftKeep; k < left.size(); ++k) {
-    appendForTerminal(e.text, left[k]);
-    column += terminalWidth(left[k]);
+  for (std::size_t k = leftCount - leftKeep; k < leftCount; ++k) {
+    appendForTerminal(e.text, leftAt(k).c);
+    column += leftAt(k).width;
   }
   int width = 0;
   for (std::size_t k = 0; k < rightKeep; ++k) {
-    appendForTerminal(e.text, right[k]);
-    if (static_cast<int>(k) < caretWidth) width += terminalWidth(right[k]);
+    appendForTerminal(e.text, right[k].c);
+    if (static_cast<int>(k) < caretWidth) width += right[k].width;
   }
   if (cutRight) e.text += "\u2026";
   e.column = column;

@@ -89,6 +89,20 @@ TEST(Excerpt, KeepsMoreBeforeTheCaretNearTheLineEnd) {
   EXPECT_EQ(shown[static_cast<std::size_t>(e.column - 1)], U'Z');
 }
 
+TEST(Excerpt, StrayContinuationBytesBeforeTheCaretAreCutLikeCharacters) {
+  // Each stray continuation byte shows as its own U+FFFD, so the bytes before the caret
+  // hold more characters than the window: only the last of them are shown.
+  const std::string line = "ab" + std::string(300, '\x80') + "X" + std::string(10, 'c');
+  const Excerpt e = makeExcerpt(line, 302, 1);
+  const std::u32string shown = decodeLossy(e.text);
+  EXPECT_EQ(shown.size(), static_cast<std::size_t>(kMaxExcerptColumns) + 1);  // "…" + 100
+  EXPECT_EQ(shown.front(), U'\u2026');
+  ASSERT_GE(e.column, 2);
+  EXPECT_EQ(shown[static_cast<std::size_t>(e.column - 1)], U'X');
+  EXPECT_EQ(shown[static_cast<std::size_t>(e.column - 2)], U'\uFFFD');
+  EXPECT_EQ(shown.substr(shown.size() - 10), std::u32string(10, U'c'));
+}
+
 TEST(Excerpt, ClipsTheUnderlineAtTheWindow) {
   const std::string line = "\\b{" + std::string(3000, 'N') + " 1}";
   const Excerpt e = makeExcerpt(line, 3, 3000);

@@ -82,7 +82,9 @@ bool needsEscape(char32_t c) {
 }
 
 void appendForTerminal(std::string& out, char32_t c) {
-  if (needsEscape(c)) {
+  if (c >= 0x20 && c < 0x7F) {  // printable ASCII, most of any text
+    out += static_cast<char>(c);
+  } else if (needsEscape(c)) {
     out += fmt::format("<U+{:04X}>", static_cast<std::uint32_t>(c));
   } else {
     appendUtf8(out, c);

@@ -44,3 +44,13 @@ faceanim_add_fuzz(letters letters_fuzz.cpp faceanim_fuzz_anim)
 faceanim_add_fuzz(expressions expressions_fuzz.cpp faceanim_fuzz_anim)
 faceanim_add_fuzz(face face_fuzz.cpp faceanim_face)
 faceanim_add_fuzz(obj obj_fuzz.cpp faceanim_face)
+
+# lib/core's excerpts, message formatting and "did you mean" search run once per
+# diagnostic over up to 200 characters; recording every comparison there for libFuzzer
+# (trace-cmp) cost a fifth of the parser target's time and tells the fuzzer nothing about
+# the readers' branches. Edge coverage and the sanitizers stay on (docs/fuzzing.md).
+set_source_files_properties(
+  ${PROJECT_SOURCE_DIR}/lib/core/diagnostics.cpp ${PROJECT_SOURCE_DIR}/lib/core/suggest.cpp
+  ${PROJECT_SOURCE_DIR}/lib/core/utf8.cpp
+  DIRECTORY ${PROJECT_SOURCE_DIR}/lib/core
+  PROPERTIES COMPILE_OPTIONS "-fno-sanitize-coverage=trace-cmp")
