@@ -38,7 +38,11 @@ using RunResult = e2e::Run;
 const std::string kPaper = (kSource / "examples/paper.txt").string();
 constexpr int kWidth = 64;
 constexpr int kHeight = 48;
-const std::string kSmall = " --size 64x48 --spp 1 --threads 1 --quiet";
+// These tests are about the folder (temporaries, shards, resume, full disks), not the
+// look: --preview leaves out the occlusion, subdivision and fibres, which are most of a
+// 64×48 frame's cost. Say.FrameRangeGivesTheSameBytesAsTheFullRun checks shards at full
+// quality.
+const std::string kSmall = " --size 64x48 --spp 1 --threads 1 --quiet --preview";
 
 fs::path tmp(const std::string& name) {
   return fs::temp_directory_path() /
