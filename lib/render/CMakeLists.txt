@@ -26,7 +26,8 @@ faceanim_add_test(faceanim_render_test
   subdivision_test.cpp
 
   hair_test.cpp
-  fibres_render_test.cpp)
+  fibres_render_test.cpp
+  occlusion_test.cpp)
 target_link_libraries(faceanim_render_test PRIVATE faceanim_render faceanim_test_face)
 
 # The tracing loop: -O3 and no errno from sqrt (its result is IEEE-exact either way), so

@@ -59,6 +59,9 @@ FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels, bo
   top_ = rtcNewScene(device_);
   rtcSetSceneFlags(top_, RTC_SCENE_FLAG_DYNAMIC);
   rtcSetSceneBuildQuality(top_, RTC_BUILD_QUALITY_LOW);
+  occluders_ = rtcNewScene(device_);
+  rtcSetSceneFlags(occluders_, RTC_SCENE_FLAG_DYNAMIC);
+  rtcSetSceneBuildQuality(occluders_, RTC_BUILD_QUALITY_LOW);
 
   if (!face.skin.triangles.empty()) {
     // Refit beats a rebuild for a deforming mesh of fixed topology (docs/performance.md, "Renderer stages").
@@ -119,6 +122,9 @@ FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels, bo
     fibresOn_ = fibres;
     updateFibres();
     fibreTopId_ = rtcAttachGeometry(top_, fibreGeom_);
+    fibresOnly_ = rtcNewScene(device_);
+    rtcSetSceneBuildQuality(fibresOnly_, RTC_BUILD_QUALITY_LOW);
+    rtcAttachGeometry(fibresOnly_, fibreGeom_);
     if (partOfTopGeom_.size() <= fibreTopId_) partOfTopGeom_.resize(fibreTopId_ + 1, -1);
     if (!fibresOn_) rtcDisableGeometry(fibreGeom_);
   }
@@ -149,10 +155,13 @@ FaceGeometry::~FaceGeometry() {
   for (RTCGeometry g : geometries_) rtcReleaseGeometry(g);
   for (RTCScene s : childScenes_) rtcReleaseScene(s);
   if (top_ != nullptr) rtcReleaseScene(top_);
+  if (occluders_ != nullptr) rtcReleaseScene(occluders_);
+  if (fibresOnly_ != nullptr) rtcReleaseScene(fibresOnly_);
 }
 
 void FaceGeometry::attachTop(RTCGeometry g, int part) {
   const unsigned id = rtcAttachGeometry(top_, g);
+  rtcAttachGeometry(occluders_, g);
   if (partOfTopGeom_.size() <= id) partOfTopGeom_.resize(id + 1, -1);
   partOfTopGeom_[id] = part;
 }
@@ -254,7 +263,15 @@ void FaceGeometry::setPose(const deform::Pose& pose) {
 
 void FaceGeometry::commit() {
   rtcCommitScene(top_);
+  rtcCommitScene(occluders_);
   Device::get().check("committing the scene");
+}
+
+RTCScene FaceGeometry::commitFibreScene() {
+  if (fibresOnly_ == nullptr || !fibresOn_) return nullptr;
+  rtcCommitScene(fibresOnly_);
+  Device::get().check("committing the fibres");
+  return fibresOnly_;
 }
 
 glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary) {

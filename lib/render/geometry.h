@@ -71,6 +71,12 @@ class FaceGeometry {
   const std::vector<glm::vec4>& fibreControlPoints() const { return fibreCurves_; }
 
   RTCScene scene() const { return top_; }
+  /// The scene without the fibres, for the per-vertex ambient occlusion (occlusion.h):
+  /// the same skin, teeth and eyes as scene(), committed with it.
+  RTCScene occlusionScene() const { return occluders_; }
+  /// A scene of the fibres alone at the current pose, committed on this call (not by
+  /// commit()); nullptr when there are none or they are hidden.
+  RTCScene commitFibreScene();
   std::vector<Part>& parts() { return parts_; }
   const std::vector<Part>& parts() const { return parts_; }
 
@@ -118,6 +124,8 @@ class FaceGeometry {
   std::vector<float> wrinkleStrengths_;  ///< this pose's, one per face wrinkle
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
+  RTCScene occluders_ = nullptr;   ///< top_ without the fibres
+  RTCScene fibresOnly_ = nullptr;  ///< the fibres alone (commitFibreScene)
   std::vector<RTCScene> childScenes_;
   std::vector<RTCGeometry> geometries_;
   std::vector<Part> parts_;

@@ -3,16 +3,25 @@
 // Ambient occlusion, traced per vertex: how open the space above each vertex of the
 // skin and the teeth is, which dims the ambient light and the unshadowed lights in the
 // mouth, the nostrils and creases.
+//
+// Two terms multiply (docs/render.md, "Ambient occlusion"): the skin, teeth and eyes
+// (FaceGeometry::occlusionScene, no fibres), and the fibres (hair, brows, lashes),
+// traced once at the rest pose and carried by each vertex, since the fibres stand on the
+// skin they shade and follow it. The first term is traced at the rest pose once too and
+// retraced per frame only where it can have changed: at vertices within reach of a part
+// of the face that has moved, in the head's frame, from where it is at rest. So a frame's
+// occlusion depends only on its pose, never on the frames rendered before it.
 
 #include <embree3/rtcore.h>
 #include <tbb/enumerable_thread_specific.h>
 
 #include <array>
 #include <cstdint>
+#include <glm/vec3.hpp>
+#include <span>
 #include <vector>
 
-#include <glm/vec3.hpp>
-
+#include "deform/pose.h"
 #include "render/geometry.h"
 #include "render/sampling.h"
 
@@ -24,22 +33,67 @@ namespace faceanim::render {
 class AmbientOcclusion {
  public:
   static constexpr std::uint32_t kRays = 8;
+  /// A vertex that has moved less than this from its place at rest, in the head's frame,
+  /// counts as unmoved.
+  static constexpr float kMovedToleranceMm = 0.05f;
 
   AmbientOcclusion();
 
-  /// The pose changed: the next update traces again.
+  /// The pose changed: the next update traces again where it has to.
   void invalidate() { dirty_ = true; }
+  /// The geometry was rebuilt or its fibres shown or hidden: the next update traces the
+  /// rest pose again as well.
+  void invalidateRest() {
+    restDistanceMm_ = -1.0f;
+    dirty_ = true;
+  }
 
   /// Fills Part::ao of every occludable part of `geometry` at its current (committed)
-  /// pose within `distanceMm`; clears them all when distanceMm ≤ 0. Nothing to do when
-  /// neither the pose nor the distance changed. Runs in the caller's task arena.
-  void update(FaceGeometry& geometry, const SamplePatterns& patterns, float distanceMm);
+  /// pose `current` within `distanceMm`; clears them all when distanceMm ≤ 0. `rest` is
+  /// the face's rest pose (deform::restPose), traced once per distance: the geometry is
+  /// posed at it for that and posed back at `current`. Nothing to do when neither the
+  /// pose nor the distance changed. Runs in the caller's task arena.
+  void update(FaceGeometry& geometry, const SamplePatterns& patterns, float distanceMm,
+              const deform::Pose& rest, const deform::Pose& current);
+
+  /// How many vertices the last update that did anything traced against the skin,
+  /// teeth and eyes (the rest pose's own tracing not counted).
+  std::size_t tracedVertices() const { return traced_; }
 
  private:
+  struct RestPart {
+    std::vector<glm::vec3> headPositions;  ///< every vertex in the head's frame
+    std::vector<float> open;               ///< occludable: the skin, teeth and eyes' term
+    std::vector<float> fibresOpen;         ///< occludable, with fibres: the fibres' term
+  };
+
+  void traceRest(FaceGeometry& geometry, const SamplePatterns& patterns, float distanceMm,
+                 const deform::Pose& rest, const deform::Pose& current);
+  /// The open fraction of vertices `vertices` of `part` in `scene`, into out[v].
+  void trace(RTCScene scene, const Part& part, std::span<const std::uint32_t> vertices,
+             const SamplePatterns& patterns, float distanceMm, std::vector<float>& out);
+
   std::array<glm::vec3, kRays> directions_{};  ///< around +z, cosine-distributed
   bool dirty_ = true;
   float distanceMm_ = -1.0f;
+  float restDistanceMm_ = -1.0f;  ///< the distance rest_ was traced at; < 0: none
+  std::vector<RestPart> rest_;    ///< one per FaceGeometry part
+  std::size_t traced_ = 0;
   tbb::enumerable_thread_specific<std::vector<RTCRay>> rays_;
 };
+
+/// Every vertex of `part` in the frame of the head transform whose inverse is
+/// `worldToHead`.
+std::vector<glm::vec3> headFramePositions(const Part& part, const glm::mat4& worldToHead);
+
+/// Which of `current` (vertex positions in the head's frame, all parts) lie within
+/// `reachMm` of a point that moved: a vertex of `current` more than `toleranceMm` from
+/// its counterpart in `rest`, or a point of one of `triangles` (per part) with such a
+/// vertex, taken where it is and where it was. Per part, one flag per vertex; a moved
+/// vertex is flagged itself. Conservative (boxes, not balls) and independent of the
+/// order of the parts, vertices and triangles.
+std::vector<std::vector<std::uint8_t>> nearMovement(
+    std::span<const std::vector<glm::vec3>> rest, std::span<const std::vector<glm::vec3>> current,
+    std::span<const std::span<const glm::uvec3>> triangles, float toleranceMm, float reachMm);
 
 }  // namespace faceanim::render

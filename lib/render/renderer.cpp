@@ -26,8 +26,9 @@ struct Renderer::Impl {
   TileRenderer tiles;
   int subdivisionLevels = 0;  ///< the geometry's skin subdivision
   deform::Pose pose;          ///< the current pose, for a geometry rebuilt by setScene
+  deform::Pose rest;          ///< the face's rest pose, which the occlusion starts from
 
-  explicit Impl(const face::Face& f) : face(f) {}
+  explicit Impl(const face::Face& f) : face(f), rest(deform::restPose(f)) {}
 
   /// (Re)builds the Embree scene at the current pose; in the arena that traces it.
   void build(int levels, bool fibres) {
@@ -35,7 +36,7 @@ struct Renderer::Impl {
     geometry = std::make_unique<FaceGeometry>(face, levels, fibres);
     subdivisionLevels = levels;
     geometry->setPose(pose);
-    occlusion.invalidate();
+    occlusion.invalidateRest();
     geometry->commit();
   }
 
@@ -59,7 +60,7 @@ struct Renderer::Impl {
 
 Renderer::Renderer(const face::Face& face, const Scene& scene)
     : scene_(scene), impl_(std::make_unique<Impl>(face)) {
-  impl_->pose = deform::restPose(face);
+  impl_->pose = impl_->rest;
   impl_->arenaFor(scene_.threads).execute([&] { impl_->build(scene_.skin.subdivisionLevels, scene_.fibres.enabled); });
 }
 
@@ -74,7 +75,7 @@ void Renderer::setScene(const Scene& scene) {
       impl_->geometry->setFibresEnabled(scene_.fibres.enabled);
       impl_->geometry->commit();
     });
-    impl_->occlusion.invalidate();
+    impl_->occlusion.invalidateRest();
   }
 }
 
@@ -95,7 +96,8 @@ bool Renderer::render(Image& out, const std::function<bool()>& cancelled) {
   const Integrator integrator(scene_, *impl_->geometry, impl_->patterns);
   bool complete = false;
   impl_->arenaFor(scene_.threads).execute([&] {
-    impl_->occlusion.update(*impl_->geometry, impl_->patterns, scene_.ambient.occlusionMm);
+    impl_->occlusion.update(*impl_->geometry, impl_->patterns, scene_.ambient.occlusionMm,
+                            impl_->rest, impl_->pose);
     complete = impl_->tiles.render(scene_, impl_->patterns, integrator, out, cancelled);
   });
   Device::get().check("tracing rays");
