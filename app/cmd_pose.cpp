@@ -238,18 +238,9 @@ void runPose(const PoseOptions& o) {
   const deform::Pose pose = deform::deform(face, state);
   if (!o.exportObj.empty()) output::writeObj(o.exportObj, face, pose);
   if (!o.image.empty()) {
-    render::Scene scene = loadSceneOrDefault(o.scene, "portrait");  // as say films
-    render::Overrides ov;
-    if (!o.size.empty()) {
-      const render::Size s = render::parseSize(o.size);
-      ov.width = s.width;
-      ov.height = s.height;
-    }
-    ov.spp = o.spp;
-    ov.threads = o.threads;
-    ov.transparentBackground = o.alpha;
-    ov.preview = o.preview;
-    render::applyOverrides(scene, ov);
+    // The portrait, as say films.
+    const render::Scene scene =
+        loadSceneWith(o.scene, "portrait", o.size, o.spp, o.threads, o.alpha, o.preview);
     render::Renderer renderer(face, scene);
     const core::Image image = renderer.render(pose);
     output::WriteOptions wo;

@@ -122,18 +122,8 @@ void runSay(const SayOptions& o) {
   if (!o.quiet) diags.print(std::cerr);  // warnings
   const SpeechInputs in = loadSpeechInputs(o.face, o.letters, o.expressions, std::move(expressions));
 
-  render::Scene scene = loadSceneOrDefault(o.scene, "portrait");
-  render::Overrides ov;
-  if (!o.size.empty()) {
-    const render::Size s = render::parseSize(o.size, "--size");
-    ov.width = s.width;
-    ov.height = s.height;
-  }
-  ov.spp = o.spp;
-  ov.threads = o.threads;
-  ov.transparentBackground = o.alpha;
-  ov.preview = o.preview;
-  render::applyOverrides(scene, ov);
+  render::Scene scene =
+      loadSceneWith(o.scene, "portrait", o.size, o.spp, o.threads, o.alpha, o.preview);
 
   anim::TimingModel timing = in.letters.timing();
   timing.rate = o.rate;

@@ -127,4 +127,25 @@ inline render::Scene loadSceneOrDefault(const std::string& path, const std::stri
   return render::defaultScene();
 }
 
+/// The scene `path` (or scenes/<fallback>.toml, loadSceneOrDefault) with the command
+/// line's render options over it, as say and pose take them: --size (empty: the
+/// scene's), --spp, --threads, --alpha and --preview.
+inline render::Scene loadSceneWith(const std::string& path, const std::string& fallback,
+                                   const std::string& size, std::optional<int> spp,
+                                   std::optional<int> threads, bool alpha, bool preview) {
+  render::Scene scene = loadSceneOrDefault(path, fallback);
+  render::Overrides ov;
+  if (!size.empty()) {
+    const render::Size s = render::parseSize(size, "--size");
+    ov.width = s.width;
+    ov.height = s.height;
+  }
+  ov.spp = spp;
+  ov.threads = threads;
+  ov.transparentBackground = alpha;
+  ov.preview = preview;
+  render::applyOverrides(scene, ov);
+  return scene;
+}
+
 }  // namespace faceanim::app

@@ -190,10 +190,10 @@ void Diagnostics::add(Diagnostic d) {
   list_.push_back(std::move(d));
 }
 
-void Diagnostics::error(SourceLoc loc, std::string message, std::string lineText,
-                        int caretWidth) {
+void Diagnostics::add(Severity severity, SourceLoc loc, std::string message, std::string lineText,
+                      int caretWidth) {
   Diagnostic d;
-  d.severity = Severity::Error;
+  d.severity = severity;
   d.loc = std::move(loc);
   d.message = std::move(message);
   d.lineText = std::move(lineText);
@@ -201,15 +201,13 @@ void Diagnostics::error(SourceLoc loc, std::string message, std::string lineText
   add(std::move(d));
 }
 
+void Diagnostics::error(SourceLoc loc, std::string message, std::string lineText, int caretWidth) {
+  add(Severity::Error, std::move(loc), std::move(message), std::move(lineText), caretWidth);
+}
+
 void Diagnostics::warning(SourceLoc loc, std::string message, std::string lineText,
                           int caretWidth) {
-  Diagnostic d;
-  d.severity = Severity::Warning;
-  d.loc = std::move(loc);
-  d.message = std::move(message);
-  d.lineText = std::move(lineText);
-  d.caretWidth = caretWidth;
-  add(std::move(d));
+  add(Severity::Warning, std::move(loc), std::move(message), std::move(lineText), caretWidth);
 }
 
 void Diagnostics::sortByLocation() {

@@ -109,6 +109,9 @@ class Diagnostics {
     std::size_t last = 0;  ///< index in list_ of the last one kept
   };
   static std::string keyOf(Severity severity, std::string_view kind);
+  /// What error() and warning() add.
+  void add(Severity severity, SourceLoc loc, std::string message, std::string lineText,
+           int caretWidth);
 
   std::vector<Diagnostic> list_;
   std::unordered_map<std::string, KindCount> kinds_;
