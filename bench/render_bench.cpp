@@ -347,6 +347,37 @@ BENCHMARK(BM_BundledFaceFibres)
     ->Args({1920, 1080, 1})
     ->Unit(benchmark::kMillisecond);
 
+// The skin's shading (render/skin.h) on the bundled face's frame at width × height, 4
+// spp, one thread, no fibres (so the skin is most of the picture): arg 0 Green's wrap
+// with no detail (scattering = false, pores, blotches, beard and lip lines 0), 1 the
+// pre-integrated scattering alone, 2 everything (the default). CPU time
+// (docs/performance.md, "Skin shading").
+void BM_BundledFaceSkin(benchmark::State& state) {
+  static const face::Face f = face::loadFace(face::defaultFacePath());
+  render::Scene s =
+      benchScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 1);
+  s.fibres.enabled = false;
+  const auto mode = state.range(2);
+  render::SkinLook& look = s.skin.look;
+  look.scattering = mode >= 1;
+  if (mode < 2) look.pores = look.blotches = look.beard = look.lipLines = 0.0f;
+  render::Renderer r(f, s);
+  const deform::Pose pose = deform::restPose(f);
+  core::Image img;
+  for (auto _ : state) {
+    r.setPose(pose);
+    r.render(img);
+  }
+  state.SetLabel(mode == 0 ? "wrap, no detail" : mode == 1 ? "scattering" : "scattering + detail");
+}
+BENCHMARK(BM_BundledFaceSkin)
+    ->Args({640, 480, 0})
+    ->Args({640, 480, 1})
+    ->Args({640, 480, 2})
+    ->Args({1920, 1080, 0})
+    ->Args({1920, 1080, 2})
+    ->Unit(benchmark::kMillisecond);
+
 }  // namespace
 
 BENCHMARK_MAIN();

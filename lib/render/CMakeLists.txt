@@ -49,3 +49,9 @@ target_sources(faceanim_render PRIVATE eye.cpp)
 set_source_files_properties(eye.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")
 faceanim_add_test(faceanim_eye_test eye_test.cpp)
 target_link_libraries(faceanim_eye_test PRIVATE faceanim_render faceanim_face faceanim_core glm::glm)
+
+# The skin: pre-integrated scattering, pores, blotches, beard, lips (skin.h).
+target_sources(faceanim_render PRIVATE skin.cpp)
+set_source_files_properties(skin.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")
+faceanim_add_test(faceanim_skin_test skin_test.cpp)
+target_link_libraries(faceanim_skin_test PRIVATE faceanim_render faceanim_face faceanim_test_face faceanim_core glm::glm)

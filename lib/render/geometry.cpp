@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cstring>
 #include <glm/geometric.hpp>
 #include <glm/matrix.hpp>
@@ -48,6 +49,22 @@ RTCGeometry newTriangles(RTCDevice device, const face::TriMesh& mesh, RTCBuildQu
 }
 
 glm::mat3 normalMatrixOf(const glm::mat4& m) { return glm::transpose(glm::inverse(glm::mat3(m))); }
+
+/// The inverse transpose of the affine map that takes triangle `rest` to `posed` (its
+/// edges to its edges, its unit normal to its unit normal): it carries a gradient at the
+/// rest point to world space. Identity for a degenerate triangle.
+glm::mat3 restGradientMap(const std::array<glm::vec3, 3>& rest,
+                          const std::array<glm::vec3, 3>& posed) {
+  const glm::vec3 e1 = posed[1] - posed[0], e2 = posed[2] - posed[0];
+  const glm::vec3 r1 = rest[1] - rest[0], r2 = rest[2] - rest[0];
+  const glm::vec3 n = glm::cross(e1, e2), nr = glm::cross(r1, r2);
+  const float ln = glm::length(n), lr = glm::length(nr);
+  if (!(ln > 0.0f) || !(lr > 0.0f)) return glm::mat3(1.0f);
+  const glm::mat3 posedFrame(e1, e2, n / ln);
+  const glm::mat3 restFrame(r1, r2, nr / lr);
+  // (P·R⁻¹)⁻ᵀ = P⁻ᵀ·Rᵀ.
+  return glm::transpose(glm::inverse(posedFrame)) * glm::transpose(restFrame);
+}
 
 }  // namespace
 
@@ -367,6 +384,14 @@ Hit FaceGeometry::surface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
     const WrinkleShade ws = wrinkles_.shade(w * rest[tri.x] + u * rest[tri.y] + v * rest[tri.z], n, wrinkleStrengths_);
     n = ws.normal;
     h.ao *= 1.0f - kWrinkleCreaseOcclusion * ws.crease;
+  }
+  // The rest point for the skin's detail (skin.h), the same way as the wrinkles'.
+  if (partIndex(rh) == skinPart_) {
+    const auto& rest = skinRest().positions;
+    const glm::vec3 r0 = rest[tri.x], r1 = rest[tri.y], r2 = rest[tri.z];
+    h.hasRest = true;
+    h.restPosition = w * r0 + u * r1 + v * r2;
+    h.restGradientToWorld = restGradientMap({r0, r1, r2}, {p0, p1, p2});
   }
   h.distance = rh.ray.tfar;
   h.position = p;

@@ -1,5 +1,6 @@
 #pragma once
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include "face/face.h"
@@ -25,6 +26,13 @@ struct Hit {
   bool fibre = false;
   face::FibreKind fibreKind = face::FibreKind::kHair;
   glm::vec3 tangent{0.0f};  ///< unit, fibres only
+  /// On the skin mesh: the hit's point on the rest (subdivided) skin, where the skin's
+  /// detail noise is evaluated so that it sticks to the skin (skin.h), and the matrix
+  /// that carries a gradient there to world space here (the inverse transpose of the
+  /// triangle's rest → pose map).
+  bool hasRest = false;
+  glm::vec3 restPosition{0.0f};
+  glm::mat3 restGradientToWorld{1.0f};
 };
 
 }  // namespace faceanim::render

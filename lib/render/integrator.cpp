@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
 
 #include "render/device.h"
 #include "render/hair.h"
@@ -36,9 +37,11 @@ void TileScratch::reset(std::size_t count) {
   pendingLight.clear();
   pendingNormal.clear();
   pendingFacet.clear();
+  pendingScatter.clear();
   penumbraRays.clear();
   penumbraPending.clear();
   penumbraSample.clear();
+  penumbraOwner.clear();
   exitRays.clear();
   exitPending.clear();
   exitSample.clear();
@@ -51,6 +54,9 @@ Integrator::Integrator(const Scene& scene, const FaceGeometry& geometry, const S
       patterns_(patterns),
       spp_(static_cast<std::uint32_t>(scene.spp)),
       lights_(prepareLights(scene.lights)) {
+  pixelAngle_ = 2.0f * std::tan(0.5f * glm::radians(scene.camera.fovDeg)) /
+                static_cast<float>(std::max(1, scene.height));
+  if (scene.skin.look.scattering) ScatteringTable::get();  // built once, before the tiles
   for (std::size_t mi = 0; mi < constants_.size(); ++mi) constants_[mi] = shadeConstants(scene.materials[mi]);
 }
 
@@ -109,6 +115,9 @@ Integrator::ShadingPoint Integrator::samplePoint(const TileScratch& s, std::size
   sp.fibre = h.fibre;
   sp.fibreKind = h.fibreKind;
   sp.tangent = h.tangent;
+  sp.smoothNormal = sp.normal;
+  if (h.hasRest && isSkinMaterial(h.material) && scene_.skin.look.active())
+    addSkinDetail(sp, h.restPosition, h.restGradientToWorld, h.distance, h.attributes);
   return sp;
 }
 
@@ -154,7 +163,27 @@ Integrator::ShadingPoint Integrator::meanPoint(const TileScratch& s, std::size_t
   if (sp.cornea) sp.corneaNormal = glm::normalize(cornea);
   sp.lightSample = 0;
   sp.sampled = false;
+  sp.smoothNormal = sp.normal;
+  if (s.hits[0].hasRest && isSkinMaterial(sp.material) && scene_.skin.look.active()) {
+    glm::vec3 rest(0.0f);
+    for (std::uint32_t k = 0; k < spp_; ++k) rest += s.hits[k].restPosition;
+    addSkinDetail(sp, rest * invSpp, s.hits[0].restGradientToWorld, s.hits[0].distance, attributes);
+  }
   return sp;
+}
+
+/// The skin's detail (skin.h) at rest point `rest`: its tilted normal, albedo and sheen
+/// go into `sp`; its curvature (the rest skin's, times the scene's scatter scale) too.
+void Integrator::addSkinDetail(ShadingPoint& sp, glm::vec3 rest,
+                               const glm::mat3& restGradientToWorld, float distanceMm,
+                               const SurfaceAttributes& a) const {
+  const SkinLook& look = scene_.skin.look;
+  sp.skin = true;
+  sp.curvature = a[VertexAttribute::kCurvature] * look.scatterScale;
+  sp.detail = skinDetail(look, sp.material, rest, sp.normal, sp.toEye, restGradientToWorld, a,
+                         distanceMm * pixelAngle_);
+  sp.normal = sp.detail.normal;
+  sp.look.albedo *= sp.detail.albedoScale;
 }
 
 void Integrator::shadePixel(TileScratch& s, std::size_t first, std::uint32_t seed,
@@ -251,7 +280,10 @@ void Integrator::shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k
   for (std::uint32_t li = 0; li < lights_.size(); ++li) {
     LightSample ls;
     if (!lightAt(li, sp.lightSample, sp.sampled, seed, rot0, sp.origin, ls)) continue;
-    glm::vec3 contribution = shade(m, mk, look, sp.normal, ls.toLight, sp.toEye, ls.irradiance);
+    glm::vec3 contribution =
+        sp.skin ? shadeSkin(m, mk, look, sp.detail, scene_.skin.look.scattering, sp.smoothNormal,
+                            sp.curvature, ls.toLight, sp.toEye, ls.irradiance)
+                : shade(m, mk, look, sp.normal, ls.toLight, sp.toEye, ls.irradiance);
     if (sp.cornea)
       contribution += corneaReflection(m, mk, sp.corneaNormal, ls.toLight, sp.toEye, ls.irradiance);
     // The tear meniscus on the lower lid: a film as smooth as the eye's, so a thin
@@ -272,9 +304,10 @@ void Integrator::shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k
     for (const auto& [li, contribution] : s.lit) {
       LightSample ls;
       if (!lightAt(li, k, true, seed, rot0, s.origins[k], ls)) continue;
-      queueShadow(s, s.hits[k], s.origins[k], aboveHorizon(ls.toLight, sp.normal), ls.distanceMm,
-                  contribution, first + k, lights_[li].soft ? static_cast<std::int32_t>(li) : -1,
-                  sp.normal);
+      queueShadow(s, s.hits[k], s.origins[k], aboveHorizon(ls.toLight, sp.smoothNormal),
+                  ls.distanceMm, contribution, first + k,
+                  lights_[li].soft ? static_cast<std::int32_t>(li) : -1, sp.smoothNormal,
+                  sp.skin && scene_.skin.look.scattering);
     }
   }
 }
@@ -296,7 +329,8 @@ void Integrator::shadeSamples(TileScratch& s, std::size_t first, std::uint32_t k
 /// Artifact), made ordered and local so that nothing inside the head can shadow.
 void Integrator::queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigin,
                              glm::vec3 toLight, float dist, glm::vec3 contribution,
-                             std::size_t sample, std::int32_t light, glm::vec3 normal) const {
+                             std::size_t sample, std::int32_t light, glm::vec3 normal,
+                             bool scatter) const {
   if (!h.backFacing && glm::dot(h.geometricNormal, toLight) < 0.0f) {
     const glm::vec3 o = h.position - h.geometricNormal * kShadowOffsetMm;
     s.exitRays.push_back(makeRayHit(o, toLight, std::isinf(dist) ? dist : dist - kShadowOffsetMm,
@@ -307,7 +341,7 @@ void Integrator::queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigi
     return;
   }
   queueShadowRay(s, liftedOrigin, toLight, dist, contribution, sample, light, normal,
-                 h.backFacing ? glm::vec3(0.0f) : h.geometricNormal);
+                 h.backFacing ? glm::vec3(0.0f) : h.geometricNormal, scatter);
 }
 
 /// How open the space above an eyeball's sample is: the share of kEyeOcclusionRays
@@ -340,7 +374,7 @@ float Integrator::eyeOpenness(glm::vec3 origin, glm::vec3 normal, std::uint32_t 
 
 void Integrator::queueShadowRay(TileScratch& s, glm::vec3 origin, glm::vec3 toLight, float dist,
                                 glm::vec3 contribution, std::size_t sample, std::int32_t light,
-                                glm::vec3 normal, glm::vec3 facet) const {
+                                glm::vec3 normal, glm::vec3 facet, bool scatter) const {
   s.shadowRays.push_back(makeRay(origin, toLight, std::isinf(dist) ? dist : dist - kShadowOffsetMm,
                                  static_cast<unsigned>(sample)));
   s.pending.push_back(contribution);
@@ -348,6 +382,7 @@ void Integrator::queueShadowRay(TileScratch& s, glm::vec3 origin, glm::vec3 toLi
   s.pendingLight.push_back(light);
   s.pendingNormal.push_back(normal);
   s.pendingFacet.push_back(facet);
+  s.pendingScatter.push_back(scatter ? 1 : 0);
 }
 
 /// Penumbrae: where a pixel's shadow rays towards a soft light disagree (some reach it,
@@ -413,6 +448,7 @@ void Integrator::refinePenumbrae(TileScratch& s) const {
           origin, dir, std::isinf(ls.distanceMm) ? ls.distanceMm : ls.distanceMm - kShadowOffsetMm,
           s.pendingSample[r]));
       s.penumbraSample.push_back(s.pendingSample[r]);
+      s.penumbraOwner.push_back(static_cast<std::uint32_t>(r));
     }
     const std::size_t count = s.penumbraRays.size() - start;
     if (count == 0) continue;
@@ -473,8 +509,25 @@ void Integrator::traceShadows(TileScratch& s) const {
     rtcInitIntersectContext(&pctx);
     rtcOccluded1M(geometry_.scene(), &pctx, s.penumbraRays.data(),
                   static_cast<unsigned>(s.penumbraRays.size()), sizeof(RTCRay));
+    // On skin the fraction that arrives becomes the scattered shadow edge (skin.h).
+    s.penumbraLit.assign(s.shadowRays.size(), 0);
+    s.penumbraTotal.assign(s.shadowRays.size(), 0);
     for (std::size_t r = 0; r < s.penumbraRays.size(); ++r) {
-      if (s.penumbraRays[r].tfar >= 0.0f) s.colour[s.penumbraSample[r]] += s.penumbraPending[r];
+      const bool lit = s.penumbraRays[r].tfar >= 0.0f;
+      const std::uint32_t owner = s.penumbraOwner[r];
+      if (s.pendingScatter[owner]) {
+        s.penumbraLit[owner] = static_cast<std::uint16_t>(s.penumbraLit[owner] + (lit ? 1 : 0));
+        s.penumbraTotal[owner] = static_cast<std::uint16_t>(s.penumbraTotal[owner] + 1);
+      } else if (lit) {
+        s.colour[s.penumbraSample[r]] += s.penumbraPending[r];
+      }
+    }
+    for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
+      if (s.penumbraTotal[r] == 0 || s.penumbraLit[r] == 0) continue;
+      const float lit =
+          static_cast<float>(s.penumbraLit[r]) / static_cast<float>(s.penumbraTotal[r]);
+      s.colour[s.pendingSample[r]] +=
+          s.pending[r] * scatteredShadow(lit, scene_.skin.look.scatterScale);
     }
   }
 }

@@ -18,6 +18,7 @@
 #include "render/lights.h"
 #include "render/sampling.h"
 #include "render/scene.h"
+#include "render/skin.h"
 
 namespace faceanim::render {
 
@@ -45,10 +46,13 @@ struct TileScratch {
   std::vector<std::int32_t> pendingLight;
   std::vector<glm::vec3> pendingNormal;
   std::vector<glm::vec3> pendingFacet;
+  std::vector<std::uint8_t> pendingScatter;  ///< per shadow ray: skin's scattered penumbra (skin.h)
   std::vector<std::uint8_t> refined;  ///< per shadow ray: replaced by penumbra rays
   std::vector<RTCRay> penumbraRays;   ///< the refinement's rays, their contribution each
   std::vector<glm::vec3> penumbraPending;
   std::vector<std::uint32_t> penumbraSample;
+  std::vector<std::uint32_t> penumbraOwner;               ///< the shadow ray each refines
+  std::vector<std::uint16_t> penumbraLit, penumbraTotal;  ///< per shadow ray, scattered ones
   std::vector<std::uint8_t> lightSeen;    ///< per pixel and light: shadow rays lit (1), dark (2)
   std::vector<std::uint8_t> lightRefine;  ///< per pixel and light: refine its penumbra
   int tileWidth = 0;                      ///< pixels per row of the tile
@@ -100,7 +104,18 @@ class Integrator {
     bool fibre = false;             ///< a fibre: shaded by shadeFibre along `tangent`
     face::FibreKind fibreKind = face::FibreKind::kHair;
     glm::vec3 tangent{0.0f};
+    /// Skin (isSkinMaterial): shaded by shadeSkin with its detail, its normal before the
+    /// detail and its curvature (times the scatter scale).
+    bool skin = false;
+    glm::vec3 smoothNormal{0.0f};
+    float curvature = 0.0f;
+    SkinDetail detail;
   };
+
+  /// Adds the skin's detail at rest point `rest` to `sp` (a skin material's), seen
+  /// through `restGradientToWorld` at `distanceMm` from the camera.
+  void addSkinDetail(ShadingPoint& sp, glm::vec3 rest, const glm::mat3& restGradientToWorld,
+                     float distanceMm, const SurfaceAttributes& a) const;
 
   SurfaceLook lookOf(face::Material material, const SurfaceAttributes& a) const;
   ShadingPoint samplePoint(const TileScratch& s, std::size_t first, std::uint32_t k) const;
@@ -113,20 +128,22 @@ class Integrator {
                std::uint32_t rot0, glm::vec3 origin, LightSample& out) const;
   void queueShadow(TileScratch& s, const Hit& h, glm::vec3 liftedOrigin, glm::vec3 toLight,
                    float dist, glm::vec3 contribution, std::size_t sample, std::int32_t light,
-                   glm::vec3 normal) const;
+                   glm::vec3 normal, bool scatter) const;
   const ShadeConstants& tearConstants() const {
     return constants_[static_cast<std::size_t>(face::Material::kSclera)];
   }
   float eyeOpenness(glm::vec3 origin, glm::vec3 normal, std::uint32_t seed, std::uint32_t k) const;
   void queueShadowRay(TileScratch& s, glm::vec3 origin, glm::vec3 toLight, float dist,
                       glm::vec3 contribution, std::size_t sample, std::int32_t light = -1,
-                      glm::vec3 normal = glm::vec3(0.0f), glm::vec3 facet = glm::vec3(0.0f)) const;
+                      glm::vec3 normal = glm::vec3(0.0f), glm::vec3 facet = glm::vec3(0.0f),
+                      bool scatter = false) const;
   void refinePenumbrae(TileScratch& s) const;
 
   const Scene& scene_;
   const FaceGeometry& geometry_;
   const SamplePatterns& patterns_;
   std::uint32_t spp_;
+  float pixelAngle_ = 0.0f;  ///< a pixel's height over its distance (the camera's)
   std::vector<PreparedLight> lights_;
   std::array<ShadeConstants, static_cast<std::size_t>(face::Material::kCount)> constants_{};
 };

@@ -27,9 +27,11 @@ face::Face sphereFace(int slices = 128, int stacks = 64) {
   return f;
 }
 
-/// A scene with one unshadowed directional light, no ambient, a plain Lambert skin.
+/// A scene with one unshadowed directional light, no ambient, a plain Lambert skin
+/// (without the skin model of skin.h).
 Scene lambertScene(glm::vec3 toLight) {
   Scene s = defaultScene();
+  s.skin.look = SkinLook::none();
   s.camera.position = {0.0f, 0.0f, 500.0f};
   s.camera.target = {0.0f, 0.0f, 0.0f};
   s.camera.fovDeg = 20.0f;

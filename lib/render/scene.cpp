@@ -174,6 +174,13 @@ Scene parseSceneOver(Scene scene, std::string_view text, const std::string& sour
 
   if (auto t = r.table("skin")) {
     t->read("subdivision", scene.skin.subdivisionLevels, {0, kMaxSubdivisionLevels});
+    SkinLook& look = scene.skin.look;
+    t->read("scattering", look.scattering);
+    t->read("scatter_scale", look.scatterScale, {0.25, 8.0});
+    t->read("pores", look.pores, {0.0, 2.0});
+    t->read("blotches", look.blotches, {0.0, 2.0});
+    t->read("beard", look.beard, {0.0, 1.0});
+    t->read("lip_lines", look.lipLines, {0.0, 2.0});
     t->finish();
   }
 
@@ -256,6 +263,9 @@ void applyOverrides(Scene& scene, const Overrides& o) {
     scene.ambient.occlusionMm = 0.0f;
     scene.skin.subdivisionLevels = 0;
     scene.fibres.enabled = false;
+    // The skin's fine detail is finer than a preview's pixels.
+    scene.skin.look.pores = 0.0f;
+    scene.skin.look.lipLines = 0.0f;
   }
 }
 

@@ -79,11 +79,32 @@ struct Background {
   glm::vec3 colour{0.0f};    ///< linear RGB, used when not transparent
 };
 
+/// The [skin] table's shading keys (scenes/README.md; the model: render/skin.h).
+struct SkinLook {
+  /// Pre-integrated scattering and the red-shifted shadow edge; false: Green's wrap
+  /// (the material's wrap and wrap_colour), as for every other material.
+  bool scattering = true;
+  /// Multiplies the diffusion profile's distances (1: d'Eon & Luebke's measured skin).
+  float scatterScale = 1.0f;
+  float pores = 1.0f;     ///< strength of pores and micro-normals, 0 = smooth
+  float blotches = 1.0f;  ///< strength of the albedo's faint blotches, 0 = none
+  float beard = 0.5f;     ///< the beard shadow's darkness on the jaw and upper lip, 0..1
+  float lipLines = 1.0f;  ///< depth of the lips' vertical lines, 0 = smooth lips
+
+  /// None of it: the skin shaded as every other material (Green's wrap, one colour).
+  static SkinLook none() { return {false, 1.0f, 0.0f, 0.0f, 0.0f, 0.0f}; }
+  /// Whether any of it applies (otherwise the skin model is skipped altogether).
+  bool active() const {
+    return scattering || pores > 0.0f || blotches > 0.0f || beard > 0.0f || lipLines > 0.0f;
+  }
+};
+
 /// How the skin is rendered (the scene file's [skin] table).
 struct SkinSettings {
   /// Loop subdivision levels of the skin mesh, 0..2 (render/subdivision.h): 0 renders
   /// the mesh's own triangles (a fast preview), each level makes 4× the triangles.
   int subdivisionLevels = 0;
+  SkinLook look;
 };
 
 /// The face's fibres (hair, brows, lashes: face::Fibres): whether they are drawn and the

@@ -1,10 +1,10 @@
 #pragma once
 
 // Per-vertex attributes: values a face gives each skin vertex that shading reads at a
-// hit, blended by the hit's barycentrics like the normals. Today the skin zones (oil,
-// flush). To add one: its name in VertexAttribute, the line of skinAttributes() that
-// fills it from the face, and its use where a hit is shaded (integrator.cpp) or its
-// normal decided (shadingNormal in geometry.cpp).
+// hit, blended by the hit's barycentrics like the normals. The skin zones (oil,
+// flush), the eyes' and the skin model's (skin.h). To add one: its name in VertexAttribute, the
+// line of skinAttributes() that fills it from the face, and its use where a hit is shaded
+// (integrator.cpp) or its normal decided (shadingNormal in geometry.cpp).
 
 #include <array>
 #include <cstddef>
@@ -18,10 +18,14 @@
 namespace faceanim::render {
 
 enum class VertexAttribute : std::uint8_t {
-  kOil,       ///< face::SkinZone::oil: how much of the T-zone's oily gloss applies
-  kFlush,     ///< face::SkinZone::flush: how much of the flush colour applies
-  kTear,      ///< the lower lid's wet margin, the tear meniscus (eyeZones, eye.h)
-  kCaruncle,  ///< the caruncle at the eye's inner corner (eyeZones, eye.h)
+  kOil,        ///< face::SkinZone::oil: how much of the T-zone's oily gloss applies
+  kFlush,      ///< face::SkinZone::flush: how much of the flush colour applies
+  kTear,       ///< the lower lid's wet margin, the tear meniscus (eyeZones, eye.h)
+  kCaruncle,   ///< the caruncle at the eye's inner corner (eyeZones, eye.h)
+  kCurvature,  ///< the rest skin's curvature 1/r, mm⁻¹ (addSkinAttributes, skin.h)
+  kBeard,      ///< the beard shadow's zone, 0..1 (skin.h)
+  kLipBorder,  ///< the vermilion border, 1 on it fading out over 2 mm (skin.h)
+  kMouth,      ///< 1 around the mouth (its lips get their lines, skin.h), 0 above the nose
   kCount
 };
 
@@ -66,8 +70,9 @@ class VertexAttributes {
   std::vector<float> values_;
 };
 
-/// The skin's attributes from `face`: its skinZones (one per skin vertex). Empty when
-/// the face has none.
+/// The skin's attributes from `face`: its skinZones (one per skin vertex), the eyes'
+/// zones and the skin model's (addSkinAttributes, skin.h); without skin zones only the
+/// latter. Empty when the face has no skin.
 VertexAttributes skinAttributes(const face::Face& face);
 
 }  // namespace faceanim::render
