@@ -8,15 +8,16 @@
 
 #include <benchmark/benchmark.h>
 #include <embree3/rtcore.h>
+#include <tbb/task_arena.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <glm/geometric.hpp>
 #include <limits>
 #include <vector>
-
-#include <glm/geometric.hpp>
 
 #include "deform/normals.h"
 #include "face/face_io.h"
@@ -24,7 +25,11 @@
 #include "output/image_writer.h"
 #include "render/brdf.h"
 #include "render/camera.h"
+#include "render/geometry.h"
+#include "render/integrator.h"
+#include "render/occlusion.h"
 #include "render/renderer.h"
+#include "render/tiles.h"
 #include "tests/fixtures/test_face.h"
 
 namespace {
@@ -376,6 +381,75 @@ BENCHMARK(BM_BundledFaceSkin)
     ->Args({640, 480, 2})
     ->Args({1920, 1080, 0})
     ->Args({1920, 1080, 2})
+    ->Unit(benchmark::kMillisecond);
+
+// A bundled face's frame stage by stage, on one thread (a one-slot task arena, so each
+// stage's thread CPU time is its cost): the pose (the skin's subdivision and normals, the
+// fibres' curves), the BVHs (the skin's refit in the shading and occlusion scenes, the
+// fibres' rebuild), the per-vertex ambient occlusion, the tiles (camera rays, shading,
+// shadow and penumbra rays) and the PNG (level 1). Counters: ms per frame of each stage.
+// Args: width, height, fibres (0: [fibres] enabled = false).
+void BM_BundledFaceStages(benchmark::State& state) {
+  static const face::Face f = face::loadFace(face::defaultFacePath());
+  render::Scene s =
+      benchScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 1);
+  s.fibres.enabled = state.range(2) != 0;
+  const deform::Pose rest = deform::restPose(f);
+  std::vector<deform::Pose> poses(4);
+  for (int i = 0; i < 4; ++i) deformPose(f, i, poses[static_cast<std::size_t>(i)]);
+  const fs::path dir = benchDir();
+  fs::create_directories(dir);
+  output::WriteOptions o;
+  o.pngCompression = 1;
+  tbb::task_arena arena(1);
+  arena.execute([&] {
+    render::FaceGeometry g(f, s.skin.subdivisionLevels, s.fibres.enabled);
+    render::SamplePatterns patterns;
+    patterns.prepare(s.spp);
+    render::AmbientOcclusion ao;
+    render::TileRenderer tiles;
+    const render::Integrator integrator(s, g, patterns);
+    core::Image img;
+    img.resize(s.width, s.height);
+    auto cpu = [] {
+      timespec t{};
+      clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+      return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+    };
+    std::array<double, 5> total{};
+    int frame = 0;
+    auto run = [&](bool timed) {
+      const deform::Pose& p = poses[static_cast<std::size_t>(frame++ % 4)];
+      std::array<double, 6> t{};
+      t[0] = cpu();
+      g.setPose(p);
+      t[1] = cpu();
+      g.commit();
+      t[2] = cpu();
+      ao.invalidate();
+      ao.update(g, patterns, s.ambient.occlusionMm, rest, p);
+      t[3] = cpu();
+      tiles.render(s, patterns, integrator, img);
+      t[4] = cpu();
+      output::writeImage(dir / "stage.png", img, o);
+      t[5] = cpu();
+      if (timed)
+        for (std::size_t i = 0; i < 5; ++i) total[i] += t[i + 1] - t[i];
+    };
+    run(false);  // the occlusion's rest pose, traced once
+    for (auto _ : state) run(true);
+    const char* names[] = {"pose_ms", "bvh_ms", "ao_ms", "tiles_ms", "png_ms"};
+    for (std::size_t i = 0; i < 5; ++i)
+      state.counters[names[i]] =
+          benchmark::Counter(1e3 * total[i], benchmark::Counter::kAvgIterations);
+  });
+  fs::remove_all(dir);
+}
+BENCHMARK(BM_BundledFaceStages)
+    ->Args({640, 480, 1})
+    ->Args({640, 480, 0})
+    ->Args({1920, 1080, 1})
+    ->Args({1920, 1080, 0})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
