@@ -51,7 +51,7 @@ std::vector<std::vector<std::uint8_t>> nearMovement(
   const float cell = std::max(reachMm, 1e-3f) / static_cast<float>(kSteps);
   const glm::vec3 extent = (hi - lo) / cell;
   constexpr float kMaxCells = 1u << 24;
-  if (!(extent.x * extent.y * extent.z < kMaxCells)) {
+  if (!((extent.x + 1.0f) * (extent.y + 1.0f) * (extent.z + 1.0f) < kMaxCells)) {
     // Too fine a grid for the face's size (or a point at infinity): every vertex counts.
     for (auto& n : near) std::fill(n.begin(), n.end(), std::uint8_t{1});
     return near;

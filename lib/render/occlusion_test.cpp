@@ -54,6 +54,14 @@ TEST(NearMovement, AMovedTriangleReachesAlongItsWholeLength) {
   EXPECT_EQ(near1(rest, now, {}, 15.0f)[0][3], 0);
 }
 
+TEST(NearMovement, PointsTooFarApartForTheGridAreAllRetraced) {
+  // Flat but 10 km across: a grid of reach-sized cells would not fit in memory.
+  const std::vector<glm::vec3> rest{{0, 0, 0}, {1e7f, 1e7f, 0}, {5e6f, 0, 0}};
+  std::vector<glm::vec3> now = rest;
+  now[0].x = 1.0f;
+  EXPECT_EQ(near1(rest, now, {}, 20.0f)[0], (std::vector<std::uint8_t>{1, 1, 1}));
+}
+
 /// A sphere of radius 50 with a slab 5 mm above its top as the lower teeth (an
 /// instance, moved by Pose::lowerTeeth), lit by one unshadowed light from the camera.
 face::Face sphereUnderSlab() {
