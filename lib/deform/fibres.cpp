@@ -8,15 +8,13 @@
 
 namespace faceanim::deform {
 
-FibreFrame fibreFrame(const face::Face& face, const face::Fibre& fibre,
-                      std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) {
-  const glm::uvec3 t = face.skin.triangles[fibre.triangle];
-  const float b1 = fibre.bary.x, b2 = fibre.bary.y, b0 = 1.0f - b1 - b2;
+namespace {
+
+/// The frame at `root` with the interpolated normal `n` (unnormalised; the plane of
+/// e1, e2 when it vanishes) and the tangent e1 (or e2) made perpendicular to it.
+FibreFrame frameAt(glm::vec3 root, glm::vec3 n, glm::vec3 e1, glm::vec3 e2) {
   FibreFrame f;
-  f.root = b0 * positions[t.x] + b1 * positions[t.y] + b2 * positions[t.z];
-  glm::vec3 n = b0 * normals[t.x] + b1 * normals[t.y] + b2 * normals[t.z];
-  const glm::vec3 e1 = positions[t.y] - positions[t.x];
-  const glm::vec3 e2 = positions[t.z] - positions[t.x];
+  f.root = root;
   const float nl = glm::length(n);
   if (nl > 1e-12f) {
     n /= nl;
@@ -33,6 +31,30 @@ FibreFrame fibreFrame(const face::Face& face, const face::Fibre& fibre,
   f.tangent = tan;
   f.bitangent = glm::cross(n, tan);
   return f;
+}
+
+}  // namespace
+
+FibreFrame fibreFrame(const face::Face& face, const face::Fibre& fibre,
+                      std::span<const glm::vec3> positions, std::span<const glm::vec3> normals) {
+  const glm::uvec3 t = face.skin.triangles[fibre.triangle];
+  const float b1 = fibre.bary.x, b2 = fibre.bary.y, b0 = 1.0f - b1 - b2;
+  return frameAt(b0 * positions[t.x] + b1 * positions[t.y] + b2 * positions[t.z],
+                 b0 * normals[t.x] + b1 * normals[t.y] + b2 * normals[t.z],
+                 positions[t.y] - positions[t.x], positions[t.z] - positions[t.x]);
+}
+
+FibreFrame fibreFrameOn(const face::Face& face, const face::Fibre& fibre, const FibreAnchor& anchor,
+                        std::span<const glm::vec3> cagePositions,
+                        std::span<const glm::vec3> surfacePositions,
+                        std::span<const glm::vec3> surfaceNormals) {
+  const glm::uvec3 t = face.skin.triangles[fibre.triangle];
+  const glm::uvec3 c = anchor.corners;
+  const glm::vec3 w = anchor.weights;
+  return frameAt(
+      w.x * surfacePositions[c.x] + w.y * surfacePositions[c.y] + w.z * surfacePositions[c.z],
+      w.x * surfaceNormals[c.x] + w.y * surfaceNormals[c.y] + w.z * surfaceNormals[c.z],
+      cagePositions[t.y] - cagePositions[t.x], cagePositions[t.z] - cagePositions[t.x]);
 }
 
 void fibreCurve(const face::Fibre& fibre, float rootRadiusMm, float tipRadiusMm,
@@ -77,6 +99,20 @@ void fibreCurves(const face::Face& face, std::span<const glm::vec3> positions,
     const face::Fibre& f = fibres[i];
     fibreCurve(f, face.fibres.rootRadius(f.kind), face.fibres.tipRadius(f.kind),
                fibreFrame(face, f, positions, normals), &out[i * kFibreControlPoints]);
+  }
+}
+
+void fibreCurvesOn(const face::Face& face, std::span<const FibreAnchor> anchors,
+                   std::span<const glm::vec3> cagePositions,
+                   std::span<const glm::vec3> surfacePositions,
+                   std::span<const glm::vec3> surfaceNormals, std::vector<glm::vec4>& out) {
+  const std::vector<face::Fibre>& fibres = face.fibres.fibres;
+  out.resize(fibres.size() * kFibreControlPoints);
+  for (std::size_t i = 0; i < fibres.size(); ++i) {
+    const face::Fibre& f = fibres[i];
+    fibreCurve(f, face.fibres.rootRadius(f.kind), face.fibres.tipRadius(f.kind),
+               fibreFrameOn(face, f, anchors[i], cagePositions, surfacePositions, surfaceNormals),
+               &out[i * kFibreControlPoints]);
   }
 }
 

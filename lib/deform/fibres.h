@@ -28,6 +28,24 @@ struct FibreFrame {
 FibreFrame fibreFrame(const face::Face& face, const face::Fibre& fibre,
                       std::span<const glm::vec3> positions, std::span<const glm::vec3> normals);
 
+/// Where a fibre's root lies on a surface refined from the skin (the traced Loop
+/// subdivision, render::LoopSubdivision::locate): the refined triangle's three vertices
+/// and the root's barycentric weights in it (summing to 1).
+struct FibreAnchor {
+  glm::uvec3 corners{0u};
+  glm::vec3 weights{1.0f, 0.0f, 0.0f};
+};
+
+/// The root's frame of `fibre` on a refined surface: the root point and unit normal
+/// interpolated at `anchor` from `surfacePositions` / `surfaceNormals`, the tangent the
+/// fibre's cage triangle's first edge in `cagePositions` (the skin, as fibreFrame takes
+/// it) made perpendicular to that normal, so the fibre keeps the direction it has on the
+/// cage and only its root and normal move onto the surface.
+FibreFrame fibreFrameOn(const face::Face& face, const face::Fibre& fibre, const FibreAnchor& anchor,
+                        std::span<const glm::vec3> cagePositions,
+                        std::span<const glm::vec3> surfacePositions,
+                        std::span<const glm::vec3> surfaceNormals);
+
 /// The four control points of the Bézier that approximates a fibre's arc (face::Fibre)
 /// in `frame`; w is the radius there (root radius to tip radius). The arc of turn
 /// Δ = κ·L is drawn with handles of length (4/3)·tan(Δ/4)/κ along its end tangents, the
@@ -40,6 +58,12 @@ void fibreCurve(const face::Fibre& fibre, float rootRadiusMm, float tipRadiusMm,
 /// in face.fibres order.
 void fibreCurves(const face::Face& face, std::span<const glm::vec3> positions,
                  std::span<const glm::vec3> normals, std::vector<glm::vec4>& out);
+
+/// The same with every root on a refined surface: `anchors` one per fibre (fibreFrameOn).
+void fibreCurvesOn(const face::Face& face, std::span<const FibreAnchor> anchors,
+                   std::span<const glm::vec3> cagePositions,
+                   std::span<const glm::vec3> surfacePositions,
+                   std::span<const glm::vec3> surfaceNormals, std::vector<glm::vec4>& out);
 
 /// The point at parameter u ∈ [0, 1] of a cubic Bézier (xyz of the control points).
 glm::vec3 bezierPoint(const glm::vec4 cp[kFibreControlPoints], float u);

@@ -12,7 +12,9 @@
 #include "deform/fibres.h"
 #include "deform/normals.h"
 #include "face/face_io.h"
+#include "render/geometry.h"
 #include "render/renderer.h"
+#include "render/subdivision.h"
 #include "tests/fixtures/test_face.h"
 
 namespace faceanim::render {
@@ -53,11 +55,12 @@ Scene smallScene() {
   return s;
 }
 
-/// The middle of the face's first fibre in `pose`.
+/// The middle of the face's first fibre in `pose`, as smallScene() renders it (rooted
+/// on the subdivided skin).
 glm::vec3 fibreMiddle(const face::Face& f, const deform::Pose& pose) {
-  std::vector<glm::vec4> cps;
-  deform::fibreCurves(f, pose.skinPositions, pose.skinNormals, cps);
-  return deform::bezierPoint(cps.data(), 0.5f);
+  FaceGeometry g(f, smallScene().skin.subdivisionLevels, true);
+  g.setPose(pose);
+  return deform::bezierPoint(g.fibreControlPoints().data(), 0.5f);
 }
 
 TEST(FibresRender, AFibreIsHitAsAFibreAlongItsTangent) {
@@ -172,6 +175,77 @@ TEST(FibresRender, SceneKeysAreCheckedWithLocations) {
                       "\"brow_colour\"?)"),
             std::string::npos)
       << sceneError("[fibres]\nbrow_color = [0, 0, 0]\n");
+}
+
+/// Checks that, in `pose`, every fibre the renderer builds with the skin subdivided
+/// `levels` times roots on the skin it traces (within `rootToleranceMm`) and that no
+/// brow, lash or every 4th hair comes inside that skin past its first fifth.
+void expectRootedOnTracedSkin(const face::Face& f, const deform::Pose& pose, int levels,
+                              const std::string& what) {
+  FaceGeometry g(f, levels, true);
+  g.setPose(pose);
+  const std::vector<glm::vec4>& cps = g.fibreControlPoints();
+  ASSERT_EQ(cps.size(), f.fibres.fibres.size() * deform::kFibreControlPoints);
+  // The traced skin, made here from the pose independently of FaceGeometry: the outer
+  // surface only (not the mouth's lining).
+  const LoopSubdivision sub = loopSubdivide(f.skin, levels, kSkinCreaseAngleDeg);
+  std::vector<glm::vec3> traced(sub.vertexCount());
+  sub.apply(pose.skinPositions, traced.data());
+  std::vector<glm::uvec3> outer;
+  for (std::size_t t = 0; t < sub.mesh.triangles.size(); ++t) {
+    const face::Material m = sub.mesh.materials[t];
+    if (m != face::Material::kCavity && m != face::Material::kTongue && m != face::Material::kGums)
+      outer.push_back(sub.mesh.triangles[t]);
+  }
+  const deform::SurfaceDistance dist(traced, outer, 2.0f, 4.0f);
+  constexpr float kRootToleranceMm = 0.01f;
+  std::array<float, 3> worstRoot{};
+  int off = 0, inside = 0;
+  for (std::size_t i = 0; i < f.fibres.fibres.size(); ++i) {
+    const face::FibreKind kind = f.fibres.fibres[i].kind;
+    const glm::vec4* cp = &cps[i * deform::kFibreControlPoints];
+    const float d = dist.signedDistance(glm::vec3(cp[0]));
+    float& worst = worstRoot[static_cast<std::size_t>(kind)];
+    worst = std::max(worst, std::abs(d));
+    if (std::abs(d) > kRootToleranceMm && ++off <= 5)
+      ADD_FAILURE() << what << ": " << face::fibreKindName(kind) << " fibre " << i << " roots " << d
+                    << " mm off the traced skin";
+    if (kind == face::FibreKind::kHair && i % 4 != 0) continue;
+    for (int k = 2; k <= 10; ++k) {
+      const float u = 0.1f * static_cast<float>(k);
+      const float du = dist.signedDistance(deform::bezierPoint(cp, u));
+      if (du < -0.05f) {
+        if (++inside <= 5)
+          ADD_FAILURE() << what << ": " << face::fibreKindName(kind) << " fibre " << i << " is "
+                        << -du << " mm inside the traced skin at u = " << u;
+        break;
+      }
+    }
+  }
+  EXPECT_EQ(off, 0) << what << ": worst root offsets (hair, brow, lash) " << worstRoot[0] << ", "
+                    << worstRoot[1] << ", " << worstRoot[2] << " mm";
+  EXPECT_EQ(inside, 0) << what;
+}
+
+TEST(FibresRender, FibresRootOnTheSkinAsTraced) {
+  const face::Face f = face::loadFace(face::defaultFacePath());
+  ASSERT_FALSE(f.fibres.empty());
+  expectRootedOnTracedSkin(f, deform::restPose(f), 1, "rest, subdivided once");
+  expectRootedOnTracedSkin(f, deform::restPose(f), 0, "rest, not subdivided");
+  // The poses the generator clears the fibres in (tools/facegen/fibres.cpp): the lids at
+  // a limit (with the jaw open), the brow muscles at full contraction.
+  core::FaceState lids;
+  lids.lids = {{{-1.0f, 1.0f}, {-1.0f, 1.0f}}};
+  lids.jawDeg = f.jaw.maxOpenDeg;
+  expectRootedOnTracedSkin(f, deform::deform(f, lids), 1, "lids shut, jaw open");
+  for (const char* m : {"frontalis_inner_r", "corrugator_supercilii_l"}) {
+    const int k = f.findMuscle(m);
+    ASSERT_GE(k, 0) << m;
+    core::FaceState st;
+    st.contractions.assign(f.muscles.size(), 0.0f);
+    st.contractions[static_cast<std::size_t>(k)] = f.muscles[static_cast<std::size_t>(k)].clampMax;
+    expectRootedOnTracedSkin(f, deform::deform(f, st), 1, m);
+  }
 }
 
 TEST(FibresRender, EachKindHasItsOwnColourAndSpecular) {

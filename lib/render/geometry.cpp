@@ -133,7 +133,15 @@ FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels, bo
     // Rebuilt each frame (the curves' bounds change more than a refit suits).
     rtcSetGeometryBuildQuality(fibreGeom_, RTC_BUILD_QUALITY_LOW);
     std::memset(fibreVertices_, 0, n * deform::kFibreControlPoints * sizeof(glm::vec4));
-    // The fibres stand on the cage (the deformed mesh), not on its subdivided limit.
+    // The fibres keep their directions from the cage (the deformed mesh) and, when the
+    // skin is subdivided, root on the limit surface that is traced.
+    if (subdivided()) {
+      fibreAnchors_.reserve(n);
+      for (const face::Fibre& fb : face.fibres.fibres) {
+        const LoopSubdivision::SurfacePoint p = skinSubdivision_.locate(fb.triangle, fb.bary);
+        fibreAnchors_.push_back({skinSubdivision_.mesh.triangles[p.triangle], p.weights});
+      }
+    }
     skinCage_ = face.skin.positions;
     deform::computeVertexNormals(face.skin.positions, face.skin.triangles, skinNormals_);
     fibresOn_ = fibres;
@@ -150,7 +158,14 @@ FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels, bo
 
 void FaceGeometry::updateFibres() {
   if (fibreGeom_ == nullptr || !fibresOn_) return;
-  deform::fibreCurves(face_, skinCage_, skinNormals_, fibreCurves_);
+  if (fibreAnchors_.empty()) {
+    deform::fibreCurves(face_, skinCage_, skinNormals_, fibreCurves_);
+  } else {
+    deform::fibreCurvesOn(
+        face_, fibreAnchors_, skinCage_,
+        {reinterpret_cast<const glm::vec3*>(skinVertices_), skinSubdivision_.vertexCount()},
+        parts_[static_cast<std::size_t>(skinPart_)].normals, fibreCurves_);
+  }
   std::memcpy(fibreVertices_, fibreCurves_.data(), fibreCurves_.size() * sizeof(glm::vec4));
   rtcUpdateGeometryBuffer(fibreGeom_, RTC_BUFFER_TYPE_VERTEX, 0);
   rtcCommitGeometry(fibreGeom_);

@@ -15,6 +15,7 @@
 #include <glm/vec4.hpp>
 #include <vector>
 
+#include "deform/fibres.h"
 #include "deform/pose.h"
 #include "face/face.h"
 #include "render/eye.h"
@@ -66,7 +67,8 @@ class FaceGeometry {
   /// shown. commit() before tracing.
   void setFibresEnabled(bool enabled);
   bool fibresEnabled() const { return fibresOn_; }
-  /// This pose's fibre control points (deform::fibreCurves: 4 per fibre, w the radius);
+  /// This pose's fibre control points (deform::fibreCurves: 4 per fibre, w the radius;
+  /// on a subdivided skin deform::fibreCurvesOn, rooted on the traced limit surface);
   /// empty while the fibres are hidden.
   const std::vector<glm::vec4>& fibreControlPoints() const { return fibreCurves_; }
 
@@ -154,6 +156,8 @@ class FaceGeometry {
   std::vector<glm::vec4> fibreCurves_;
   std::vector<glm::vec3> skinCage_;     ///< the pose's skin (not subdivided), for the fibres
   std::vector<glm::vec3> skinNormals_;  ///< its normals, for the fibres' frames
+  /// When subdivided, each fibre's root on the traced limit surface (empty otherwise).
+  std::vector<deform::FibreAnchor> fibreAnchors_;
 };
 
 /// The shading normal at barycentrics `bary` = (b₀, b₁, b₂) of triangle `tri` of

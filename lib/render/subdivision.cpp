@@ -285,6 +285,31 @@ LoopSubdivision loopSubdivide(const face::TriMesh& cage, int levels, float creas
   return s;
 }
 
+LoopSubdivision::SurfacePoint LoopSubdivision::locate(std::uint32_t cageTriangle,
+                                                      glm::vec2 bary) const {
+  glm::vec3 b(1.0f - bary.x - bary.y, bary.x, bary.y);
+  std::uint32_t tri = cageTriangle;
+  // loopSubdivide's children of (v0, v1, v2): (v0, m01, m20), (m01, v1, m12),
+  // (m20, m12, v2), (m01, m12, m20), at 4·parent + k.
+  for (int level = 0; level < levels; ++level) {
+    std::uint32_t k = 3;
+    if (b.x >= 0.5f) {
+      k = 0;
+      b = {2.0f * b.x - 1.0f, 2.0f * b.y, 2.0f * b.z};
+    } else if (b.y >= 0.5f) {
+      k = 1;
+      b = {2.0f * b.x, 2.0f * b.y - 1.0f, 2.0f * b.z};
+    } else if (b.z >= 0.5f) {
+      k = 2;
+      b = {2.0f * b.x, 2.0f * b.y, 2.0f * b.z - 1.0f};
+    } else {
+      b = {1.0f - 2.0f * b.z, 1.0f - 2.0f * b.x, 1.0f - 2.0f * b.y};
+    }
+    tri = 4 * tri + k;
+  }
+  return {tri, b};
+}
+
 void LoopSubdivision::apply(std::span<const glm::vec3> cage, glm::vec3* out) const {
   const std::size_t rows = vertexCount();
   tbb::parallel_for(tbb::blocked_range<std::size_t>(0, rows, 2048),

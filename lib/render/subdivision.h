@@ -7,6 +7,7 @@
 // (the skin zones) goes through the same map.
 
 #include <cstdint>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <span>
 #include <vector>
@@ -34,6 +35,19 @@ struct LoopSubdivision {
   std::vector<float> weights;
 
   std::size_t vertexCount() const { return offsets.empty() ? 0 : offsets.size() - 1; }
+
+  /// A point of the refined surface: a refined triangle and the weights of its corners.
+  struct SurfacePoint {
+    std::uint32_t triangle = 0;
+    glm::vec3 weights{1.0f, 0.0f, 0.0f};
+  };
+  /// The point of the refined mesh at barycentrics `bary` (the weights of the 2nd and 3rd
+  /// corners, as face::Fibre has them) of cage triangle `cageTriangle`: the refined
+  /// triangle that holds it in the cage triangle's parameter domain and its weights
+  /// there. Each level splits a triangle into corner 0, 1, 2 and the middle, so the
+  /// point's weights double about the one ≥ ½ (or those of the middle become 1 − 2b).
+  /// On the traced surface exactly, whatever the cage's pose.
+  SurfacePoint locate(std::uint32_t cageTriangle, glm::vec2 bary) const;
 
   /// The limit points of the deformed cage `cage` (as many as the rest cage's vertices)
   /// into `out` (vertexCount() of them). Deterministic and independent of threads (each row summed

@@ -138,6 +138,45 @@ TEST(LoopSubdivision, AFlatGridStaysFlatAndInsideItsBorder) {
   }
 }
 
+TEST(LoopSubdivision, LocateFindsTheCagePointOnTheRefinedSurface) {
+  // Loop's rules reproduce linear functions on a regular grid, so away from its border
+  // the limit surface of a flat grid of one material is the grid's own parameter plane:
+  // the located point must be the cage triangle's point with the same barycentrics.
+  face::TriMesh cage = grid(8);
+  std::fill(cage.materials.begin(), cage.materials.end(), face::Material::kSkin);
+  for (int levels : {1, 2}) {
+    const LoopSubdivision s = loopSubdivide(cage, levels);
+    int checked = 0;
+    for (std::uint32_t t = 0; t < cage.triangles.size(); ++t) {
+      const glm::uvec3 v = cage.triangles[t];
+      const bool inner = std::all_of(&v.x, &v.x + 3, [&](unsigned i) {
+        const glm::vec3 p = cage.positions[i];
+        return p.x >= 2.0f && p.x <= 6.0f && p.y >= 2.0f && p.y <= 6.0f;
+      });
+      if (!inner) continue;
+      for (glm::vec2 b : {glm::vec2(0.0f, 0.0f), glm::vec2(0.5f, 0.0f), glm::vec2(0.1f, 0.2f),
+                          glm::vec2(0.3f, 0.3f), glm::vec2(0.05f, 0.9f), glm::vec2(0.6f, 0.35f),
+                          glm::vec2(0.26f, 0.49f)}) {
+        const glm::vec3 want = (1.0f - b.x - b.y) * cage.positions[v.x] +
+                               b.x * cage.positions[v.y] + b.y * cage.positions[v.z];
+        const LoopSubdivision::SurfacePoint sp = s.locate(t, b);
+        ASSERT_LT(sp.triangle, s.mesh.triangles.size());
+        EXPECT_EQ(s.parentTriangle[sp.triangle], t);
+        EXPECT_NEAR(sp.weights.x + sp.weights.y + sp.weights.z, 1.0f, 1e-5f);
+        EXPECT_GE(std::min({sp.weights.x, sp.weights.y, sp.weights.z}), -1e-5f);
+        const glm::uvec3 c = s.mesh.triangles[sp.triangle];
+        const glm::vec3 got = sp.weights.x * s.mesh.positions[c.x] +
+                              sp.weights.y * s.mesh.positions[c.y] +
+                              sp.weights.z * s.mesh.positions[c.z];
+        EXPECT_LT(glm::length(got - want), 1e-4f)
+            << "levels " << levels << " triangle " << t << " at " << b.x << ", " << b.y;
+        ++checked;
+      }
+    }
+    EXPECT_GT(checked, 100);
+  }
+}
+
 TEST(LoopSubdivision, SphereCageConvergesTowardsTheSphere) {
   // A UV sphere's cage lies inside the sphere and Loop's limit inside the cage's hull:
   // the limit points are within the cage's own sagitta of the sphere, and its facets

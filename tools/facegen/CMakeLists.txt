@@ -21,6 +21,7 @@ add_library(faceanim_facegen_lib STATIC
   tongue.cpp)
 target_include_directories(faceanim_facegen_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(faceanim_facegen_lib PUBLIC faceanim_options faceanim_face faceanim_deform faceanim_core
+  faceanim_render
   PRIVATE OpenImageIO::OpenImageIO fmt::fmt glm::glm)
 
 add_executable(faceanim_facegen main.cpp)

@@ -4,7 +4,10 @@
 // (hair combed back and away from a side parting, brows lateral with a rising head,
 // lashes out and curling away from the eye), its shape is shared within a clump, and
 // every fibre is checked against the rest skin: one that would pass within
-// kMinClearanceMm of it is raised, then shortened, then dropped.
+// kMinClearanceMm of it is raised, then shortened, then dropped. The skin checked is both
+// the mesh itself (rendered with [skin] subdivision = 0) and its Loop subdivision as the
+// renderer traces it by default, with the fibre rooted on that surface as the renderer
+// roots it (render::LoopSubdivision::locate).
 
 #include "deform/fibres.h"
 
@@ -21,6 +24,7 @@
 #include "deform/normals.h"
 #include "facegen.h"
 #include "landmarks.h"
+#include "render/subdivision.h"
 
 namespace faceanim::facegen {
 
@@ -127,6 +131,10 @@ void quantise(Fibre& f) {
 struct CheckPose {
   std::vector<vec3> positions, normals;
   std::unique_ptr<deform::SurfaceDistance> distance;
+  /// The same for the traced skin, the subdivision `traced` of the pose's skin.
+  const render::LoopSubdivision* traced = nullptr;
+  std::vector<vec3> tracedPositions, tracedNormals;
+  std::unique_ptr<deform::SurfaceDistance> tracedDistance;
   bool rest = false;
   vec3 movedLo{1e9f}, movedHi{-1e9f};
 };
@@ -137,11 +145,19 @@ float clearance(const face::Face& face, const Fibre& fb, const CheckPose& pose, 
   glm::vec4 cp[deform::kFibreControlPoints];
   deform::fibreCurve(fb, 0.0f, 0.0f, deform::fibreFrame(face, fb, pose.positions, pose.normals),
                      cp);
+  glm::vec4 tracedCp[deform::kFibreControlPoints];
+  const render::LoopSubdivision::SurfacePoint sp = pose.traced->locate(fb.triangle, fb.bary);
+  const deform::FibreAnchor anchor{pose.traced->mesh.triangles[sp.triangle], sp.weights};
+  deform::fibreCurve(fb, 0.0f, 0.0f,
+                     deform::fibreFrameOn(face, fb, anchor, pose.positions, pose.tracedPositions,
+                                          pose.tracedNormals),
+                     tracedCp);
   float m = 1e9f;
   for (int i = 1; i <= 20; ++i) {
     const float u = 0.05f * static_cast<float>(i);
     if (u + 1e-4f < fromU) continue;
     m = std::min(m, pose.distance->signedDistance(deform::bezierPoint(cp, u)));
+    m = std::min(m, pose.tracedDistance->signedDistance(deform::bezierPoint(tracedCp, u)));
   }
   return m;
 }
@@ -363,11 +379,26 @@ void buildFibres(face::Face& face) {
     if (m != Material::kCavity && m != Material::kTongue && m != Material::kGums)
       outer.push_back(face.skin.triangles[t]);
   }
+  // The skin as the renderer traces it by default (render/geometry.cpp).
+  const render::LoopSubdivision traced =
+      render::loopSubdivide(face.skin, 1, render::kSkinCreaseAngleDeg);
+  std::vector<glm::uvec3> tracedOuter;
+  for (std::size_t t = 0; t < traced.mesh.triangles.size(); ++t) {
+    const Material m = traced.mesh.materials[t];
+    if (m != Material::kCavity && m != Material::kTongue && m != Material::kGums)
+      tracedOuter.push_back(traced.mesh.triangles[t]);
+  }
   auto checkPose = [&](const core::FaceState& state) {
     auto p = std::make_unique<CheckPose>();
     deform::Pose pose = deform::deform(face, state);
     p->positions = std::move(pose.skinPositions);
     p->normals = std::move(pose.skinNormals);
+    p->traced = &traced;
+    p->tracedPositions.resize(traced.vertexCount());
+    traced.apply(p->positions, p->tracedPositions.data());
+    deform::computeVertexNormals(p->tracedPositions, traced.mesh.triangles, p->tracedNormals);
+    p->tracedDistance =
+        std::make_unique<deform::SurfaceDistance>(p->tracedPositions, tracedOuter, 4.0f, 3.0f);
     // A coarse field (3 mm reach): the fibres' samples lie 0.5–2.5 mm apart, so one that
     // enters the skin has a sample within reach; faceanim_fibres_test checks the result
     // with the full reach.
