@@ -14,11 +14,6 @@ namespace {
 
 constexpr float kTwoPi = 6.28318531f;
 
-float smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
-}
-
 /// A hashed value in [0, 1) at lattice point (i, j) of layer `seed`.
 float lattice(std::int32_t i, std::int32_t j, std::uint32_t seed) {
   return static_cast<float>(hash32(static_cast<std::uint32_t>(i) * 0x9e3779b1U ^

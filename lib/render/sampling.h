@@ -4,6 +4,7 @@
 // concentric disc mapping, tangent frames, and the tables of patterns the renderer
 // draws its pixel, light and occlusion samples from.
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -16,6 +17,13 @@ namespace faceanim::render {
 
 /// The seed every pattern of the renderer is derived from.
 constexpr std::uint32_t kSceneSeed = 0x5eed1234U;
+
+/// The cubic Hermite step from 0 at `e0` to 1 at `e1`, 3t² − 2t³ of t = (x − e0)/(e1 − e0)
+/// clamped to [0, 1] (GLSL's smoothstep).
+inline float smoothstep(float e0, float e1, float x) {
+  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
+  return t * t * (3.0f - 2.0f * t);
+}
 
 /// A 32-bit integer hash (Chris Wellons' "lowbias32"), for per-pixel seeds.
 inline std::uint32_t hash32(std::uint32_t x) {

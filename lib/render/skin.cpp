@@ -7,17 +7,13 @@
 #include <glm/vec2.hpp>
 
 #include "deform/normals.h"
+#include "render/sampling.h"
 
 namespace faceanim::render {
 
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
-
-float smoothstep(float e0, float e1, float x) {
-  const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
-  return t * t * (3.0f - 2.0f * t);
-}
 
 /// d smoothstep(e0, e1, x) / dx.
 float smoothstepSlope(float e0, float e1, float x) {
@@ -32,15 +28,9 @@ float gaussian(float v, float r) {
 }
 
 std::uint32_t hash3(int x, int y, int z, std::uint32_t seed) {
-  std::uint32_t h = seed ^ (static_cast<std::uint32_t>(x) * 0x8da6b343U) ^
-                    (static_cast<std::uint32_t>(y) * 0xd8163841U) ^
-                    (static_cast<std::uint32_t>(z) * 0xcb1ab31fU);
-  h ^= h >> 16;
-  h *= 0x7feb352dU;
-  h ^= h >> 15;
-  h *= 0x846ca68bU;
-  h ^= h >> 16;
-  return h;
+  return hash32(seed ^ (static_cast<std::uint32_t>(x) * 0x8da6b343U) ^
+                (static_cast<std::uint32_t>(y) * 0xd8163841U) ^
+                (static_cast<std::uint32_t>(z) * 0xcb1ab31fU));
 }
 
 float lattice(int x, int y, int z, std::uint32_t seed) {
