@@ -417,9 +417,20 @@ void Integrator::refinePenumbrae(TileScratch& s) const {
   if (!s.shadowTfar.empty()) {
     s.solidRays.clear();
     s.solidOwner.clear();
+    // A pixel in the hair: one of its or its neighbours' samples (within the tile) hits a
+    // fibre; the scalp between the strands counts, so does the hairline's first pixel.
     s.pixelInHair.assign(pixels, 0);
-    for (std::size_t i = 0; i < s.rays.size(); ++i)
-      if (geometry_.hitFibre(s.rays[i])) s.pixelInHair[i / spp_] = 1;
+    const auto tw = static_cast<std::size_t>(s.tileWidth);
+    const std::size_t th = pixels / tw;
+    for (std::size_t i = 0; i < s.rays.size(); ++i) {
+      if (!geometry_.hitFibre(s.rays[i])) continue;
+      const std::size_t p = i / spp_;
+      const std::size_t px = p % tw;
+      const std::size_t py = p / tw;
+      for (std::size_t y = py > 0 ? py - 1 : 0; y <= std::min(py + 1, th - 1); ++y)
+        for (std::size_t x = px > 0 ? px - 1 : 0; x <= std::min(px + 1, tw - 1); ++x)
+          s.pixelInHair[y * tw + x] = 1;
+    }
     for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
       const std::int32_t li = s.pendingLight[r];
       if (li < 0 || s.shadowRays[r].tfar >= 0.0f) continue;
