@@ -408,57 +408,6 @@ void Integrator::refinePenumbrae(TileScratch& s) const {
     s.lightSeen[s.pendingSample[r] / spp_ * nl + static_cast<std::size_t>(li)] |=
         static_cast<std::uint8_t>(s.shadowRays[r].tfar >= 0.0f ? 1U : 2U);
   }
-  // Within the hair (a pixel one of whose samples hits a fibre), a pixel's rays also
-  // disagree where strands block some of them: the strands' own pattern, not a penumbra,
-  // hidden by the strands in front, and 32 rays through the hair are the dearest of the
-  // tile. Its dark rays are traced again without the fibres; only a pixel that still has
-  // one dark (a solid edge: a lid, the brow ridge) is refined. Bare skin keeps the hair's
-  // shadow refined: at 4 rays it would be grainy (on the forehead by the hairline).
-  if (!s.shadowTfar.empty()) {
-    s.solidRays.clear();
-    s.solidOwner.clear();
-    // A pixel in the hair: one of its or its neighbours' samples (within the tile) hits a
-    // fibre; the scalp between the strands counts, so does the hairline's first pixel.
-    s.pixelInHair.assign(pixels, 0);
-    const auto tw = static_cast<std::size_t>(s.tileWidth);
-    const std::size_t th = pixels / tw;
-    for (std::size_t i = 0; i < s.rays.size(); ++i) {
-      if (!geometry_.hitFibre(s.rays[i])) continue;
-      const std::size_t p = i / spp_;
-      const std::size_t px = p % tw;
-      const std::size_t py = p / tw;
-      for (std::size_t y = py > 0 ? py - 1 : 0; y <= std::min(py + 1, th - 1); ++y)
-        for (std::size_t x = px > 0 ? px - 1 : 0; x <= std::min(px + 1, tw - 1); ++x)
-          s.pixelInHair[y * tw + x] = 1;
-    }
-    for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
-      const std::int32_t li = s.pendingLight[r];
-      if (li < 0 || s.shadowRays[r].tfar >= 0.0f) continue;
-      const std::uint32_t pixel = s.pendingSample[r] / spp_;
-      if (!s.pixelInHair[pixel]) {
-        s.lightSeen[pixel * nl + static_cast<std::size_t>(li)] |= 4U;
-        continue;
-      }
-      if (s.lightSeen[pixel * nl + static_cast<std::size_t>(li)] != 3U) continue;
-      RTCRay ray = s.shadowRays[r];
-      ray.tfar = s.shadowTfar[r];
-      s.solidRays.push_back(ray);
-      s.solidOwner.push_back(static_cast<std::uint32_t>(r));
-    }
-    if (!s.solidRays.empty()) {
-      RTCIntersectContext ctx;
-      rtcInitIntersectContext(&ctx);
-      rtcOccluded1M(geometry_.occlusionScene(), &ctx, s.solidRays.data(),
-                    static_cast<unsigned>(s.solidRays.size()), sizeof(RTCRay));
-      for (std::size_t i = 0; i < s.solidRays.size(); ++i) {
-        if (s.solidRays[i].tfar >= 0.0f) continue;
-        const std::size_t r = s.solidOwner[i];
-        s.lightSeen[s.pendingSample[r] / spp_ * nl + static_cast<std::size_t>(s.pendingLight[r])] |=
-            4U;
-      }
-    }
-    for (std::uint8_t& seen : s.lightSeen) seen = seen == 7U ? 3U : (seen == 3U ? 1U : seen);
-  }
   // A penumbra pixel and its neighbours within the tile (a wide penumbra leaves some
   // pixels whose few rays happen to agree): refined.
   const auto w = static_cast<std::size_t>(s.tileWidth);
@@ -547,11 +496,6 @@ void Integrator::traceShadows(TileScratch& s) const {
     // mouth close-up once terminator rays re-start where they leave the mesh).
     RTCIntersectContext sctx;
     rtcInitIntersectContext(&sctx);
-    s.shadowTfar.clear();
-    if (geometry_.fibresEnabled() && patterns_.penumbraRays() > 1) {
-      s.shadowTfar.resize(s.shadowRays.size());
-      for (std::size_t r = 0; r < s.shadowRays.size(); ++r) s.shadowTfar[r] = s.shadowRays[r].tfar;
-    }
     rtcOccluded1M(geometry_.scene(), &sctx, s.shadowRays.data(), static_cast<unsigned>(s.shadowRays.size()),
                   sizeof(RTCRay));
     refinePenumbrae(s);

@@ -54,10 +54,6 @@ struct TileScratch {
   std::vector<std::uint32_t> penumbraOwner;               ///< the shadow ray each refines
   std::vector<std::uint16_t> penumbraLit, penumbraTotal;  ///< per shadow ray, scattered ones
   std::vector<std::uint8_t> lightSeen;    ///< per pixel and light: shadow rays lit (1), dark (2)
-  std::vector<float> shadowTfar;          ///< per shadow ray: its length before tracing (fibres on)
-  std::vector<RTCRay> solidRays;          ///< dark rays of disagreeing pixels, without the fibres
-  std::vector<std::uint32_t> solidOwner;  ///< the shadow ray each retraces
-  std::vector<std::uint8_t> pixelInHair;  ///< per pixel: a camera sample hits a fibre
   std::vector<std::uint8_t> lightRefine;  ///< per pixel and light: refine its penumbra
   int tileWidth = 0;                      ///< pixels per row of the tile
   std::vector<RTCRayHit> exitRays;  ///< shadow rays that start into their surface
