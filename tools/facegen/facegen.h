@@ -10,11 +10,16 @@
 
 namespace faceanim::facegen {
 
-/// Builds the whole default face: skin (with lips, brows, hair, mouth cavity, tongue),
-/// teeth, the eyeball, per-vertex tags, regions, jaw weights, mirror pairs and skin
-/// zones, the jaw, the eyes and lids, the paper's 34 muscles and the procerus, the folds
-/// and wrinkles, the head's neck pivot and weights. Deterministic.
+/// Builds the whole default face: buildSurfaces() and its hair, brow and lash fibres
+/// (buildFibres). Deterministic.
 face::Face buildFace();
+
+/// The default face without its fibres: skin (with lips, brows, hair, mouth cavity,
+/// tongue), teeth, the eyeball, per-vertex tags, regions, jaw weights, mirror pairs and
+/// skin zones, the jaw, the eyes and lids, the paper's 34 muscles and the procerus, the
+/// folds and wrinkles, the head's neck pivot and weights. Placing the fibres clear of
+/// the skin under every pose is most of buildFace's time.
+face::Face buildSurfaces();
 
 /// Skin part of the head, its lid rig and the jaw weights, regions, tags and mirror
 /// pairs of its vertices (mesher.cpp runs the stages of skin_stages.h).

@@ -21,6 +21,13 @@ const face::Face& generated() {
   return f;
 }
 
+// The tests of the sculpt do not need the fibres, whose placement is most of the
+// generator's time; each test runs as its own process, so each would pay for it.
+const face::Face& surfaces() {
+  static const face::Face f = buildSurfaces();
+  return f;
+}
+
 TEST(Facegen, CommittedFaceIsUpToDate) {
   const face::Face& made = generated();
   const face::Face stored = face::loadFace(face::defaultFacePath());
@@ -72,7 +79,7 @@ float midlineZ(const face::Face& f, float y0, float y1, bool front) {
 // runs down and back), the nape well in front of the back of the skull, and the
 // shoulders spreading out at the bottom of the portrait frame.
 TEST(Facegen, NeckLeansForwardBelowTheJawAndEndsInShoulders) {
-  const face::Face& f = generated();
+  const face::Face& f = surfaces();
   const float bigonial = 2.0f * maxAbsX(f, -92.0f, -84.0f, -70.0f, 10.0f);
   const float neck = 2.0f * maxAbsX(f, -150.0f, -130.0f, -300.0f, 100.0f);
   EXPECT_LT(neck, bigonial - 4.0f);  // the jaw line overhangs the neck
@@ -116,7 +123,7 @@ std::vector<std::vector<std::uint32_t>> pieces(const face::TriMesh& m) {
 // the brow's level down to the nose base's, ~35 wide, behind the jaw joints, standing
 // out past the skull's breadth at the back of the rim (face-facts.md).
 TEST(Facegen, EarsHaveTheSizeAndPlaceOfAnAuricle) {
-  const face::Face& f = generated();
+  const face::Face& f = surfaces();
   int ears = 0;
   for (const auto& piece : pieces(f.skin)) {
     glm::vec3 lo(1e9f), hi(-1e9f);
@@ -160,7 +167,7 @@ float worstSliver(const face::Face& f, float absXLo, float absXHi, float yLo, fl
 // had fans up to 32) and the neck's rows (columns 3 mm apart on 40 mm rows, up to 54)
 // stay well shaped; and the skin keeps within the 8,000 triangles.
 TEST(Facegen, CheekSeamAndNeckHaveNoSlivers) {
-  const face::Face& f = generated();
+  const face::Face& f = surfaces();
   EXPECT_LT(worstSliver(f, 40.0f, 62.0f, -24.0f, -4.0f, -20.0f), 14.0f);
   EXPECT_LT(worstSliver(f, 0.0f, 400.0f, -250.0f, -130.0f, -400.0f), 18.0f);
   EXPECT_LE(f.skin.triangles.size(), 8000u);
@@ -209,7 +216,7 @@ float worstDihedral(const face::Face& f, float absXLo, float absXHi, float yLo, 
 // neighbours) and no crease at the brow's head (113 degrees). Kept clear of the lid
 // margin itself, whose rim is a deliberate edge.
 TEST(Facegen, EyeAndBrowSkinHasNoCreases) {
-  const face::Face& f = generated();
+  const face::Face& f = surfaces();
   glm::vec3 at{0.0f};
   const float below = worstDihedral(f, 10.0f, 56.0f, -26.0f, -9.0f, -10.0f, &at);
   EXPECT_LT(below, 65.0f) << at.x << " " << at.y << " " << at.z;

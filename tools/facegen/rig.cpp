@@ -453,7 +453,7 @@ void buildLipSeal(face::Face& face) {
   }
 }
 
-face::Face buildFace() {
+face::Face buildSurfaces() {
   face::Face face;
   buildSkin(face);
   buildParts(face);
@@ -465,6 +465,11 @@ face::Face buildFace() {
   buildLipSeal(face);
   // The skin's look: oily T-zone and flushed cheeks, from the eyes' landmarks.
   face.skinZones = face::skinZonesFromLandmarks(face);
+  return face;
+}
+
+face::Face buildFace() {
+  face::Face face = buildSurfaces();
   buildFibres(face);
   return face;
 }
