@@ -15,13 +15,13 @@ target_link_libraries(faceanim_text_bench PRIVATE faceanim_text faceanim_options
 # text, frames, geometry, camera rays and PNGs, one shadow ray per sample, no shading.
 add_executable(faceanim_bare_loop bare_loop.cpp)
 target_include_directories(faceanim_bare_loop PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(faceanim_bare_loop PRIVATE
+target_link_libraries(faceanim_bare_loop PRIVATE CLI11::CLI11
   faceanim_options faceanim_core faceanim_text faceanim_anim faceanim_face faceanim_deform
   faceanim_render faceanim_output embree TBB::tbb)
 
 # One frame against a 64-spp reference: PSNR over the face region and CPU time.
 add_executable(faceanim_face_psnr face_psnr.cpp)
 target_include_directories(faceanim_face_psnr PRIVATE ${PROJECT_SOURCE_DIR})
-target_link_libraries(faceanim_face_psnr PRIVATE
+target_link_libraries(faceanim_face_psnr PRIVATE CLI11::CLI11
   faceanim_options faceanim_core faceanim_text faceanim_anim faceanim_face faceanim_deform
   faceanim_render faceanim_output)

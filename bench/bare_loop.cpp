@@ -17,7 +17,7 @@
 #include <tbb/parallel_for.h>
 #include <tbb/task_arena.h>
 
-#include <charconv>
+#include <CLI/CLI.hpp>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -57,49 +57,24 @@ struct Options {
   int threads = 0;
 };
 
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr,
-               "faceanim_bare_loop: error: %s\n"
-               "usage: faceanim_bare_loop INPUT -o DIR [--scene FILE] [--size WxH] [--spp N] "
-               "[--threads N]\n",
-               why.c_str());
-  std::exit(1);
-}
-
-int intArg(const std::string& name, const std::string& v) {
-  int n = 0;
-  const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
-  if (ec != std::errc() || p != v.data() + v.size() || n < 0)
-    usage(name + " expects a whole number, not \"" + v + "\"");
-  return n;
-}
-
+/// The options, parsed by CLI11; a bad command line prints CLI11's message and exits 1.
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "-o" || a == "--output")
-      o.outDir = value();
-    else if (a == "--scene")
-      o.scene = value();
-    else if (a == "--size")
-      o.size = value();
-    else if (a == "--spp")
-      o.spp = intArg(a, value());
-    else if (a == "--threads")
-      o.threads = intArg(a, value());
-    else if (!a.empty() && a[0] == '-')
-      usage("unknown option " + a);
-    else if (o.input.empty())
-      o.input = a;
-    else
-      usage("one input text only");
+  CLI::App app{"The bare Embree loop that faceanim say is measured against", "faceanim_bare_loop"};
+  app.add_option("input", o.input, "the input text")->required();
+  app.add_option("-o,--output", o.outDir, "the folder for the frames")->required();
+  app.add_option("--scene", o.scene, "the scene file (default: the portrait)");
+  app.add_option("--size", o.size, "the image size WxH (default: the scene's)");
+  app.add_option("--spp", o.spp, "samples per pixel (default: the scene's)")
+      ->check(CLI::Range(0, 1 << 16));
+  app.add_option("--threads", o.threads, "threads (default: all cores)")
+      ->check(CLI::Range(0, 1 << 16));
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints the help, or the error with the usage
+    std::exit(code == 0 ? 0 : 1);
   }
-  if (o.input.empty() || o.outDir.empty()) usage("INPUT and -o DIR are required");
   return o;
 }
 

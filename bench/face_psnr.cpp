@@ -14,8 +14,8 @@
 
 #include <sys/resource.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
-#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -52,53 +52,33 @@ struct Options {
   bool preview = false;
 };
 
-[[noreturn]] void usage(const std::string& why) {
-  std::fprintf(stderr,
-               "faceanim_face_psnr: error: %s\n"
-               "usage: faceanim_face_psnr [--scene FILE] [--size WxH] [--spp N] [--ref-spp N] "
-               "[--text FILE --frame N] [--threads N] [--preview] [--diff OUT.png]\n",
-               why.c_str());
-  std::exit(1);
-}
-
-int intArg(const std::string& name, const std::string& v) {
-  int n = 0;
-  const auto [p, ec] = std::from_chars(v.data(), v.data() + v.size(), n);
-  if (ec != std::errc() || p != v.data() + v.size() || n < 0)
-    usage(name + " expects a whole number, not \"" + v + "\"");
-  return n;
-}
-
+/// The options, parsed by CLI11; a bad command line prints CLI11's message and exits 1.
 Options parse(int argc, char** argv) {
   Options o;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if (i + 1 >= argc) usage(a + " needs a value");
-      return argv[++i];
-    };
-    if (a == "--scene")
-      o.scene = value();
-    else if (a == "--size")
-      o.size = value();
-    else if (a == "--spp")
-      o.spp = intArg(a, value());
-    else if (a == "--ref-spp")
-      o.refSpp = intArg(a, value());
-    else if (a == "--text")
-      o.text = value();
-    else if (a == "--frame")
-      o.frame = intArg(a, value());
-    else if (a == "--threads")
-      o.threads = intArg(a, value());
-    else if (a == "--diff")
-      o.diff = value();
-    else if (a == "--preview")
-      o.preview = true;
-    else
-      usage("unknown argument " + a);
+  CLI::App app{"One frame's PSNR over the face region against a converged reference",
+               "faceanim_face_psnr"};
+  app.add_option("--scene", o.scene, "the scene file (default: the portrait)");
+  app.add_option("--size", o.size, "the image size WxH (default: the scene's)");
+  app.add_option("--spp", o.spp, "samples per pixel of the test (default: the scene's)")
+      ->check(CLI::Range(0, 1 << 16));
+  app.add_option("--ref-spp", o.refSpp, "samples per pixel of the reference")
+      ->check(CLI::Range(1, 1 << 16));
+  auto* text =
+      app.add_option("--text", o.text, "render frame --frame of say TEXT, not the rest pose");
+  auto* frame = app.add_option("--frame", o.frame, "the frame of --text, from 1")
+                    ->check(CLI::Range(1, 1 << 16));
+  text->needs(frame);
+  frame->needs(text);
+  app.add_option("--threads", o.threads, "threads (default: all cores)")
+      ->check(CLI::Range(0, 1 << 16));
+  app.add_flag("--preview", o.preview, "render the test image with say's --preview");
+  app.add_option("--diff", o.diff, "write |test - reference| x 8 as this PNG");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);  // prints the help, or the error with the usage
+    std::exit(code == 0 ? 0 : 1);
   }
-  if (o.text.empty() != (o.frame == 0)) usage("--text and --frame go together");
   return o;
 }
 
@@ -129,8 +109,11 @@ int run(const Options& o) {
     const anim::SpeechFrames track(*script, in.letters, in.expressions, in.rig, 25.0, 1.0, {},
                                    anim::LifeOptions{true, anim::kDefaultLifeSeed},
                                    anim::Interpolation::kSmooth);
-    if (o.frame > track.count())
-      usage("--frame beyond the text's " + std::to_string(track.count()) + " frames");
+    if (o.frame > track.count()) {
+      std::fprintf(stderr, "faceanim_face_psnr: error: --frame %d is beyond the text's %d frames\n",
+                   o.frame, track.count());
+      return 1;
+    }
     const deform::Deformer deformer(in.face);
     deformer.deform(track.frame(o.frame - 1).state, pose);
   }
