@@ -42,6 +42,12 @@ const face::Face& testFace() {
   return f;
 }
 
+/// The bundled face (data/face), loaded once.
+const face::Face& bundledFace() {
+  static const face::Face f = face::loadFace(face::defaultFacePath());
+  return f;
+}
+
 /// A deformed pose: the lower face drops up to 6 mm (a mouth opening), by frame.
 void deformPose(const face::Face& f, int frame, deform::Pose& pose) {
   pose = deform::restPose(f);
@@ -50,6 +56,25 @@ void deformPose(const face::Face& f, int frame, deform::Pose& pose) {
     if (p.y < -75.0f) p.y -= 6.0f * open * std::exp(-(p.y + 75.0f) * (p.y + 75.0f) / 2000.0f);
   }
   deform::computeVertexNormals(pose.skinPositions, f.skin.triangles, pose.skinNormals);
+}
+
+/// `count` deformed poses of `f` (deformPose's frames 0 … count − 1).
+std::vector<deform::Pose> deformedPoses(const face::Face& f, int count) {
+  std::vector<deform::Pose> poses(static_cast<std::size_t>(count));
+  for (int i = 0; i < count; ++i) deformPose(f, i, poses[static_cast<std::size_t>(i)]);
+  return poses;
+}
+
+/// One frame per iteration: the next of `poses` (in turn) set and rendered.
+void renderFrames(benchmark::State& state, const face::Face& f, const render::Scene& scene,
+                  const std::vector<deform::Pose>& poses) {
+  render::Renderer r(f, scene);
+  core::Image img;
+  std::size_t frame = 0;
+  for (auto _ : state) {
+    r.setPose(poses[frame++ % poses.size()]);
+    r.render(img);
+  }
 }
 
 render::Scene benchScene(int width, int height, int threads) {
@@ -225,29 +250,19 @@ BENCHMARK(BM_WriteImage)
 void BM_Frame(benchmark::State& state) {
   const int w = static_cast<int>(state.range(0));
   const int h = static_cast<int>(state.range(1));
-  render::Renderer r(testFace(), benchScene(w, h, static_cast<int>(state.range(2))));
-  std::vector<deform::Pose> poses(8);
-  for (int i = 0; i < 8; ++i) deformPose(testFace(), i, poses[static_cast<std::size_t>(i)]);
-  core::Image img;
-  int frame = 0;
-  for (auto _ : state) {
-    r.setPose(poses[static_cast<std::size_t>(frame++ % 8)]);
-    r.render(img);
-  }
+  renderFrames(state, testFace(), benchScene(w, h, static_cast<int>(state.range(2))),
+               deformedPoses(testFace(), 8));
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_Frame)
     ->Args({640, 480, 1})->Args({640, 480, 2})->Args({1920, 1080, 1})->Args({1920, 1080, 2})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// The whole run: render every frame and hand it to the FrameWriter (PNG level 1), which
-// compresses on its own thread while the next frame traces.
-void BM_FramesWritten(benchmark::State& state) {
-  const int w = static_cast<int>(state.range(0));
-  const int h = static_cast<int>(state.range(1));
-  render::Renderer r(testFace(), benchScene(w, h, static_cast<int>(state.range(2))));
-  std::vector<deform::Pose> poses(8);
-  for (int i = 0; i < 8; ++i) deformPose(testFace(), i, poses[static_cast<std::size_t>(i)]);
+/// One frame per iteration, as renderFrames, handed to a FrameWriter (PNG level 1) that
+/// compresses on its own thread while the next frame traces.
+void writeFrames(benchmark::State& state, const face::Face& f, const render::Scene& scene,
+                 const std::vector<deform::Pose>& poses) {
+  render::Renderer r(f, scene);
   const fs::path dir = benchDir();
   output::WriteOptions o;
   o.pngCompression = 1;
@@ -255,7 +270,7 @@ void BM_FramesWritten(benchmark::State& state) {
     output::FrameWriter writer(o, 2);
     int frame = 0;
     for (auto _ : state) {
-      r.setPose(poses[static_cast<std::size_t>(frame % 8)]);
+      r.setPose(poses[static_cast<std::size_t>(frame) % poses.size()]);
       core::Image img;
       r.render(img);
       writer.submit(dir / output::frameFileName(frame % 16 + 1, 16, "png"), std::move(img));
@@ -265,6 +280,14 @@ void BM_FramesWritten(benchmark::State& state) {
   }
   state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   fs::remove_all(dir);
+}
+
+// The whole run: render every frame and hand it to the FrameWriter.
+void BM_FramesWritten(benchmark::State& state) {
+  const int w = static_cast<int>(state.range(0));
+  const int h = static_cast<int>(state.range(1));
+  writeFrames(state, testFace(), benchScene(w, h, static_cast<int>(state.range(2))),
+              deformedPoses(testFace(), 8));
 }
 BENCHMARK(BM_FramesWritten)
     ->Args({640, 480, 2})->Args({1920, 1080, 2})
@@ -272,29 +295,11 @@ BENCHMARK(BM_FramesWritten)
 
 // The bundled face (data/face), at rest, rendered and written through the FrameWriter.
 void BM_BundledFaceFramesWritten(benchmark::State& state) {
-  const face::Face f = face::loadFace(face::defaultFacePath());
+  const face::Face& f = bundledFace();
   const int w = static_cast<int>(state.range(0));
   const int h = static_cast<int>(state.range(1));
-  render::Renderer r(f, benchScene(w, h, static_cast<int>(state.range(2))));
-  const deform::Pose pose = deform::restPose(f);
-  const fs::path dir = benchDir();
-  output::WriteOptions o;
-  o.pngCompression = 1;
-  {
-    output::FrameWriter writer(o, 2);
-    int frame = 0;
-    for (auto _ : state) {
-      r.setPose(pose);
-      core::Image img;
-      r.render(img);
-      writer.submit(dir / output::frameFileName(frame % 16 + 1, 16, "png"), std::move(img));
-      ++frame;
-    }
-    writer.finish();
-  }
-  state.counters["fps"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  writeFrames(state, f, benchScene(w, h, static_cast<int>(state.range(2))), {deform::restPose(f)});
   state.SetLabel(std::to_string(f.skin.triangles.size()) + " skin triangles");
-  fs::remove_all(dir);
 }
 BENCHMARK(BM_BundledFaceFramesWritten)
     ->Args({640, 480, 1})->Args({640, 480, 2})->Args({1920, 1080, 1})->Args({1920, 1080, 2})
@@ -304,20 +309,11 @@ BENCHMARK(BM_BundledFaceFramesWritten)
 // posed face (setPose, which subdivides the deformed cage, and render) at width ×
 // height, 4 spp, on this thread alone, so that CPU time is the frame's.
 void BM_SkinSubdivision(benchmark::State& state) {
-  static const face::Face f = face::loadFace(face::defaultFacePath());
   const int w = static_cast<int>(state.range(0));
   const int h = static_cast<int>(state.range(1));
   render::Scene s = benchScene(w, h, 1);
   s.skin.subdivisionLevels = static_cast<int>(state.range(2));
-  render::Renderer r(f, s);
-  std::vector<deform::Pose> poses(4);
-  for (int i = 0; i < 4; ++i) deformPose(f, i, poses[static_cast<std::size_t>(i)]);
-  core::Image img;
-  int frame = 0;
-  for (auto _ : state) {
-    r.setPose(poses[static_cast<std::size_t>(frame++ % 4)]);
-    r.render(img);
-  }
+  renderFrames(state, bundledFace(), s, deformedPoses(bundledFace(), 4));
 }
 BENCHMARK(BM_SkinSubdivision)
     ->Args({640, 480, 0})
@@ -331,17 +327,11 @@ BENCHMARK(BM_SkinSubdivision)
 // spp, on one thread, with its hair, brows and lashes (arg 1) or with [fibres] enabled =
 // false (arg 0). CPU time: the cost of the fibres (docs/performance.md, "Fibres").
 void BM_BundledFaceFibres(benchmark::State& state) {
-  static const face::Face f = face::loadFace(face::defaultFacePath());
+  const face::Face& f = bundledFace();
   render::Scene s =
       benchScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 1);
   s.fibres.enabled = state.range(2) != 0;
-  render::Renderer r(f, s);
-  const deform::Pose pose = deform::restPose(f);
-  core::Image img;
-  for (auto _ : state) {
-    r.setPose(pose);
-    r.render(img);
-  }
+  renderFrames(state, f, s, {deform::restPose(f)});
   state.SetLabel(s.fibres.enabled ? std::to_string(f.fibres.fibres.size()) + " fibres"
                                   : "no fibres");
 }
@@ -358,7 +348,6 @@ BENCHMARK(BM_BundledFaceFibres)
 // pre-integrated scattering alone, 2 everything (the default). CPU time
 // (docs/performance.md, "Skin shading").
 void BM_BundledFaceSkin(benchmark::State& state) {
-  static const face::Face f = face::loadFace(face::defaultFacePath());
   render::Scene s =
       benchScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 1);
   s.fibres.enabled = false;
@@ -366,13 +355,7 @@ void BM_BundledFaceSkin(benchmark::State& state) {
   render::SkinLook& look = s.skin.look;
   look.scattering = mode >= 1;
   if (mode < 2) look.pores = look.blotches = look.beard = look.lipLines = 0.0f;
-  render::Renderer r(f, s);
-  const deform::Pose pose = deform::restPose(f);
-  core::Image img;
-  for (auto _ : state) {
-    r.setPose(pose);
-    r.render(img);
-  }
+  renderFrames(state, bundledFace(), s, {deform::restPose(bundledFace())});
   state.SetLabel(mode == 0 ? "wrap, no detail" : mode == 1 ? "scattering" : "scattering + detail");
 }
 BENCHMARK(BM_BundledFaceSkin)
@@ -390,13 +373,12 @@ BENCHMARK(BM_BundledFaceSkin)
 // shadow and penumbra rays) and the PNG (level 1). Counters: ms per frame of each stage.
 // Args: width, height, fibres (0: [fibres] enabled = false).
 void BM_BundledFaceStages(benchmark::State& state) {
-  static const face::Face f = face::loadFace(face::defaultFacePath());
+  const face::Face& f = bundledFace();
   render::Scene s =
       benchScene(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 1);
   s.fibres.enabled = state.range(2) != 0;
   const deform::Pose rest = deform::restPose(f);
-  std::vector<deform::Pose> poses(4);
-  for (int i = 0; i < 4; ++i) deformPose(f, i, poses[static_cast<std::size_t>(i)]);
+  const std::vector<deform::Pose> poses = deformedPoses(f, 4);
   const fs::path dir = benchDir();
   fs::create_directories(dir);
   output::WriteOptions o;
