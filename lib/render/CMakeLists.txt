@@ -28,7 +28,7 @@ faceanim_add_test(faceanim_render_test
   hair_test.cpp
   fibres_render_test.cpp
   occlusion_test.cpp)
-target_link_libraries(faceanim_render_test PRIVATE faceanim_render faceanim_test_face)
+target_link_libraries(faceanim_render_test PRIVATE faceanim_render faceanim_test_face faceanim_render_checks)
 
 # The tracing loop: -O3 and no errno from sqrt (its result is IEEE-exact either way), so
 # sqrtss needs no branch to libm. Neither changes a bit of the output (no fast-math, no
@@ -48,10 +48,10 @@ target_link_libraries(faceanim_framing_test PRIVATE faceanim_render faceanim_fac
 target_sources(faceanim_render PRIVATE eye.cpp)
 set_source_files_properties(eye.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")
 faceanim_add_test(faceanim_eye_test eye_test.cpp)
-target_link_libraries(faceanim_eye_test PRIVATE faceanim_render faceanim_face faceanim_core glm::glm)
+target_link_libraries(faceanim_eye_test PRIVATE faceanim_render faceanim_face faceanim_core faceanim_render_checks glm::glm)
 
 # The skin: pre-integrated scattering, pores, blotches, beard, lips (skin.h).
 target_sources(faceanim_render PRIVATE skin.cpp)
 set_source_files_properties(skin.cpp PROPERTIES COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")
 faceanim_add_test(faceanim_skin_test skin_test.cpp)
-target_link_libraries(faceanim_skin_test PRIVATE faceanim_render faceanim_face faceanim_test_face faceanim_core glm::glm)
+target_link_libraries(faceanim_skin_test PRIVATE faceanim_render faceanim_face faceanim_test_face faceanim_core faceanim_render_checks glm::glm)

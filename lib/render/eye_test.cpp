@@ -7,8 +7,10 @@
 #include <glm/geometric.hpp>
 #include <vector>
 
+#include "deform/normals.h"
 #include "face/face_io.h"
 #include "render/renderer.h"
+#include "tests/fixtures/render_checks.h"
 
 namespace faceanim::render {
 namespace {
@@ -187,23 +189,13 @@ TEST(Eye, ShadowRaysFromTheEyeballSeeTheLids) {
 /// one flat colour.
 TEST(Eye, CloseUpSameBitsWhateverTheThreadCountAndTheIrisVaries) {
   const face::Face& f = defaultFace();
-  Scene s = defaultScene();
+  Scene s = fixtures::smallScene(48, 32, 4);
   s.camera.position = f.eyes[0].centre + glm::vec3(0.0f, 0.0f, 200.0f);
   s.camera.target = f.eyes[0].centre;
   s.camera.fovDeg = 4.0f;
-  s.width = 48;
-  s.height = 32;
-  s.spp = 4;
-  s.threads = 1;
-  Renderer one(f, s);
-  Image a;
-  one.render(a);
-  s.threads = 2;
-  Renderer two(f, s);
-  Image b;
-  two.render(b);
-  ASSERT_EQ(a.pixels.size(), b.pixels.size());
-  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)), 0);
+  const deform::Pose rest = deform::restPose(f);
+  const Image a = fixtures::renderOnThreads(f, s, 1, rest);
+  EXPECT_TRUE(fixtures::sameBits(a, fixtures::renderOnThreads(f, s, 2, rest)));
   // A ring of pixels round the pupil, on the iris (7 mm wide at 14 mm across the frame).
   std::vector<float> ring;
   for (int i = 0; i < 24; ++i) {

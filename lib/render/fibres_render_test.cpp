@@ -15,6 +15,7 @@
 #include "render/geometry.h"
 #include "render/renderer.h"
 #include "render/subdivision.h"
+#include "tests/fixtures/render_checks.h"
 #include "tests/fixtures/test_face.h"
 
 namespace faceanim::render {
@@ -103,53 +104,32 @@ TEST(FibresRender, AFibreFollowsItsSkin) {
 
 /// The bundled face framed on its right brow and the hair above it.
 Scene browScene() {
-  Scene s = defaultScene();
+  Scene s = fixtures::smallScene(64, 64, 4);
   s.camera.position = {-30.0f, 40.0f, 250.0f};
   s.camera.target = {-30.0f, 30.0f, 0.0f};
   s.camera.fovDeg = 22.0f;
-  s.width = 64;
-  s.height = 64;
-  s.spp = 4;
   return s;
 }
 
 TEST(FibresRender, SameBitsOnOneAndTwoThreads) {
   const face::Face f = face::loadFace(face::defaultFacePath());
   ASSERT_FALSE(f.fibres.empty());
-  Scene s1 = browScene();
-  s1.threads = 1;
-  Scene s2 = browScene();
-  s2.threads = 2;
-  Renderer r1(f, s1);
-  Renderer r2(f, s2);
+  const Scene s = browScene();
   const deform::Pose pose = deform::deform(f, [&] {
     core::FaceState st;
     st.contractions.assign(f.muscles.size(), 0.0f);
     st.contractions[static_cast<std::size_t>(f.findMuscle("frontalis_inner_r"))] = 1.0f;
     return st;
   }());
-  const Image a = r1.render(pose);
-  const Image b = r2.render(pose);
-  ASSERT_EQ(a.pixels.size(), b.pixels.size());
-  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(a.pixels[0])),
-            0);
+  const Image a = fixtures::renderOnThreads(f, s, 1, pose);
+  EXPECT_TRUE(fixtures::sameBits(a, fixtures::renderOnThreads(f, s, 2, pose)));
   // And the fibres are in the picture: without them it differs.
-  Scene off = s1;
+  Scene off = s;
   off.fibres.enabled = false;
-  r1.setScene(off);
-  const Image c = r1.render(pose);
-  EXPECT_NE(std::memcmp(a.pixels.data(), c.pixels.data(), a.pixels.size() * sizeof(a.pixels[0])),
-            0);
+  EXPECT_FALSE(fixtures::sameBits(a, fixtures::renderOnThreads(f, off, 1, pose)));
 }
 
-std::string sceneError(const std::string& text) {
-  try {
-    parseScene(text, "s.toml");
-  } catch (const core::InputError& e) {
-    return format(e.diagnostics().all().at(0));
-  }
-  return "";
-}
+using fixtures::sceneError;
 
 TEST(FibresRender, SceneKeysAreCheckedWithLocations) {
   EXPECT_FALSE(parseScene("[fibres]\nenabled = false\n", "s.toml").fibres.enabled);

@@ -12,6 +12,7 @@
 #include "deform/normals.h"
 #include "render/renderer.h"
 #include "render/scene.h"
+#include "tests/fixtures/render_checks.h"
 #include "tests/fixtures/test_face.h"
 
 namespace faceanim::render {
@@ -74,13 +75,10 @@ face::Face sphereUnderSlab() {
 }
 
 Scene slabScene(float occlusionMm) {
-  Scene s = defaultScene();
+  Scene s = fixtures::smallScene(33, 33, 4);
   s.camera.position = {0.0f, 0.0f, 500.0f};
   s.camera.target = {0.0f, 0.0f, 0.0f};
   s.camera.fovDeg = 20.0f;
-  s.width = 33;
-  s.height = 33;
-  s.spp = 4;
   s.ambient = {};
   s.ambient.occlusionMm = occlusionMm;
   s.background.colour = glm::vec3(0.0f);
@@ -93,10 +91,7 @@ Scene slabScene(float occlusionMm) {
   return s;
 }
 
-bool sameBits(const Image& a, const Image& b) {
-  return a.pixels.size() == b.pixels.size() &&
-         std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)) == 0;
-}
+using fixtures::sameBits;
 
 TEST(AmbientOcclusion, AnOccluderMovedAwayStopsOccludingAndComesBack) {
   const face::Face f = sphereUnderSlab();
@@ -125,10 +120,7 @@ TEST(AmbientOcclusion, AFramesOcclusionDoesNotDependOnTheFramesBefore) {
   // As a shard renders it: the same pose gives the same bits whether the renderer drew
   // other poses before it or not (the occlusion is kept only for what did not move).
   const face::Face f = fixtures::makeTestFace();
-  Scene s = defaultScene();
-  s.width = 40;
-  s.height = 30;
-  s.spp = 2;
+  Scene s = fixtures::smallScene(40, 30, 2);
   s.ambient.occlusionMm = 25.0f;
   deform::Pose a = deform::restPose(f);
   for (glm::vec3& p : a.skinPositions) p.y -= 0.04f * std::max(0.0f, -p.y);

@@ -15,6 +15,7 @@
 #include "render/brdf.h"
 #include "render/terminator.h"
 #include "render/tiles.h"
+#include "tests/fixtures/render_checks.h"
 #include "tests/fixtures/test_face.h"
 
 namespace faceanim::render {
@@ -374,20 +375,10 @@ TEST(Renderer, SoftShadowsPenumbraIsCloseToManySamplesAtFour) {
 
 TEST(Renderer, SameBitsWhateverTheThreadCount) {
   const face::Face f = fixtures::makeTestFace();
-  Scene s = defaultScene();
-  s.width = 48;
-  s.height = 36;
-  s.spp = 4;
-  s.threads = 1;
-  Renderer one(f, s);
-  Image a;
-  one.render(a);
-  s.threads = 2;
-  Renderer two(f, s);
-  Image b;
-  two.render(b);
-  ASSERT_EQ(a.pixels.size(), b.pixels.size());
-  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)), 0);
+  const Scene s = fixtures::smallScene(48, 36, 4);
+  const deform::Pose rest = deform::restPose(f);
+  EXPECT_TRUE(fixtures::sameBits(fixtures::renderOnThreads(f, s, 1, rest),
+                                 fixtures::renderOnThreads(f, s, 2, rest)));
 }
 
 TEST(Renderer, SubdivisionLevelSetBySetSceneRendersAsAFreshRenderer) {
@@ -414,9 +405,8 @@ TEST(Renderer, SubdivisionLevelSetBySetSceneRendersAsAFreshRenderer) {
   fresh.setPose(pose);
   Image b;
   fresh.render(b);
-  ASSERT_EQ(a.pixels.size(), b.pixels.size());
-  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)), 0);
-  EXPECT_NE(std::memcmp(a.pixels.data(), cage.pixels.data(), a.pixels.size() * sizeof(float)), 0);
+  EXPECT_TRUE(fixtures::sameBits(a, b));
+  EXPECT_FALSE(fixtures::sameBits(a, cage));
 }
 
 TEST(Renderer, CancelStopsBetweenTilesAndReportsAnIncompleteFrame) {
@@ -438,9 +428,7 @@ TEST(Renderer, CancelStopsBetweenTilesAndReportsAnIncompleteFrame) {
     return false;
   }));
   EXPECT_EQ(asked.load(), 12);
-  ASSERT_EQ(same.pixels.size(), whole.pixels.size());
-  EXPECT_EQ(
-      std::memcmp(same.pixels.data(), whole.pixels.data(), whole.pixels.size() * sizeof(float)), 0);
+  EXPECT_TRUE(fixtures::sameBits(same, whole));
 
   // Cancelled before the fourth tile: three tiles rendered, then nothing more is asked.
   asked = 0;

@@ -19,6 +19,7 @@
 #include "deform/normals.h"
 #include "face/face_io.h"
 #include "render/renderer.h"
+#include "tests/fixtures/render_checks.h"
 #include "tests/fixtures/test_face.h"
 
 namespace faceanim::render {
@@ -289,38 +290,27 @@ TEST(SkinRender, ASmallSpheresTerminatorIsLitByTheTable) {
 
 /// The bundled face's cheek, nose and mouth, close.
 Scene closeScene() {
-  Scene s = defaultScene();
+  Scene s = fixtures::smallScene(48, 48, 4);
   s.camera.position = {0.0f, -40.0f, 200.0f};
   s.camera.target = {0.0f, -45.0f, 0.0f};
   s.camera.fovDeg = 18.0f;
-  s.width = 48;
-  s.height = 48;
-  s.spp = 4;
   return s;
 }
 
 TEST(SkinRender, SameBitsOnOneAndTwoThreadsAndTheDetailShows) {
   const face::Face f = face::loadFace(face::defaultFacePath());
-  Scene s1 = closeScene();
-  s1.threads = 1;
-  Scene s2 = closeScene();
-  s2.threads = 2;
-  Renderer r1(f, s1);
-  Renderer r2(f, s2);
+  Scene s = closeScene();
+  s.threads = 1;
   const deform::Pose pose = deform::restPose(f);
+  Renderer r1(f, s);
   const Image a = r1.render(pose);
-  const Image b = r2.render(pose);
-  ASSERT_EQ(a.pixels.size(), b.pixels.size());
-  EXPECT_EQ(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(a.pixels[0])),
-            0);
+  EXPECT_TRUE(fixtures::sameBits(a, fixtures::renderOnThreads(f, s, 2, pose)));
   // Each part of the model is in the picture: without it, it differs.
   auto differs = [&](auto change) {
-    Scene s = s1;
-    change(s.skin.look);
-    r1.setScene(s);
-    const Image c = r1.render(pose);
-    return std::memcmp(a.pixels.data(), c.pixels.data(), a.pixels.size() * sizeof(a.pixels[0])) !=
-           0;
+    Scene changed = s;
+    change(changed.skin.look);
+    r1.setScene(changed);
+    return !fixtures::sameBits(a, r1.render(pose));
   };
   EXPECT_TRUE(differs([](SkinLook& l) { l.scattering = false; }));
   EXPECT_TRUE(differs([](SkinLook& l) { l.pores = 0.0f; }));
@@ -329,14 +319,7 @@ TEST(SkinRender, SameBitsOnOneAndTwoThreadsAndTheDetailShows) {
   EXPECT_TRUE(differs([](SkinLook& l) { l.lipLines = 0.0f; }));
 }
 
-std::string sceneError(const std::string& text) {
-  try {
-    parseScene(text, "s.toml");
-  } catch (const core::InputError& e) {
-    return format(e.diagnostics().all().at(0));
-  }
-  return "";
-}
+using fixtures::sceneError;
 
 TEST(SkinScene, KeysAreReadAndCheckedWithLocations) {
   const Scene s = parseScene(
