@@ -15,9 +15,13 @@ endfunction()
 
 faceanim_add_test(faceanim_shapes_test shapes_test.cpp)
 target_link_libraries(faceanim_shapes_test PRIVATE faceanim_anim faceanim_face faceanim_deform)
+target_include_directories(faceanim_shapes_test PRIVATE ${PROJECT_SOURCE_DIR})  # app/speech_common.h: the inputs as say loads them
+target_link_libraries(faceanim_shapes_test PRIVATE faceanim_render faceanim_text)
 # The tongue on the deformed default face: reaches its targets, never through the teeth.
 faceanim_add_test(faceanim_tongue_test tongue_test.cpp)
 target_link_libraries(faceanim_tongue_test PRIVATE faceanim_anim faceanim_face faceanim_deform)
+target_include_directories(faceanim_tongue_test PRIVATE ${PROJECT_SOURCE_DIR})  # app/speech_common.h: the inputs as say loads them
+target_link_libraries(faceanim_tongue_test PRIVATE faceanim_render faceanim_text)
 
 faceanim_add_e2e_test(faceanim_say_test say_test.cpp nlohmann_json::nlohmann_json)
 
@@ -36,6 +40,8 @@ faceanim_add_e2e_test(faceanim_cli_test cli_test.cpp nlohmann_json::nlohmann_jso
 # the eyelids: no flips, no lid inside an eye, shut lids close.
 faceanim_add_test(faceanim_expressions_face_test expressions_face_test.cpp)
 target_link_libraries(faceanim_expressions_face_test PRIVATE faceanim_anim faceanim_face faceanim_deform)
+target_include_directories(faceanim_expressions_face_test PRIVATE ${PROJECT_SOURCE_DIR})  # app/speech_common.h: the inputs as say loads them
+target_link_libraries(faceanim_expressions_face_test PRIVATE faceanim_render faceanim_text)
 
 # Lip sync with the voice measured against an independent espeak-ng run (docs/audio.md,
 # "Measured sync"): keyframes within 20 ms of their phonemes, speech.wav as long as the frames.

@@ -17,6 +17,7 @@
 #include "anim/letters.h"
 #include "anim/speech.h"
 #include "anim/speech_track.h"
+#include "app/speech_common.h"
 #include "core/paths.h"
 #include "deform/deform.h"
 #include "face/face_io.h"
@@ -36,11 +37,9 @@ struct Landmarks {
   std::uint32_t upperLidMid[2]{}, lowerLidMid[2]{};  ///< lid margins above / below each pupil
 };
 
-struct Fixture {
-  face::Face face;
-  anim::RigLimits rig;
-  anim::LetterDatabase letters;
-  anim::ExpressionDatabase expressions;
+/// The bundled face with its rig limits and the bundled letter and expression databases
+/// (as say loads them), and what the tests find on it.
+struct Fixture : app::SpeechInputs {
   Landmarks lm;
   std::unique_ptr<deform::Deformer> deformer;
   deform::Pose rest;
@@ -95,11 +94,7 @@ Landmarks findLandmarks(const face::Face& f) {
 const Fixture& fixture() {
   static const Fixture* f = [] {
     auto* fx = new Fixture();
-    fx->face = face::loadFace(face::defaultFacePath());
-    for (const face::Muscle& m : fx->face.muscles) fx->rig.muscles.push_back({m.name, m.clampMin, m.clampMax});
-    fx->rig.maxJawDeg = fx->face.jaw.maxOpenDeg;
-    fx->letters = anim::LetterDatabase::load(anim::defaultLettersPath(), fx->rig);
-    fx->expressions = anim::ExpressionDatabase::load(anim::ExpressionDatabase::defaultPath());
+    static_cast<app::SpeechInputs&>(*fx) = app::loadSpeechInputs("", "", "");
     fx->lm = findLandmarks(fx->face);
     fx->deformer = std::make_unique<deform::Deformer>(fx->face);
     fx->rest = fx->deformer->deform(core::FaceState{});

@@ -19,6 +19,7 @@
 #include "anim/letters.h"
 #include "anim/speech.h"
 #include "anim/speech_track.h"
+#include "app/speech_common.h"
 #include "core/paths.h"
 #include "deform/deform.h"
 #include "face/face_io.h"
@@ -40,11 +41,9 @@ constexpr float kMaxStepMm = 10.0f;
 /// Lips-material vertices below this height (mm, the origin is at the eyes) are the mouth.
 constexpr float kBelowNoseMm = -45.0f;
 
-struct Fixture {
-  face::Face face;
-  anim::RigLimits rig;
-  anim::LetterDatabase letters;
-  anim::ExpressionDatabase expressions;
+/// The bundled face with its rig limits and the bundled letter and expression databases
+/// (as say loads them), and what the tests find on it.
+struct Fixture : app::SpeechInputs {
   std::vector<std::uint32_t> upperLip;  ///< lip vertices that the jaw does not carry
   std::vector<std::uint32_t> lowerLip;  ///< lip vertices that the jaw carries
   std::vector<std::uint32_t> mouth;     ///< every lips-material vertex
@@ -54,11 +53,7 @@ struct Fixture {
 const Fixture& fixture() {
   static const Fixture* f = [] {
     auto* fx = new Fixture();
-    fx->face = face::loadFace(face::defaultFacePath());
-    for (const face::Muscle& m : fx->face.muscles) fx->rig.muscles.push_back({m.name, m.clampMin, m.clampMax});
-    fx->rig.maxJawDeg = fx->face.jaw.maxOpenDeg;
-    fx->letters = anim::LetterDatabase::load(anim::defaultLettersPath(), fx->rig);
-    fx->expressions = anim::ExpressionDatabase::load(anim::ExpressionDatabase::defaultPath());
+    static_cast<app::SpeechInputs&>(*fx) = app::loadSpeechInputs("", "", "");
     std::set<std::uint32_t> lips;
     const face::TriMesh& skin = fx->face.skin;
     for (size_t t = 0; t < skin.triangles.size(); ++t) {

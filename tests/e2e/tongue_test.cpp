@@ -16,6 +16,7 @@
 #include "anim/letters.h"
 #include "anim/speech.h"
 #include "anim/speech_track.h"
+#include "app/speech_common.h"
 #include "core/diagnostics.h"
 #include "deform/deform.h"
 #include "face/face_io.h"
@@ -27,10 +28,9 @@ namespace {
 /// How close the tongue must come to its target, mm (the figure for the tip).
 constexpr float kReachMm = 3.0f;
 
-struct Fixture {
-  face::Face face;
-  anim::RigLimits rig;
-  anim::LetterDatabase letters;
+/// The bundled face with its rig limits and the bundled letter and expression databases
+/// (as say loads them), and what the tests find on it.
+struct Fixture : app::SpeechInputs {
   std::vector<std::uint32_t> tongue;               ///< the tongue's vertices
   std::vector<glm::uvec3> walls;                   ///< every skin triangle but the tongue's
   std::unique_ptr<deform::Deformer> deformer;
@@ -39,10 +39,7 @@ struct Fixture {
 const Fixture& fixture() {
   static const Fixture* f = [] {
     auto* fx = new Fixture();
-    fx->face = face::loadFace(face::defaultFacePath());
-    for (const face::Muscle& m : fx->face.muscles) fx->rig.muscles.push_back({m.name, m.clampMin, m.clampMax});
-    fx->rig.maxJawDeg = fx->face.jaw.maxOpenDeg;
-    fx->letters = anim::LetterDatabase::load(anim::defaultLettersPath(), fx->rig);
+    static_cast<app::SpeechInputs&>(*fx) = app::loadSpeechInputs("", "", "");
     std::set<std::uint32_t> tongue;
     const face::TriMesh& skin = fx->face.skin;
     for (size_t t = 0; t < skin.triangles.size(); ++t) {
