@@ -6,8 +6,12 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "core/paths.h"
+#include "deform/fibres.h"
+#include "deform/normals.h"
 #include "face/face.h"
 #include "face/face_io.h"
 #include "render/camera.h"
@@ -127,6 +131,41 @@ TEST(Framing, BundledScenesKeepTheirSubjectInside) {
     EXPECT_LT(q.x, static_cast<float>(mouth.width));
     EXPECT_GT(q.y, 0.0f);
     EXPECT_LT(q.y, static_cast<float>(mouth.height));
+  }
+}
+
+// The profile shows the whole head, from the nose tip to the back of the hair (its
+// fibres included) and up to the top of the hair, with a margin on every side, both at
+// the scene's own size and in the contact sheet's square frame (scripts/contact-sheet).
+TEST(Framing, ProfileFramesTheWholeHeadWithAMargin) {
+  const face::Face& f = defaultFace();
+  std::vector<glm::vec3> normals;
+  deform::computeVertexNormals(f.skin.positions, f.skin.triangles, normals);
+  std::vector<glm::vec4> curves;
+  deform::fibreCurves(f, f.skin.positions, normals, curves);
+  // The head above the jaw's angle: the skin and points along every fibre.
+  std::vector<glm::vec3> head;
+  for (const glm::vec3& p : f.skin.positions)
+    if (p.y > -60.0f) head.push_back(p);
+  for (std::size_t i = 0; i + deform::kFibreControlPoints <= curves.size();
+       i += deform::kFibreControlPoints)
+    for (int k = 0; k <= 8; ++k)
+      head.push_back(deform::bezierPoint(&curves[i], 0.125f * static_cast<float>(k)));
+  const Scene scene = loadScene(core::scenesDir() / "profile.toml");
+  for (const auto& [w, h] : {std::pair{scene.width, scene.height}, std::pair{800, 800}}) {
+    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h));
+    const CameraRays rays(scene.camera, w, h);
+    float left = 1e9f, right = -1e9f, top = 1e9f;
+    for (const glm::vec3& p : head) {
+      const Projected q = projectOrFail(rays, p);
+      left = std::min(left, q.x);
+      right = std::max(right, q.x);
+      top = std::min(top, q.y);
+    }
+    const float width = static_cast<float>(w), height = static_cast<float>(h);
+    EXPECT_GT(left, 0.08f * width) << "nose tip at column " << left;
+    EXPECT_LT(right, 0.92f * width) << "back of the hair at column " << right;
+    EXPECT_GT(top, 0.02f * height) << "top of the hair at row " << top;
   }
 }
 
