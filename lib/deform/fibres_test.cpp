@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <string>
@@ -174,6 +175,89 @@ TEST(Fibres, LashesFollowTheLids) {
     const auto [r1, t1] = meanRootAndTip(f, closed, FibreKind::kLash, side);
     EXPECT_LT(r1.y, r0.y - 1.5f) << "side " << side;
     EXPECT_LT(t1.y, t0.y - 1.5f) << "side " << side;
+  }
+}
+
+/// The shape of one eye's upper or lower lashes in a pose.
+struct LashFringe {
+  int count = 0;
+  float medianLengthMm = 0.0f;
+  float standing = 0.0f;  ///< share leaving the lid within 45° of its outward normal
+  float curling = 0.0f;   ///< share whose tip points more up (upper) or down (lower) than the root
+  float meanRiseMm = 0.0f;  ///< tip above root, mean
+  float meanForwardMm = 0.0f;
+};
+
+/// The lashes of eye `eye` (0 right, 1 left) on its upper or lower lid in `pose`. The lid's
+/// outward normal at a root is the direction from the eyeball's centre (the lids slide
+/// on spheres round it, face::Lids).
+LashFringe lashFringe(const face::Face& f, const Pose& pose, int eye, bool upper) {
+  std::vector<glm::vec4> cps;
+  fibreCurves(f, pose.skinPositions, pose.skinNormals, cps);
+  const glm::vec3 c = f.eyes[static_cast<std::size_t>(eye)].centre;
+  LashFringe out;
+  std::vector<float> lengths;
+  int standing = 0, curling = 0;
+  for (std::size_t i = 0; i < f.fibres.fibres.size(); ++i) {
+    const face::Fibre& fb = f.fibres.fibres[i];
+    if (fb.kind != FibreKind::kLash) continue;
+    const glm::uvec3 t = f.skin.triangles[fb.triangle];
+    const glm::vec3 rest = f.skin.positions[t.x];
+    if ((rest.x > 0.0f) != (eye == 1) || (rest.y > c.y) != upper) continue;
+    const glm::vec4* cp = &cps[i * kFibreControlPoints];
+    const glm::vec3 root(cp[0]);
+    const glm::vec3 d0 = glm::normalize(glm::vec3(cp[1] - cp[0]));
+    const glm::vec3 d1 = glm::normalize(glm::vec3(cp[3] - cp[2]));
+    standing += glm::dot(d0, glm::normalize(root - c)) > std::cos(0.25f * 3.14159265f);
+    curling += upper ? d1.y > d0.y : d1.y < d0.y;
+    out.meanRiseMm += cp[3].y - root.y;
+    out.meanForwardMm += cp[3].z - root.z;
+    lengths.push_back(fb.lengthMm);
+    ++out.count;
+  }
+  if (out.count == 0) return out;
+  std::sort(lengths.begin(), lengths.end());
+  const float n = static_cast<float>(out.count);
+  out.medianLengthMm = lengths[lengths.size() / 2];
+  out.standing = static_cast<float>(standing) / n;
+  out.curling = static_cast<float>(curling) / n;
+  out.meanRiseMm /= n;
+  out.meanForwardMm /= n;
+  return out;
+}
+
+// Real upper lashes (90–160 a lid, 8–12 mm) leave the anterior lid margin forwards,
+// standing off the lid, and curl up; the lower ones are fewer and shorter and point
+// down. Under every lid pose they stay standing off the lid and curling.
+TEST(Fibres, UpperLashesStandOffTheLidAndCurlUpTheLowerPointDown) {
+  const face::Face& f = bundled();
+  for (float lid : {0.0f, -1.0f, -0.5f, 1.0f}) {
+    core::FaceState s;
+    s.lids = {{{lid, 0.0f}, {lid, 0.0f}}};
+    const Pose pose = deform(f, s);
+    for (int eye = 0; eye < 2; ++eye) {
+      const std::string what = "eye " + std::to_string(eye) + " upper lid " + std::to_string(lid);
+      const LashFringe up = lashFringe(f, pose, eye, true);
+      const LashFringe down = lashFringe(f, pose, eye, false);
+      EXPECT_GE(up.count, 90) << what;
+      EXPECT_LE(up.count, 160) << what;
+      EXPECT_GE(up.medianLengthMm, 8.0f) << what;
+      EXPECT_LE(up.medianLengthMm, 12.0f) << what;
+      // Raised (AU 5) the lid turns up and back, so its lashes lean back onto it a little.
+      if (lid <= 0.0f) {
+        EXPECT_GE(up.standing, 0.9f) << what;
+      }
+      EXPECT_GE(up.curling, 0.95f) << what;
+      EXPECT_GT(up.meanForwardMm, 5.0f) << what;
+      if (lid == 0.0f) {
+        EXPECT_GT(up.meanRiseMm, 2.0f) << what;
+      }
+      EXPECT_GT(down.count, 30) << what;
+      EXPECT_LT(down.count, up.count / 2 + 5) << what;
+      EXPECT_LT(down.medianLengthMm, 0.7f * up.medianLengthMm) << what;
+      EXPECT_GE(down.curling, 0.9f) << what;
+      EXPECT_LT(down.meanRiseMm, -1.0f) << what;
+    }
   }
 }
 

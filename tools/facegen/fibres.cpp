@@ -57,6 +57,11 @@ class Random {
   std::uint64_t s_;
 };
 
+constexpr float kPi = 3.14159265358979f;
+constexpr float degToRad(float deg) {
+  return deg * kPi / 180.0f;
+}
+
 float smoothstep(float e0, float e1, float x) {
   const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
@@ -335,28 +340,49 @@ void lashes(const face::Face& face, const std::vector<vec3>& normals,
   Random rng(0x4c41534800000003ull);
   for (int lid = 0; lid < 2; ++lid) {
     const bool up = lid == 0;
+    // Candidates spread over the margin strip (between the lining's edge, where the lid
+    // meets the eyeball, and the lid's front); only those on its front third are kept,
+    // the two or three rows of lashes at the anterior lid margin: about 135 a lid above,
+    // 60 below.
     std::vector<Root> roots =
-        spreadRoots(face, normals, up ? upper : lower, up ? 320 : 150, FibreKind::kLash, rng);
+        spreadRoots(face, normals, up ? upper : lower, up ? 800 : 330, FibreKind::kLash, rng);
     for (Root& r : roots) {
+      const glm::uvec3 tri = face.skin.triangles[r.fibre.triangle];
+      const float b1 = r.fibre.bary.x, b2 = r.fibre.bary.y;
+      const float front = (1.0f - b1 - b2) * (lining[tri.x] ? 0.0f : 1.0f) +
+                          b1 * (lining[tri.y] ? 0.0f : 1.0f) + b2 * (lining[tri.z] ? 0.0f : 1.0f);
+      if (front < 0.62f || front > 0.96f) continue;
       const vec3 p = r.frame.root;
-      const float sx = p.x < 0.0f ? -1.0f : 1.0f;
+      const vec3 n = r.frame.normal;
       const float t =
           std::clamp((std::abs(p.x) - kLidInnerX) / (kLidOuterX - kLidInnerX), 0.0f, 1.0f);
-      // Forward out of the eye, a little up (down for the lower lid), fanning towards
-      // the corners; longest over the middle; curling up (down) away from the eye.
-      const vec3 d0 = glm::normalize(vec3(sx * (t - 0.4f) * 0.8f, up ? 0.3f : -0.35f, 1.0f));
       const float mid = 1.0f - std::abs(2.0f * t - 1.0f);
+      // The lash leaves the margin outwards from the eyeball (the lids lie on spheres
+      // round it), half way between that and straight ahead, turned down to a pitch
+      // (upper lashes a little below the horizontal, lower ones well below it); the arc
+      // then bends in the plane of d₀ and n (deform::fibreCurve), up for the upper lid
+      // and down for the lower.
+      const vec3 fromEye = p - face.eyes[p.x < 0.0f ? 0 : 1].centre;
+      vec3 h = glm::normalize(vec3(fromEye.x, 0.0f, fromEye.z)) + vec3(0.0f, 0.0f, 1.0f);
+      h = glm::length(h) > 1e-3f ? glm::normalize(h) : vec3(0.0f, 0.0f, 1.0f);
+      const float pitch = degToRad(up ? rng.range(-14.0f, -4.0f) : rng.range(-48.0f, -34.0f));
+      const vec3 d0 = std::cos(pitch) * h + std::sin(pitch) * vec3(0.0f, 1.0f, 0.0f);
       Fibre& f = r.fibre;
-      f.lengthMm = (up ? 6.5f + 3.5f * mid : 3.5f + 2.5f * mid) * rng.range(0.85f, 1.1f);
-      const float sinE = std::clamp(glm::dot(d0, r.frame.normal), -1.0f, 1.0f);
-      f.elevationDeg =
-          std::max(10.0f, std::asin(sinE) * (180.0f / 3.14159265f)) + rng.range(-4.0f, 4.0f);
-      f.azimuthDeg = azimuthOf(r.frame, d0) + rng.range(-5.0f, 5.0f);
-      // The arc bends in the plane of d₀ and n, towards −n for a positive curvature:
-      // the sign that turns it up (upper lid) or down (lower lid).
-      const vec3 across = r.frame.normal - sinE * d0;
+      // Upper lashes 8–12 mm over the middle of the lid, shorter to the corners; the
+      // lower ones about half that.
+      f.lengthMm = (up ? 6.5f + 5.0f * std::sqrt(mid) : 3.8f + 2.6f * std::sqrt(mid)) *
+                   rng.range(0.9f, 1.08f);
+      const float sinE = std::clamp(glm::dot(d0, n), -1.0f, 1.0f);
+      f.elevationDeg = std::max(8.0f, std::asin(sinE) * (180.0f / kPi));
+      f.azimuthDeg = azimuthOf(r.frame, d0) + rng.range(-3.0f, 3.0f);
+      // The arc bends towards −n for a positive curvature: the sign that turns it up
+      // (upper lid) or down (lower lid). Upper lashes turn 60–80° over their length (the
+      // tip points up), lower ones 35–50° (they leave
+      // the margin, which faces up, almost along it and end pointing down).
+      const vec3 across = n - sinE * d0;
       const bool nUp = across.y > 0.0f;
-      const float curl = up ? rng.range(0.08f, 0.12f) : rng.range(0.05f, 0.09f);
+      const float turn = degToRad(up ? rng.range(60.0f, 80.0f) : rng.range(35.0f, 50.0f));
+      const float curl = turn / f.lengthMm;
       f.curvaturePerMm = (nUp == up) ? -curl : curl;
       quantise(f);
       if (fitAboveSkin(face, f, poses, 0.15f, 80.0f)) {
