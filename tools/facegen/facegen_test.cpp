@@ -224,6 +224,48 @@ TEST(Facegen, EyeAndBrowSkinHasNoCreases) {
   EXPECT_LT(brow, 65.0f) << at.x << " " << at.y << " " << at.z;
 }
 
+// The side of the head below the ear: behind the ramus the parotid fills the hollow up to
+// the mastoid and the sternocleidomastoid, so a horizontal section there is nearly flat.
+// Without it the sculpt had a trough up to 11 mm deep there (z ≈ −84, y −35 to −45),
+// which the ambient occlusion's rays showed as a dark, speckled patch in profile.
+TEST(Facegen, NoTroughBehindTheRamusBelowTheEar) {
+  for (float y = -30.0f; y >= -80.0f; y -= 5.0f) {
+    std::vector<glm::vec2> side;  // (z, |x|) of the side surface
+    for (float z = -45.0f; z >= -105.0f; z -= 1.0f)
+      side.push_back({z, castInward({0.0f, y, z}, {1.0f, 0.0f, 0.0f}, 200.0f).x});
+    // The deepest point under the chord between any two points either side of it.
+    float worst = 0.0f, worstZ = 0.0f;
+    for (std::size_t i = 1; i + 1 < side.size(); ++i)
+      for (std::size_t a = 0; a < i; ++a)
+        for (std::size_t b = i + 1; b < side.size(); ++b) {
+          const float t = (side[i].x - side[a].x) / (side[b].x - side[a].x);
+          const float depth = side[a].y + t * (side[b].y - side[a].y) - side[i].y;
+          if (depth > worst) {
+            worst = depth;
+            worstZ = side[i].x;
+          }
+        }
+    EXPECT_LT(worst, 5.0f) << "y " << y << ": " << worst << " mm deep at z " << worstZ;
+  }
+}
+
+// The side of the face from the cheekbone down to the jaw is one convex sweep in every
+// horizontal section: no point lies more than 0.8 mm inside the chord between the points
+// 8 degrees either side of it (seen from the head's axis). The sculpt had a groove there
+// 1.4 mm deep between the cheek and the masseter (a fold in three-quarter view).
+TEST(Facegen, NoFoldDownTheSideOfTheCheek) {
+  auto at = [](float y, float azimuthDeg) {
+    const float a = degToRad(azimuthDeg);
+    return castInward({0.0f, y, -45.0f}, {std::sin(a), 0.0f, std::cos(a)}, 200.0f);
+  };
+  for (float y = -10.0f; y >= -60.0f; y -= 5.0f)
+    for (float a = 56.0f; a <= 96.0f; a += 2.0f) {
+      const glm::vec3 p = at(y, a), m = 0.5f * (at(y, a - 8.0f) + at(y, a + 8.0f));
+      const auto fromAxis = [](const glm::vec3& v) { return std::hypot(v.x, v.z + 45.0f); };
+      EXPECT_LT(fromAxis(m) - fromAxis(p), 0.8f) << "y " << y << ", azimuth " << a;
+    }
+}
+
 // Short hair: a temple recession either side of the forehead's hairline, the line
 // falling to the sideburns in front of the ears and rising again over them.
 TEST(Facegen, HairlineRecedesAtTheTemplesAndHasSideburns) {

@@ -217,6 +217,14 @@ float headField(const vec3& p) {
   // Its outer face, wide under the arch and narrowing to the angle, so that the side of
   // the face runs on from the cheekbone instead of sinking behind it.
   d = smin(d, cone(q, {53.0f, -24.0f, -50.0f}, {45.0f, -72.0f, -56.0f}, 8.0f, 6.0f), 14.0f);
+  // The masseter's front half under the arch, where it meets the cheek's fullness below:
+  // without it a groove ran down between the cheekbone, the cheek and the masseter's outer
+  // face to the jaw (a fold in three-quarter view).
+  d = smin(d, ellipsoid(q, {50.0f, -32.0f, -36.0f}, {12.0f, 24.0f, 16.0f}), 16.0f);
+  // The parotid gland over the ramus's back edge, in front of and below the ear: it fills
+  // the hollow between the ramus and the mastoid's sternocleidomastoid (whose half-hidden
+  // sky the ambient occlusion showed as a dark, speckled patch in profile).
+  d = smin(d, ellipsoid(q, {55.0f, -46.0f, -80.0f}, {8.0f, 28.0f, 22.0f}), 12.0f);
   // The cheek's fullness between the cheekbone and the jaw (buccal fat over the buccinator).
   d = smin(d, ellipsoid(q, {39.0f, -36.0f, -20.0f}, {20.0f, 22.0f, 21.0f}), 18.0f);
   // Cheek fat pads beside the mouth.
