@@ -188,11 +188,20 @@ void addEyeZones(const face::Face& face, VertexAttributes& a) {
       const float onEye = 1.0f - smoothstep(touch, off, d);
       const float below = 1.0f - smoothstep(-2.5f, -0.5f, p.y - eye.centre.y);
       if (onEye * below > 0.0f) a.set(v, VertexAttribute::kTear, onEye * below);
+      const float margin = (1.0f - smoothstep(eye.radiusMm + 1.9f, eye.radiusMm + 2.6f, d)) * below;
+      if (margin > 0.0f) a.set(v, VertexAttribute::kLidMargin, margin);
       const float caruncle = (1.0f - smoothstep(1.0f, 3.5f, glm::length(p - inner))) *
                              (1.0f - smoothstep(off, off + 1.0f, d));
       if (caruncle > 0.0f) a.set(v, VertexAttribute::kCaruncle, caruncle);
     }
   }
+}
+
+SurfaceLook eyeZoneLook(SurfaceLook look, float margin, float caruncle) {
+  look.gloss += kCaruncleGloss * caruncle;
+  look.albedo *= glm::vec3(1.0f) + margin * (kWetMarginTint - glm::vec3(1.0f));
+  look.albedo += caruncle * (kCaruncleColour - look.albedo);
+  return look;
 }
 
 glm::vec3 corneaReflection(const MaterialParams& m, const ShadeConstants& k, glm::vec3 n,

@@ -6,6 +6,7 @@
 // limbus and pinker corners. The eyeball mesh (face::Face::eyeball) stays the surface
 // that rays hit and shadow rays start from; this decides what that hit looks like.
 
+#include <algorithm>
 #include <glm/mat4x4.hpp>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
@@ -71,17 +72,40 @@ glm::vec3 irisPattern(const EyeShape& s, float r, float theta);
 
 /// Sets the skin's eye zones in `a` (sized for face.skin): VertexAttribute::kTear on the
 /// lower lids' margins, 1 where the skin touches the eyeball (within 0.5 mm of its sphere:
-/// the margin's inner edge and the conjunctiva behind it) fading to 0 1.1 mm off it, and
-/// VertexAttribute::kCaruncle, 1 within 1 mm of each eye's inner corner (the skin's vertex
-/// on the eyeball nearest the midline), fading to 0 at 3.5 mm. Measured on the rest pose,
-/// so the zones move with the lids.
+/// the margin's inner edge and the conjunctiva behind it) fading to 0 1.1 mm off it;
+/// VertexAttribute::kLidMargin on the lower lids too, 1 within 1.9 mm of the sphere (the
+/// margin from the eyeball to the lid's front edge and the lash line) fading to 0 at
+/// 2.6 mm; and VertexAttribute::kCaruncle, 1 within 1 mm of each eye's inner corner (the skin's
+/// vertex on the eyeball nearest the midline), fading to 0 at 3.5 mm. Measured on the rest pose, so
+/// the zones move with the lids.
 void addEyeZones(const face::Face& face, VertexAttributes& a);
 
 /// How the eye zones change a look: the tear meniscus reflects the lights with the
-/// sclera's gloss lobe (corneaReflection) and reddens the margin a little; the caruncle
-/// takes kCaruncleColour and kCaruncleGloss.
+/// sclera's gloss lobe (corneaReflection); the caruncle takes kCaruncleColour and
+/// kCaruncleGloss.
 inline constexpr glm::vec3 kCaruncleColour{0.72f, 0.36f, 0.34f};
 inline constexpr float kCaruncleGloss = 0.05f;
+/// The lower lid's wet margin (VertexAttribute::kLidMargin at 1) multiplies the skin's
+/// albedo by this: the moist margin is a little darker and pinker than the skin, not
+/// oranger (the skin's (0.64, 0.38, 0.28) becomes about (0.40, 0.21, 0.18)), so that
+/// the shelf of the lower lid, which faces up into the key light, reads as a thin wet
+/// line rather than a bright peach band.
+inline constexpr glm::vec3 kWetMarginTint{0.62f, 0.54f, 0.66f};
+/// Share of the skin's scattering (its curvature in the pre-integrated lookup, skin.h)
+/// that the wet margin keeps: the lid's edge is sharply curved, so the skin model would
+/// redden it like a backlit ear, though the margin is a thin moist membrane over the
+/// firm tarsal plate that glows no more than the skin round it.
+inline constexpr float kWetMarginScattering = 0.2f;
+
+/// Whether the eye zones apply to `m`: the skin and the lips material, which also lines
+/// the lids' inner margins (the conjunctiva).
+inline bool isEyeZoneMaterial(face::Material m) {
+  return m == face::Material::kSkin || m == face::Material::kLips;
+}
+
+/// `look` (of the skin or the conjunctiva) where the eye zones are `margin` and
+/// `caruncle` (VertexAttribute::kLidMargin, kCaruncle).
+SurfaceLook eyeZoneLook(SurfaceLook look, float margin, float caruncle);
 
 /// The cornea's reflection of one light: the gloss lobe of `m` (gloss, gloss_roughness:
 /// a normalised Blinn-Phong lobe, as shade()) about the cornea's normal `n`, with

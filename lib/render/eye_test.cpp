@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <glm/geometric.hpp>
@@ -9,6 +10,7 @@
 
 #include "deform/normals.h"
 #include "face/face_io.h"
+#include "render/camera.h"
 #include "render/renderer.h"
 #include "tests/fixtures/render_checks.h"
 
@@ -140,7 +142,7 @@ TEST(Eye, TearLineOnTheLowerLidsAndCarunclesAtTheInnerCorners) {
   for (std::size_t e = 0; e < 2; ++e) {
     SCOPED_TRACE(e);
     const face::Eye& eye = f.eyes[e];
-    int tears = 0, caruncles = 0;
+    int tears = 0, caruncles = 0, margins = 0;
     for (std::uint32_t v = 0; v < f.skin.positions.size(); ++v) {
       const glm::vec3& p = f.skin.positions[v];
       if ((p.x < 0.0f) != (eye.centre.x < 0.0f)) continue;
@@ -150,12 +152,22 @@ TEST(Eye, TearLineOnTheLowerLidsAndCarunclesAtTheInnerCorners) {
         EXPECT_LT(p.y, eye.centre.y) << v;  // the lower lid
         EXPECT_LT(glm::length(p - eye.centre), eye.radiusMm + 1.1f) << v;
       }
+      if (s[VertexAttribute::kLidMargin] > 0.5f) {
+        ++margins;
+        EXPECT_LT(p.y, eye.centre.y) << v;  // the lower lid
+        EXPECT_LT(glm::length(p - eye.centre), eye.radiusMm + 2.6f) << v;
+      }
+      // Every tear vertex lies on the wet margin.
+      if (s[VertexAttribute::kTear] > 0.0f) {
+        EXPECT_GE(s[VertexAttribute::kLidMargin], s[VertexAttribute::kTear]) << v;
+      }
       if (s[VertexAttribute::kCaruncle] > 0.5f) {
         ++caruncles;
         EXPECT_LT(std::abs(p.x), std::abs(eye.centre.x) - 10.0f) << v;  // the inner corner
       }
     }
     EXPECT_GT(tears, 10);
+    EXPECT_GT(margins, tears);
     EXPECT_GT(caruncles, 0);
   }
 }
@@ -207,6 +219,65 @@ TEST(Eye, CloseUpSameBitsWhateverTheThreadCountAndTheIrisVaries) {
   float lo = ring[0], hi = ring[0];
   for (float v : ring) lo = std::min(lo, v), hi = std::max(hi, v);
   EXPECT_GT(hi - lo, 0.15f * hi);
+}
+
+/// The lower lid's margin in a close-up under the default scene's lights (the lashes
+/// left out: they are dark and thin and only hide it): a thin wet line, no warmer or
+/// brighter than the skin under it. The skin model alone reddens the lid's sharp edge
+/// (its curvature in the scattering lookup) into an orange band; the wet margin keeps
+/// little of that scattering and is a little pinker and darker than the skin.
+TEST(Eye, LowerLidMarginIsAWetLineNoWarmerThanTheSkin) {
+  const face::Face& f = defaultFace();
+  const face::Eye& eye = f.eyes[0];
+  Scene s = fixtures::smallScene(48, 48, 16);
+  s.fibres.enabled = false;
+  s.camera.position = eye.centre + glm::vec3(0.0f, -5.0f, 200.0f);
+  s.camera.target = eye.centre + glm::vec3(0.0f, -5.0f, 0.0f);
+  s.camera.fovDeg = 4.0f;  // 14 mm across: 0.29 mm a pixel
+  Renderer r(f, s);
+  const Image img = r.render(deform::restPose(f));
+  const CameraRays rays(s.camera, 48, 48);
+  glm::vec3 margin(0.0f), skin(0.0f);
+  int margins = 0, skins = 0;
+  // The columns under the iris; down each, the margin's pixels (their centre ray on the
+  // skin within 1.6 mm of the eyeball's sphere: the margin from the eye to the lid's
+  // front) and the skin's 2.5–4 mm below the last of them.
+  for (int x = 18; x < 30; ++x) {
+    int last = -1;
+    for (int y = 0; y < 48; ++y) {
+      const Ray ray = rays.ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+      const std::optional<Hit> h = r.intersect(ray.origin, ray.direction);
+      if (!h || !isEyeZoneMaterial(h->material)) continue;
+      const float* px = img.at(x, y);
+      const float offEye = glm::length(h->position - eye.centre) - eye.radiusMm;
+      if (h->material == face::Material::kSkin && offEye < 1.6f) {
+        margin += glm::vec3(px[0], px[1], px[2]);
+        ++margins;
+        last = y;
+      } else if (last >= 0 && y > last + 8 && y <= last + 14) {
+        skin += glm::vec3(px[0], px[1], px[2]);
+        ++skins;
+      }
+    }
+  }
+  ASSERT_GE(margins, 12);  // a line at least a pixel high under the iris
+  ASSERT_GE(skins, 12);
+  margin /= static_cast<float>(margins);
+  skin /= static_cast<float>(skins);
+  const auto luminance = [](glm::vec3 c) { return 0.2126f * c.x + 0.7152f * c.y + 0.0722f * c.z; };
+  // No oranger than the skin: its hue (0° red, 60° yellow) no nearer yellow.
+  const auto hueDeg = [](glm::vec3 c) {
+    const float lo = std::min({c.x, c.y, c.z}), hi = std::max({c.x, c.y, c.z});
+    return 60.0f * (c.y - c.z) / (hi - lo);  // red the largest: skin's hues
+  };
+  ASSERT_GT(skin.x, std::max(skin.y, skin.z));
+  ASSERT_GT(margin.x, std::max(margin.y, margin.z));
+  EXPECT_LE(hueDeg(margin), hueDeg(skin))
+      << "margin " << margin.x << " " << margin.y << " " << margin.z << ", skin " << skin.x << " "
+      << skin.y << " " << skin.z;
+  // A wet membrane, darker than the skin; not a bright band.
+  EXPECT_LE(luminance(margin), luminance(skin));
+  EXPECT_GE(luminance(margin), 0.4f * luminance(skin));
 }
 
 }  // namespace

@@ -86,12 +86,8 @@ SurfaceLook Integrator::lookOf(face::Material material, const SurfaceAttributes&
   SurfaceLook look = lookAt(scene_.material(material), zoned ? a[VertexAttribute::kOil] : 0.0f,
                             zoned ? a[VertexAttribute::kFlush] : 0.0f);
   // The eyes' wet margins and caruncles (eye.h), on the skin and the conjunctiva.
-  if (material == face::Material::kSkin || material == face::Material::kLips) {
-    const float tear = a[VertexAttribute::kTear], caruncle = a[VertexAttribute::kCaruncle];
-    look.gloss += kCaruncleGloss * caruncle;
-    look.albedo *= glm::vec3(1.0f) + tear * (glm::vec3(0.92f, 0.78f, 0.76f) - glm::vec3(1.0f));
-    look.albedo += caruncle * (kCaruncleColour - look.albedo);
-  }
+  if (isEyeZoneMaterial(material))
+    look = eyeZoneLook(look, a[VertexAttribute::kLidMargin], a[VertexAttribute::kCaruncle]);
   return look;
 }
 
@@ -109,7 +105,7 @@ Integrator::ShadingPoint Integrator::samplePoint(const TileScratch& s, std::size
   sp.ao = h.ao;
   sp.cornea = h.cornea;
   sp.corneaNormal = h.corneaNormal;
-  sp.tear = h.material == face::Material::kSkin ? h.attributes[VertexAttribute::kTear] : 0.0f;
+  sp.tear = isEyeZoneMaterial(h.material) ? h.attributes[VertexAttribute::kTear] : 0.0f;
   sp.lightSample = k;
   sp.sampled = true;
   sp.fibre = h.fibre;
@@ -158,7 +154,7 @@ Integrator::ShadingPoint Integrator::meanPoint(const TileScratch& s, std::size_t
   sp.look = lookOf(sp.material, attributes);
   sp.look.albedo *= albedoScale * invSpp;
   sp.ao = ao * invSpp;
-  sp.tear = sp.material == face::Material::kSkin ? attributes[VertexAttribute::kTear] : 0.0f;
+  sp.tear = isEyeZoneMaterial(sp.material) ? attributes[VertexAttribute::kTear] : 0.0f;
   sp.cornea = glm::dot(cornea, cornea) > 0.0f;
   if (sp.cornea) sp.corneaNormal = glm::normalize(cornea);
   sp.lightSample = 0;
@@ -179,7 +175,8 @@ void Integrator::addSkinDetail(ShadingPoint& sp, glm::vec3 rest,
                                const SurfaceAttributes& a) const {
   const SkinLook& look = scene_.skin.look;
   sp.skin = true;
-  sp.curvature = a[VertexAttribute::kCurvature] * look.scatterScale;
+  sp.curvature = a[VertexAttribute::kCurvature] * look.scatterScale *
+                 (1.0f - (1.0f - kWetMarginScattering) * a[VertexAttribute::kLidMargin]);
   sp.detail = skinDetail(look, sp.material, rest, sp.normal, sp.toEye, restGradientToWorld, a,
                          distanceMm * pixelAngle_);
   sp.normal = sp.detail.normal;

@@ -22,6 +22,7 @@ enum class VertexAttribute : std::uint8_t {
   kFlush,      ///< face::SkinZone::flush: how much of the flush colour applies
   kTear,       ///< the lower lid's wet margin, the tear meniscus (eyeZones, eye.h)
   kCaruncle,   ///< the caruncle at the eye's inner corner (eyeZones, eye.h)
+  kLidMargin,  ///< the lower lid's wet margin, the eyeball to the lid's front edge (eye.h)
   kCurvature,  ///< the rest skin's curvature 1/r, mm⁻¹ (addSkinAttributes, skin.h)
   kBeard,      ///< the beard shadow's zone, 0..1 (skin.h)
   kLipBorder,  ///< the vermilion border, 1 on it fading out over 2 mm (skin.h)
