@@ -266,6 +266,17 @@ TEST(Facegen, NoFoldDownTheSideOfTheCheek) {
     }
 }
 
+// The wing of the nose meets the cheek in a fold the subdivided skin rounds: no two
+// neighbouring triangles behind the wing turn more than 70° (the subdivision keeps folds
+// over 75° sharp). A narrow alar groove, sampled by the grid's coarse spacing there,
+// folded them by 87°.
+TEST(Facegen, NoseWingMeetsTheCheekInARoundedFold) {
+  const face::Face& f = surfaces();
+  glm::vec3 at{0.0f};
+  EXPECT_LT(worstDihedral(f, 13.0f, 22.0f, -42.0f, -28.0f, -40.0f, &at), 70.0f)
+      << at.x << " " << at.y << " " << at.z;
+}
+
 // Short hair: a temple recession either side of the forehead's hairline, the line
 // falling to the sideburns in front of the ears and rising again over them.
 TEST(Facegen, HairlineRecedesAtTheTemplesAndHasSideburns) {

@@ -126,18 +126,6 @@ float lipOffset(float x, float y) {
 constexpr vec3 kAlaCentre{11.8f, -38.5f, 18.5f};
 constexpr vec3 kAlaRadii{5.8f, 5.6f, 7.5f};
 
-/// The alar crease: a shallow groove round the back and top of each wing where it meets
-/// the cheek (alar-facial groove), < 0 inside the groove. q is on the x ≥ 0 side.
-float alarGroove(const vec3& q) {
-  // A band 0.4–2.6 mm outside the wing's ellipsoid, only on its outer side and near the
-  // face's surface (never tunnelling through the buried back of the ellipsoid).
-  const float shell = std::abs(ellipsoid(q, kAlaCentre, kAlaRadii + vec3(1.5f)) ) - 1.1f;
-  const float lateral = 9.5f - q.x;
-  const float front = (kAlaCentre.z - 7.5f) - q.z;
-  const float below = -41.5f - q.y;
-  return std::max(std::max(shell, lateral), std::max(front, below));
-}
-
 float noseField(const vec3& p) {
   const vec3 q = sym(p);
   // Dorsum from the nasion down to the tip lobule; the tip sits ~36 mm in front of the
@@ -252,9 +240,11 @@ float headField(const vec3& p) {
   d = smin(d, noseField(p), 5.0f);
   // Nostrils: shallow hollows in the nose's underside either side of the columella,
   // set back under the tip lobule so that the front view does not see into them (the
-  // mesher lines them with a dark lens, nostril.cpp); the alar crease round each wing.
+  // mesher lines them with a dark lens, nostril.cpp). The alar crease round each wing is
+  // the wing's own blend: the grid's ~4.7 mm spacing over the nose cannot carry a narrower
+  // groove, whose samples folded the mesh behind the wing by over 85°, past the
+  // subdivision's crease angle, into a jagged edge.
   d = ssub(d, ellipsoid(q, {7.0f, -43.8f, 21.0f}, {2.5f, 1.6f, 4.0f}), 1.5f);
-  d = ssub(d, alarGroove(q), 1.2f);
 
   // Offsets (positive = the surface moves out), only on the front of the face.
   const float front = smoothstep(-15.0f, 5.0f, p.z);
