@@ -3,7 +3,8 @@
 // with the CPU time of each render (docs/performance.md, "Samples and look").
 //
 //   faceanim_face_psnr [--scene FILE] [--size WxH] [--spp N] [--ref-spp N]
-//                      [--text FILE --frame N] [--threads N] [--preview] [--diff OUT.png]
+//                      [--text FILE --frame N] [--threads N] [--preview]
+//                      [--adaptive | --uniform] [--diff OUT.png]
 //
 // The frame: the rest pose, or frame N (1-based) of `say FILE` with say's defaults.
 // The face region: the pixels the reference's face covers at all (both images are
@@ -11,6 +12,8 @@
 // light; the silhouette's coverage counts). PSNR is of the sRGB values in [0, 1] (as a
 // PNG stores them, before 8-bit rounding): 10·log10(1 / mean squared error) over the
 // region's pixels and three channels. --diff writes |test − reference| × 8 as a PNG.
+// The test image samples as the scene says ([image] adaptive) unless --adaptive or
+// --uniform says otherwise; the reference always has the full pattern everywhere.
 
 #include <sys/resource.h>
 
@@ -50,6 +53,8 @@ struct Options {
   int refSpp = 64;
   int threads = 0;
   bool preview = false;
+  bool adaptive = false;  ///< the test frame with adaptive sampling, whatever the scene says
+  bool uniform = false;   ///< or without
 };
 
 /// The options, parsed by CLI11; a bad command line prints CLI11's message and exits 1.
@@ -72,6 +77,10 @@ Options parse(int argc, char** argv) {
   app.add_option("--threads", o.threads, "threads (default: all cores)")
       ->check(CLI::Range(0, 1 << 16));
   app.add_flag("--preview", o.preview, "render the test image with say's --preview");
+  auto* adaptive = app.add_flag("--adaptive", o.adaptive,
+                                "render the test image with adaptive sampling ([image] adaptive)");
+  app.add_flag("--uniform", o.uniform, "render the test image without adaptive sampling")
+      ->excludes(adaptive);
   app.add_option("--diff", o.diff, "write |test - reference| x 8 as this PNG");
   try {
     app.parse(argc, argv);
@@ -129,7 +138,10 @@ int run(const Options& o) {
   ov.threads = o.threads;
   ov.transparentBackground = true;
   ov.preview = o.preview;
+  if (o.adaptive) scene.adaptive = true;
+  if (o.uniform) scene.adaptive = false;
   render::Scene refScene = scene;
+  refScene.adaptive = false;  // the reference: the full pattern everywhere
   render::applyOverrides(scene, ov);
   ov.spp = o.refSpp;
   ov.preview = false;
@@ -142,6 +154,7 @@ int run(const Options& o) {
   const double t0 = cpuSeconds();
   renderer.render(test);
   const double testCpu = cpuSeconds() - t0;
+  const double oneSample = renderer.oneSampleShare();
   renderer.setScene(refScene);
   const double t1 = cpuSeconds();
   renderer.render(ref);
@@ -172,8 +185,11 @@ int run(const Options& o) {
   std::printf("scene %s  %dx%d  frame %s\n",
               scene.source.empty() ? "(default)" : scene.source.c_str(), scene.width, scene.height,
               script ? (o.text + " #" + std::to_string(o.frame)).c_str() : "rest pose");
-  std::printf("test %d spp%s: %.1f ms CPU   reference %d spp: %.1f ms CPU\n", scene.spp,
-              o.preview ? " (preview)" : "", 1000.0 * testCpu, refScene.spp, 1000.0 * refCpu);
+  const bool adaptiveTest = scene.adaptive && scene.spp > 1;
+  std::printf("test %d spp%s%s: %.1f ms CPU   reference %d spp: %.1f ms CPU\n", scene.spp,
+              o.preview ? " (preview)" : "", adaptiveTest ? " adaptive" : "", 1000.0 * testCpu,
+              refScene.spp, 1000.0 * refCpu);
+  if (adaptiveTest) std::printf("pixels with one sample: %.1f %%\n", 100.0 * oneSample);
   std::printf("face region %lld pixels   PSNR %.2f dB\n", n / 3, psnr);
   if (!o.diff.empty()) output::writeImage(o.diff, diff, output::WriteOptions{});
   return 0;

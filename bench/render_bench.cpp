@@ -371,7 +371,7 @@ BENCHMARK(BM_BundledFaceSkin)
 // fibres' curves), the BVHs (the skin's refit in the shading and occlusion scenes, the
 // fibres' rebuild), the per-vertex ambient occlusion, the tiles (camera rays, shading,
 // shadow and penumbra rays) and the PNG (level 1). Counters: ms per frame of each stage.
-// Args: width, height, fibres (0: [fibres] enabled = false).
+// Args: width, height, fibres (0: [fibres] enabled = false), adaptive sampling (1: on).
 void BM_BundledFaceStages(benchmark::State& state) {
   const face::Face& f = bundledFace();
   render::Scene s =
@@ -391,6 +391,12 @@ void BM_BundledFaceStages(benchmark::State& state) {
     render::AmbientOcclusion ao;
     render::TileRenderer tiles;
     const render::Integrator integrator(s, g, patterns);
+    // A = 1: adaptive sampling (adaptive.h), a first pass of one centred sample.
+    const bool adaptive = state.range(3) != 0;
+    render::SamplePatterns centrePatterns;
+    centrePatterns.prepare(1);
+    const render::Integrator centre(s, g, centrePatterns, true);
+    double oneSample = 0.0;
     core::Image img;
     img.resize(s.width, s.height);
     auto cpu = [] {
@@ -411,7 +417,8 @@ void BM_BundledFaceStages(benchmark::State& state) {
       ao.invalidate();
       ao.update(g, patterns, s.ambient.occlusionMm, rest, p);
       t[3] = cpu();
-      tiles.render(s, patterns, integrator, img);
+      tiles.render(s, patterns, integrator, img, {}, adaptive ? &centre : nullptr, &g);
+      if (timed) oneSample += static_cast<double>(tiles.oneSamplePixels());
       t[4] = cpu();
       output::writeImage(dir / "stage.png", img, o);
       t[5] = cpu();
@@ -424,14 +431,22 @@ void BM_BundledFaceStages(benchmark::State& state) {
     for (std::size_t i = 0; i < 5; ++i)
       state.counters[names[i]] =
           benchmark::Counter(1e3 * total[i], benchmark::Counter::kAvgIterations);
+    if (adaptive)
+      state.counters["one_sample_pct"] = benchmark::Counter(
+          100.0 * oneSample / (static_cast<double>(s.width) * s.height),
+          benchmark::Counter::kAvgIterations);
   });
   fs::remove_all(dir);
 }
 BENCHMARK(BM_BundledFaceStages)
-    ->Args({640, 480, 1})
-    ->Args({640, 480, 0})
-    ->Args({1920, 1080, 1})
-    ->Args({1920, 1080, 0})
+    ->Args({640, 480, 1, 0})
+    ->Args({640, 480, 1, 1})
+    ->Args({640, 480, 0, 0})
+    ->Args({640, 480, 0, 1})
+    ->Args({1920, 1080, 1, 0})
+    ->Args({1920, 1080, 1, 1})
+    ->Args({1920, 1080, 0, 0})
+    ->Args({1920, 1080, 0, 1})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

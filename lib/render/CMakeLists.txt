@@ -1,4 +1,5 @@
 add_library(faceanim_render STATIC
+  adaptive.cpp
   brdf.cpp
   camera.cpp
   device.cpp
@@ -33,7 +34,7 @@ target_link_libraries(faceanim_render_test PRIVATE faceanim_render faceanim_test
 # The tracing loop: -O3 and no errno from sqrt (its result is IEEE-exact either way), so
 # sqrtss needs no branch to libm. Neither changes a bit of the output (no fast-math, no
 # FMA contraction on x86-64's SSE2 baseline); checked against a build without them.
-set_source_files_properties(brdf.cpp geometry.cpp hair.cpp integrator.cpp lights.cpp occlusion.cpp
+set_source_files_properties(adaptive.cpp brdf.cpp geometry.cpp hair.cpp integrator.cpp lights.cpp occlusion.cpp
   renderer.cpp sampling.cpp tiles.cpp PROPERTIES
   COMPILE_OPTIONS "$<$<CONFIG:RelWithDebInfo,Release>:-O3>;-fno-math-errno")
 

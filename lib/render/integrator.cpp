@@ -46,13 +46,16 @@ void TileScratch::reset(std::size_t count) {
   exitPending.clear();
   exitSample.clear();
   exitDist.clear();
+  pixelCell.clear();
 }
 
-Integrator::Integrator(const Scene& scene, const FaceGeometry& geometry, const SamplePatterns& patterns)
+Integrator::Integrator(const Scene& scene, const FaceGeometry& geometry, const SamplePatterns& patterns,
+                       bool centreShaded)
     : scene_(scene),
       geometry_(geometry),
       patterns_(patterns),
-      spp_(static_cast<std::uint32_t>(scene.spp)),
+      spp_(patterns.spp()),
+      centreShaded_(centreShaded),
       lights_(prepareLights(scene.lights)) {
   pixelAngle_ = 2.0f * std::tan(0.5f * glm::radians(scene.camera.fovDeg)) /
                 static_cast<float>(std::max(1, scene.height));
@@ -214,7 +217,7 @@ void Integrator::shadePixel(TileScratch& s, std::size_t first, std::uint32_t see
       coherent = false;
     }
   }
-  if (coherent && spp_ > 1) {
+  if (coherent && (spp_ > 1 || centreShaded_)) {
     shadeSamples(s, first, 0, spp_, meanPoint(s, first), seed, rot0);
     return;
   }
@@ -406,13 +409,17 @@ void Integrator::refinePenumbrae(TileScratch& s) const {
         static_cast<std::uint8_t>(s.shadowRays[r].tfar >= 0.0f ? 1U : 2U);
   }
   // A penumbra pixel and its neighbours within the tile (a wide penumbra leaves some
-  // pixels whose few rays happen to agree): refined.
+  // pixels whose few rays happen to agree): refined. The tile's cells, when its pixels
+  // are some of the tile's only (pixelCell).
   const auto w = static_cast<std::size_t>(s.tileWidth);
-  const std::size_t h = pixels / w;
-  s.lightRefine.assign(pixels * nl, 0);
+  const bool mapped = !s.pixelCell.empty();
+  const std::size_t cells = mapped ? w * static_cast<std::size_t>(s.tileHeight) : pixels;
+  const std::size_t h = cells / w;
+  auto cellOf = [&](std::size_t p) -> std::size_t { return mapped ? s.pixelCell[p] : p; };
+  s.lightRefine.assign(cells * nl, 0);
   for (std::size_t p = 0; p < pixels; ++p) {
-    const std::size_t px = p % w;
-    const std::size_t py = p / w;
+    const std::size_t px = cellOf(p) % w;
+    const std::size_t py = cellOf(p) / w;
     for (std::size_t l = 0; l < nl; ++l) {
       if (s.lightSeen[p * nl + l] != 3U) continue;
       for (std::size_t y = py > 0 ? py - 1 : 0; y <= std::min(py + 1, h - 1); ++y) {
@@ -427,7 +434,7 @@ void Integrator::refinePenumbrae(TileScratch& s) const {
     if (li < 0) continue;
     const std::uint32_t pixel = s.pendingSample[r] / spp_;
     const auto l = static_cast<std::size_t>(li);
-    if (!s.lightRefine[pixel * nl + l]) continue;
+    if (!s.lightRefine[cellOf(pixel) * nl + l]) continue;
     const std::uint32_t seed = s.pixelSeeds[pixel];
     const std::uint32_t rot0 = s.pixelRotations[pixel];
     const RTCRay& ray = s.shadowRays[r];

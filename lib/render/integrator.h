@@ -56,6 +56,10 @@ struct TileScratch {
   std::vector<std::uint8_t> lightSeen;    ///< per pixel and light: shadow rays lit (1), dark (2)
   std::vector<std::uint8_t> lightRefine;  ///< per pixel and light: refine its penumbra
   int tileWidth = 0;                      ///< pixels per row of the tile
+  /// Per pixel, its cell in the tile's grid of tileWidth × tileHeight when the pixels
+  /// are some of the tile's only (adaptive.h); empty: pixel p is cell p.
+  std::vector<std::uint32_t> pixelCell;
+  int tileHeight = 0;  ///< rows of the tile's grid, when pixelCell is given
   std::vector<RTCRayHit> exitRays;  ///< shadow rays that start into their surface
   std::vector<glm::vec3> exitPending;
   std::vector<std::uint32_t> exitSample;
@@ -73,7 +77,11 @@ struct TileScratch {
 /// (prepared for scene.spp), which must outlive it.
 class Integrator {
  public:
-  Integrator(const Scene& scene, const FaceGeometry& geometry, const SamplePatterns& patterns);
+  /// `centreShaded`: with one sample per pixel, a coherent sample is shaded as a
+  /// pixel's samples are (each light at its centre, the shadow ray to its light
+  /// sample) instead of at its light sample: adaptive sampling's smooth pixels.
+  Integrator(const Scene& scene, const FaceGeometry& geometry, const SamplePatterns& patterns,
+             bool centreShaded = false);
 
   /// Traces the camera rays of `s` to their closest hits.
   void intersectCamera(TileScratch& s) const;
@@ -143,6 +151,7 @@ class Integrator {
   const FaceGeometry& geometry_;
   const SamplePatterns& patterns_;
   std::uint32_t spp_;
+  bool centreShaded_ = false;
   float pixelAngle_ = 0.0f;  ///< a pixel's height over its distance (the camera's)
   std::vector<PreparedLight> lights_;
   std::array<ShadeConstants, static_cast<std::size_t>(face::Material::kCount)> constants_{};

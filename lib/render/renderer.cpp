@@ -23,6 +23,7 @@ struct Renderer::Impl {
   std::unique_ptr<FaceGeometry> geometry;
   AmbientOcclusion occlusion;
   SamplePatterns patterns;
+  SamplePatterns centrePatterns;  ///< adaptive sampling's first pass: one sample
   TileRenderer tiles;
   int subdivisionLevels = 0;  ///< the geometry's skin subdivision
   deform::Pose pose;          ///< the current pose, for a geometry rebuilt by setScene
@@ -94,14 +95,25 @@ bool Renderer::render(Image& out, const std::function<bool()>& cancelled) {
   }
   impl_->patterns.prepare(scene_.spp);
   const Integrator integrator(scene_, *impl_->geometry, impl_->patterns);
+  // Adaptive: one centred sample per pixel first, the full pattern where needed.
+  const bool adaptive = scene_.adaptive && scene_.spp > 1;
+  if (adaptive) impl_->centrePatterns.prepare(1);
+  std::optional<Integrator> centre;
+  if (adaptive) centre.emplace(scene_, *impl_->geometry, impl_->centrePatterns, true);
   bool complete = false;
   impl_->arenaFor(scene_.threads).execute([&] {
     impl_->occlusion.update(*impl_->geometry, impl_->patterns, scene_.ambient.occlusionMm,
                             impl_->rest, impl_->pose);
-    complete = impl_->tiles.render(scene_, impl_->patterns, integrator, out, cancelled);
+    complete = impl_->tiles.render(scene_, impl_->patterns, integrator, out, cancelled,
+                                   centre ? &*centre : nullptr, impl_->geometry.get());
   });
   Device::get().check("tracing rays");
   return complete;
+}
+
+double Renderer::oneSampleShare() const {
+  const double pixels = static_cast<double>(scene_.width) * static_cast<double>(scene_.height);
+  return pixels > 0.0 ? static_cast<double>(impl_->tiles.oneSamplePixels()) / pixels : 0.0;
 }
 
 Image Renderer::render(const deform::Pose& pose) {

@@ -51,6 +51,10 @@ class Renderer {
   /// tile was rendered, with the same bits as render(out).
   bool render(Image& out, const std::function<bool()>& cancelled);
 
+  /// The share of the last frame's pixels that kept one sample ([image] adaptive), 0
+  /// when it was not rendered adaptively.
+  double oneSampleShare() const;
+
   /// setPose(pose), then render into a new image.
   Image render(const deform::Pose& pose);
 

@@ -113,6 +113,7 @@ Scene parseSceneOver(Scene scene, std::string_view text, const std::string& sour
     t->read("width", scene.width, {1, kMaxImageSide});
     t->read("height", scene.height, {1, kMaxImageSide});
     t->read("samples", scene.spp, {1, kMaxSpp});
+    t->read("adaptive", scene.adaptive);
     t->finish();
   }
 

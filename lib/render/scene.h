@@ -129,6 +129,9 @@ struct Scene {
   int width = 640;
   int height = 480;
   int spp = 4;      ///< samples per pixel
+  /// Adaptive sampling: one centred sample where the image is smooth, spp elsewhere
+  /// (adaptive.h); false: spp everywhere.
+  bool adaptive = false;
   int threads = 0;  ///< 0 = all cores; set only from the command line (Overrides)
   std::vector<Light> lights;
   Ambient ambient;

@@ -7,16 +7,28 @@
 #include <atomic>
 #include <limits>
 
+#include "render/adaptive.h"
 #include "render/device.h"
 
 namespace faceanim::render {
 
+TileRenderer::TileRenderer() = default;
+TileRenderer::~TileRenderer() = default;
+
 bool TileRenderer::render(const Scene& scene, const SamplePatterns& patterns,
                           const Integrator& integrator, core::Image& out,
-                          const std::function<bool()>& cancelled) {
+                          const std::function<bool()>& cancelled, const Integrator* centre,
+                          const FaceGeometry* geometry) {
   const CameraRays cam(scene.camera, scene.width, scene.height);
   const int tilesX = (scene.width + kTileSize - 1) / kTileSize;
   const int tilesY = (scene.height + kTileSize - 1) / kTileSize;
+  oneSample_ = 0;
+  if (centre && geometry) {
+    if (!adaptive_) adaptive_ = std::make_unique<AdaptiveRenderer>();
+    const bool complete = adaptive_->render(scene, patterns, integrator, *centre, *geometry, out, cancelled);
+    oneSample_ = adaptive_->oneSamplePixels();
+    return complete;
+  }
   std::atomic<bool> stopped{false};
   tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1),
                     [&](const tbb::blocked_range<int>& r) {
