@@ -432,9 +432,9 @@ void BM_BundledFaceStages(benchmark::State& state) {
       state.counters[names[i]] =
           benchmark::Counter(1e3 * total[i], benchmark::Counter::kAvgIterations);
     if (adaptive)
-      state.counters["one_sample_pct"] = benchmark::Counter(
-          100.0 * oneSample / (static_cast<double>(s.width) * s.height),
-          benchmark::Counter::kAvgIterations);
+      state.counters["one_sample_pct"] =
+          benchmark::Counter(100.0 * oneSample / (static_cast<double>(s.width) * s.height),
+                             benchmark::Counter::kAvgIterations);
   });
   fs::remove_all(dir);
 }

@@ -20,6 +20,7 @@ target_link_libraries(faceanim_render
   PRIVATE faceanim_options tomlplusplus::tomlplusplus fmt::fmt)
 
 faceanim_add_test(faceanim_render_test
+  adaptive_test.cpp
   camera_test.cpp
   renderer_test.cpp
   scene_test.cpp

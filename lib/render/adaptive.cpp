@@ -81,29 +81,28 @@ bool AdaptiveRenderer::render(const Scene& scene, const SamplePatterns& patterns
   std::atomic<bool> stopped{false};
   std::atomic<std::size_t> oneSample{0};
   auto pass = [&](int which) {
-    tbb::parallel_for(tbb::blocked_range<int>(0, tilesX * tilesY, 1),
-                      [&](const tbb::blocked_range<int>& r) {
-                        for (int t = r.begin(); t != r.end(); ++t) {
-                          if (stopped.load(std::memory_order_relaxed)) return;
-                          if (cancelled && cancelled()) {
-                            stopped.store(true, std::memory_order_relaxed);
-                            return;
-                          }
-                          const int x0 = (t % tilesX) * kTileSize;
-                          const int y0 = (t / tilesX) * kTileSize;
-                          const int x1 = std::min(x0 + kTileSize, width_);
-                          const int y1 = std::min(y0 + kTileSize, height_);
-                          if (which == 0) {
-                            firstRays(scene, cam, centre, geometry, x0, y0, x1, y1);
-                          } else if (which == 1) {
-                            firstShading(scene, cam, centre, x0, y0, x1, y1);
-                          } else {
-                            oneSample.fetch_add(
-                                finish(scene, cam, patterns, full, x0, y0, x1, y1, out),
-                                std::memory_order_relaxed);
-                          }
-                        }
-                      });
+    tbb::parallel_for(
+        tbb::blocked_range<int>(0, tilesX * tilesY, 1), [&](const tbb::blocked_range<int>& r) {
+          for (int t = r.begin(); t != r.end(); ++t) {
+            if (stopped.load(std::memory_order_relaxed)) return;
+            if (cancelled && cancelled()) {
+              stopped.store(true, std::memory_order_relaxed);
+              return;
+            }
+            const int x0 = (t % tilesX) * kTileSize;
+            const int y0 = (t / tilesX) * kTileSize;
+            const int x1 = std::min(x0 + kTileSize, width_);
+            const int y1 = std::min(y0 + kTileSize, height_);
+            if (which == 0) {
+              firstRays(cam, geometry, x0, y0, x1, y1);
+            } else if (which == 1) {
+              firstShading(cam, centre, x0, y0, x1, y1);
+            } else {
+              oneSample.fetch_add(finish(scene, cam, patterns, full, x0, y0, x1, y1, out),
+                                  std::memory_order_relaxed);
+            }
+          }
+        });
   };
   for (int which = 0; which < 3 && !stopped.load(); ++which) pass(which);
   oneSample_ = oneSample.load();
@@ -114,11 +113,8 @@ bool AdaptiveRenderer::render(const Scene& scene, const SamplePatterns& patterns
 /// closest hit is found without the fibres (the occlusion's scene: the same parts under
 /// the same ids), and one any-hit ray with the fibres up to it tells whether a fibre
 /// lies in front: far cheaper than the closest hit among the hair's overlapping fibres.
-void AdaptiveRenderer::firstRays(const Scene& scene, const CameraRays& cam,
-                                 const Integrator& centre, const FaceGeometry& geometry, int x0,
+void AdaptiveRenderer::firstRays(const CameraRays& cam, const FaceGeometry& geometry, int x0,
                                  int y0, int x1, int y1) {
-  (void)scene;
-  (void)centre;
   Scratch& sc = scratch_.local();
   TileScratch& s = sc.tile;
   const auto n = static_cast<std::size_t>(x1 - x0) * static_cast<std::size_t>(y1 - y0);
@@ -142,10 +138,9 @@ void AdaptiveRenderer::firstRays(const Scene& scene, const CameraRays& cam,
     for (std::size_t j = 0; j < n; ++j) {
       const RTCRay& r = s.rays[j].ray;
       const bool hit = s.rays[j].hit.geomID != kInvalidId;
-      s.shadowRays[j] = makeRay(glm::vec3(r.org_x, r.org_y, r.org_z),
-                                glm::vec3(r.dir_x, r.dir_y, r.dir_z),
-                                hit ? std::max(r.tfar - kFibreInFrontMm, 0.0f) : r.tfar,
-                                static_cast<unsigned>(j));
+      s.shadowRays[j] = makeRay(
+          glm::vec3(r.org_x, r.org_y, r.org_z), glm::vec3(r.dir_x, r.dir_y, r.dir_z),
+          hit ? std::max(r.tfar - kFibreInFrontMm, 0.0f) : r.tfar, static_cast<unsigned>(j));
     }
     RTCIntersectContext octx;
     rtcInitIntersectContext(&octx);
@@ -166,9 +161,8 @@ void AdaptiveRenderer::firstRays(const Scene& scene, const CameraRays& cam,
 
 /// Pass 2: which of the tile's pixels are edged, and the one sample of each that a pixel
 /// without an edge compares with, shaded.
-void AdaptiveRenderer::firstShading(const Scene& scene, const CameraRays& cam,
-                                    const Integrator& centre, int x0, int y0, int x1, int y1) {
-  (void)scene;
+void AdaptiveRenderer::firstShading(const CameraRays& cam, const Integrator& centre, int x0, int y0,
+                                    int x1, int y1) {
   // Pass 1's results only: the same for every tile that asks.
   auto at = [&](int x, int y) {
     return static_cast<std::size_t>(y) * static_cast<std::size_t>(width_) +
@@ -211,8 +205,9 @@ void AdaptiveRenderer::firstShading(const Scene& scene, const CameraRays& cam,
       s.pixelRotations.push_back(SamplePatterns::pixelRotation(x, y));
       // Traced again (cheaper than keeping every pixel's hit): the same ray, the same hit.
       const Ray r = cam.ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
-      s.rays[i] = makeRayHit(r.origin, r.direction, needed ? std::numeric_limits<float>::infinity() : 0.0f,
-                             static_cast<unsigned>(i));
+      s.rays[i] =
+          makeRayHit(r.origin, r.direction, needed ? std::numeric_limits<float>::infinity() : 0.0f,
+                     static_cast<unsigned>(i));
       if (!needed) s.rays[i].ray.tnear = 1.0f;  // tnear > tfar: Embree skips it
     }
   }
@@ -246,8 +241,8 @@ void AdaptiveRenderer::firstShading(const Scene& scene, const CameraRays& cam,
 /// Pass 3: the tile's pixels that get the full pattern, rendered; the rest written from
 /// their one sample.
 std::size_t AdaptiveRenderer::finish(const Scene& scene, const CameraRays& cam,
-                                     const SamplePatterns& patterns, const Integrator& full,
-                                     int x0, int y0, int x1, int y1, core::Image& out) {
+                                     const SamplePatterns& patterns, const Integrator& full, int x0,
+                                     int y0, int x1, int y1, core::Image& out) {
   Scratch& sc = scratch_.local();
   TileScratch& s = sc.tile;
   auto at = [&](int x, int y) {

@@ -9,9 +9,8 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
-#include <vector>
-
 #include <glm/vec3.hpp>
+#include <vector>
 
 #include "core/image.h"
 #include "render/camera.h"
@@ -64,10 +63,10 @@ class AdaptiveRenderer {
     std::vector<glm::vec3> perceived;
   };
 
-  void firstRays(const Scene& scene, const CameraRays& cam, const Integrator& centre,
-                 const FaceGeometry& geometry, int x0, int y0, int x1, int y1);
-  void firstShading(const Scene& scene, const CameraRays& cam, const Integrator& centre, int x0,
-                    int y0, int x1, int y1);
+  void firstRays(const CameraRays& cam, const FaceGeometry& geometry, int x0, int y0, int x1,
+                 int y1);
+  void firstShading(const CameraRays& cam, const Integrator& centre, int x0, int y0, int x1,
+                    int y1);
   std::size_t finish(const Scene& scene, const CameraRays& cam, const SamplePatterns& patterns,
                      const Integrator& full, int x0, int y0, int x1, int y1, core::Image& out);
 

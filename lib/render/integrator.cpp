@@ -49,8 +49,8 @@ void TileScratch::reset(std::size_t count) {
   pixelCell.clear();
 }
 
-Integrator::Integrator(const Scene& scene, const FaceGeometry& geometry, const SamplePatterns& patterns,
-                       bool centreShaded)
+Integrator::Integrator(const Scene& scene, const FaceGeometry& geometry,
+                       const SamplePatterns& patterns, bool centreShaded)
     : scene_(scene),
       geometry_(geometry),
       patterns_(patterns),

@@ -59,7 +59,7 @@ struct TileScratch {
   /// Per pixel, its cell in the tile's grid of tileWidth × tileHeight when the pixels
   /// are some of the tile's only (adaptive.h); empty: pixel p is cell p.
   std::vector<std::uint32_t> pixelCell;
-  int tileHeight = 0;  ///< rows of the tile's grid, when pixelCell is given
+  int tileHeight = 0;               ///< rows of the tile's grid, when pixelCell is given
   std::vector<RTCRayHit> exitRays;  ///< shadow rays that start into their surface
   std::vector<glm::vec3> exitPending;
   std::vector<std::uint32_t> exitSample;

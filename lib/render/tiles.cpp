@@ -25,7 +25,8 @@ bool TileRenderer::render(const Scene& scene, const SamplePatterns& patterns,
   oneSample_ = 0;
   if (centre && geometry) {
     if (!adaptive_) adaptive_ = std::make_unique<AdaptiveRenderer>();
-    const bool complete = adaptive_->render(scene, patterns, integrator, *centre, *geometry, out, cancelled);
+    const bool complete =
+        adaptive_->render(scene, patterns, integrator, *centre, *geometry, out, cancelled);
     oneSample_ = adaptive_->oneSamplePixels();
     return complete;
   }
