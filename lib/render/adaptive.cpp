@@ -47,18 +47,6 @@ bool contrasts(glm::vec3 a, glm::vec3 b) {
   return std::max(std::max(std::abs(d.x), std::abs(d.y)), std::abs(d.z)) > kAdaptiveContrast;
 }
 
-void writePixel(const Scene& scene, core::Image& out, int x, int y, glm::vec3 rgb, float alpha) {
-  if (!scene.background.transparent) {
-    rgb += scene.background.colour * (1.0f - alpha);
-    alpha = 1.0f;
-  }
-  float* px = out.at(x, y);
-  px[0] = rgb.x;
-  px[1] = rgb.y;
-  px[2] = rgb.z;
-  px[3] = alpha;
-}
-
 }  // namespace
 
 bool AdaptiveRenderer::render(const Scene& scene, const SamplePatterns& patterns,

@@ -12,6 +12,18 @@
 
 namespace faceanim::render {
 
+void writePixel(const Scene& scene, core::Image& out, int x, int y, glm::vec3 rgb, float alpha) {
+  if (!scene.background.transparent) {
+    rgb += scene.background.colour * (1.0f - alpha);
+    alpha = 1.0f;
+  }
+  float* px = out.at(x, y);
+  px[0] = rgb.x;
+  px[1] = rgb.y;
+  px[2] = rgb.z;
+  px[3] = alpha;
+}
+
 TileRenderer::TileRenderer() = default;
 TileRenderer::~TileRenderer() = default;
 
@@ -98,17 +110,7 @@ void TileRenderer::renderTile(const Scene& scene, const CameraRays& cam, const S
         sum += s.colour[i];
         ++hits;
       }
-      float alpha = static_cast<float>(hits) * inv;
-      glm::vec3 rgb = sum * inv;
-      if (!scene.background.transparent) {
-        rgb += scene.background.colour * (1.0f - alpha);
-        alpha = 1.0f;
-      }
-      float* px = out.at(x, y);
-      px[0] = rgb.x;
-      px[1] = rgb.y;
-      px[2] = rgb.z;
-      px[3] = alpha;
+      writePixel(scene, out, x, y, sum * inv, static_cast<float>(hits) * inv);
     }
   }
 }

@@ -22,6 +22,10 @@ constexpr int kTileSize = 16;
 class AdaptiveRenderer;
 
 /// Renders frames tile by tile; keeps each thread's scratch buffers between frames.
+/// Stores a pixel's colour and coverage at (x, y) of `out`: over the scene's background
+/// colour (alpha 1) unless the background is transparent (premultiplied rgb, alpha kept).
+void writePixel(const Scene& scene, core::Image& out, int x, int y, glm::vec3 rgb, float alpha);
+
 class TileRenderer {
  public:
   TileRenderer();
