@@ -124,6 +124,89 @@ std::vector<std::vector<std::uint8_t>> nearMovement(
   return near;
 }
 
+namespace {
+
+/// The part's vertex normals, of unit length (zero where a normal is zero).
+std::vector<glm::vec3> unitNormals(const Part& part) {
+  std::vector<glm::vec3> out(part.normals.size());
+  for (std::size_t v = 0; v < out.size(); ++v) {
+    const float len = glm::length(part.normals[v]);
+    out[v] = len > 0.0f ? part.normals[v] / len : glm::vec3(0.0f);
+  }
+  return out;
+}
+
+}  // namespace
+
+VertexRings vertexRings(std::size_t vertexCount, std::span<const glm::uvec3> triangles) {
+  // Every directed edge, sorted and deduplicated: the rows in order.
+  std::vector<std::uint64_t> edges;
+  edges.reserve(triangles.size() * 6);
+  auto add = [&](std::uint32_t a, std::uint32_t b) {
+    if (a == b || a >= vertexCount || b >= vertexCount) return;
+    edges.push_back((static_cast<std::uint64_t>(a) << 32U) | b);
+    edges.push_back((static_cast<std::uint64_t>(b) << 32U) | a);
+  };
+  for (const glm::uvec3& t : triangles) {
+    add(t.x, t.y);
+    add(t.y, t.z);
+    add(t.z, t.x);
+  }
+  std::sort(edges.begin(), edges.end());
+  edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+  VertexRings r;
+  r.start.assign(vertexCount + 1, 0);
+  r.neighbours.reserve(edges.size());
+  for (const std::uint64_t e : edges) {
+    ++r.start[(e >> 32U) + 1];
+    r.neighbours.push_back(static_cast<std::uint32_t>(e & 0xffffffffU));
+  }
+  for (std::size_t v = 0; v < vertexCount; ++v) r.start[v + 1] += r.start[v];
+  return r;
+}
+
+void smoothOverRings(const VertexRings& rings, const glm::vec3* positions,
+                     std::span<const glm::vec3> normals, std::vector<float>& open) {
+  const std::size_t n = open.size();
+  if (rings.start.size() != n + 1 || normals.size() != n) return;
+  // The weights depend on the geometry only: once for every pass.
+  std::vector<float> weights(rings.neighbours.size());
+  std::vector<float> self(n, 0.0f);
+  for (std::size_t v = 0; v < n; ++v) {
+    const std::uint32_t b = rings.start[v];
+    const std::uint32_t e = rings.start[v + 1];
+    if (b == e) continue;
+    float meanLen = 0.0f;
+    for (std::uint32_t k = b; k < e; ++k) {
+      meanLen += glm::length(positions[rings.neighbours[k]] - positions[v]);
+    }
+    meanLen /= static_cast<float>(e - b);
+    const float minLen = std::max(0.25f * meanLen, 1e-6f);
+    float sum = 0.0f;
+    for (std::uint32_t k = b; k < e; ++k) {
+      const std::uint32_t j = rings.neighbours[k];
+      const float facing = std::max(0.0f, glm::dot(normals[v], normals[j]));
+      const float len = std::max(glm::length(positions[j] - positions[v]), minLen);
+      weights[k] = facing / len;
+      sum += weights[k];
+    }
+    self[v] = sum / static_cast<float>(e - b);
+  }
+  std::vector<float> next(n);
+  for (int pass = 0; pass < kOcclusionSmoothingPasses; ++pass) {
+    for (std::size_t v = 0; v < n; ++v) {
+      float total = self[v];
+      float acc = self[v] * open[v];
+      for (std::uint32_t k = rings.start[v]; k < rings.start[v + 1]; ++k) {
+        acc += weights[k] * open[rings.neighbours[k]];
+        total += weights[k];
+      }
+      next[v] = total > 0.0f ? acc / total : open[v];
+    }
+    open.swap(next);
+  }
+}
+
 AmbientOcclusion::AmbientOcclusion() {
   for (std::uint32_t k = 0; k < kRays; ++k) {
     const glm::vec2 d = concentricDisc(cmj(k, kRays, hash32(kSceneSeed ^ 0xa0U)));
@@ -189,11 +272,13 @@ void AmbientOcclusion::traceRest(FaceGeometry& geometry, const SamplePatterns& p
     if (!part.occludable) continue;
     std::vector<std::uint32_t> all(part.mesh->positions.size());
     std::iota(all.begin(), all.end(), 0U);
+    r.rings = vertexRings(all.size(), part.mesh->triangles);
     r.open.resize(all.size());
     trace(geometry.occlusionScene(), part, all, patterns, distanceMm, r.open);
     if (fibres != nullptr) {
       r.fibresOpen.resize(all.size());
       trace(fibres, part, all, patterns, distanceMm, r.fibresOpen);
+      smoothOverRings(r.rings, part.positions, unitNormals(part), r.fibresOpen);
     }
   }
   geometry.setPose(current);
@@ -239,6 +324,7 @@ void AmbientOcclusion::update(FaceGeometry& geometry, const SamplePatterns& patt
     }
     trace(geometry.occlusionScene(), part, retrace, patterns, distanceMm, open);
     traced_ += retrace.size();
+    smoothOverRings(r.rings, part.positions, unitNormals(part), open);
     if (!r.fibresOpen.empty()) {
       for (std::size_t v = 0; v < open.size(); ++v) open[v] *= r.fibresOpen[v];
     }

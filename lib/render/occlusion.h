@@ -27,9 +27,34 @@
 
 namespace faceanim::render {
 
+/// Each vertex's neighbours over its mesh's edges: those of vertex v are
+/// neighbours[start[v]] … neighbours[start[v + 1] - 1], ascending and without repeats.
+struct VertexRings {
+  std::vector<std::uint32_t> start;       ///< vertexCount + 1 offsets
+  std::vector<std::uint32_t> neighbours;  ///< every edge twice, once from each end
+};
+
+/// The one-rings of `vertexCount` vertices joined by `triangles`.
+VertexRings vertexRings(std::size_t vertexCount, std::span<const glm::uvec3> triangles);
+
+/// How many times smoothOverRings averages: a value spreads at most this many edges.
+inline constexpr int kOcclusionSmoothingPasses = 2;
+
+/// Smooths the per-vertex occlusion `open` over the one-rings `rings` of vertices at
+/// `positions` with unit-or-zero `normals`, kOcclusionSmoothingPasses times: each pass sets a
+/// vertex to the weighted mean of itself and its neighbours, a neighbour j of i weighing
+/// max(0, n_i·n_j) / max(|p_i − p_j|, ¼ of i's mean edge length) (nearer and facing the
+/// same way counts more; across a fold of 90° or more, nothing) and i itself the mean of
+/// its neighbours' weights. Removes the vertex-to-vertex noise of kRays rays; a contact
+/// shadow keeps its place and spreads by at most kOcclusionSmoothingPasses edges. The
+/// result depends only on the inputs (fixed order, no threads).
+void smoothOverRings(const VertexRings& rings, const glm::vec3* positions,
+                     std::span<const glm::vec3> normals, std::vector<float>& open);
+
 /// Per-vertex ambient occlusion: the fraction of kRays cosine-distributed rays that
-/// travel a distance unblocked. Each vertex's rays are fixed (a hash of its index turns
-/// the pattern), so the result does not depend on threads.
+/// travel a distance unblocked, smoothed over each vertex's one-ring (smoothOverRings).
+/// Each vertex's rays are fixed (a hash of its index turns the pattern), so the result
+/// does not depend on threads.
 class AmbientOcclusion {
  public:
   static constexpr std::uint32_t kRays = 8;
@@ -63,8 +88,9 @@ class AmbientOcclusion {
  private:
   struct RestPart {
     std::vector<glm::vec3> headPositions;  ///< every vertex in the head's frame
-    std::vector<float> open;               ///< occludable: the skin, teeth and eyes' term
-    std::vector<float> fibresOpen;         ///< occludable, with fibres: the fibres' term
+    std::vector<float> open;               ///< occludable: the skin, teeth and eyes' term, raw
+    std::vector<float> fibresOpen;         ///< occludable, with fibres: the fibres' term, smoothed
+    VertexRings rings;                     ///< occludable: each vertex's one-ring
   };
 
   void traceRest(FaceGeometry& geometry, const SamplePatterns& patterns, float distanceMm,

@@ -1,13 +1,16 @@
 // The per-vertex ambient occlusion: where it is retraced (nearMovement), that a frame's
 // occlusion does not depend on the frames rendered before it, that an occluder moved
-// away stops occluding, and that the fibres' term darkens the skin under them.
+// away stops occluding, that the fibres' term darkens the skin under them, and that
+// partly occluded skin is smooth (smoothOverRings) while a contact shadow stays put.
 
 #include "render/occlusion.h"
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <glm/gtc/matrix_transform.hpp>
+#include <iostream>
 
 #include "deform/normals.h"
 #include "render/renderer.h"
@@ -193,6 +196,127 @@ TEST(AmbientOcclusion, TheFibresDarkenTheSkinUnderThem) {
   };
   EXPECT_FLOAT_EQ(topAo(false), 1.0f);  // a ball's top sees the whole sky
   EXPECT_LT(topAo(true), 0.9f);
+}
+
+TEST(AmbientOcclusion, PartlyOccludedSkinIsSmooth) {
+  // The sphere under the slab is symmetric about the y axis: every vertex of one of its
+  // rings of latitude has the same true occlusion, so the spread of the values along a
+  // ring is the rays' noise alone, the speckle a viewer sees from vertex to vertex.
+  const face::Face f = sphereUnderSlab();
+  SamplePatterns patterns;
+  patterns.prepare(4);
+  const deform::Pose rest = deform::restPose(f);
+  FaceGeometry g(f, 0, false);
+  g.setPose(rest);
+  g.commit();
+  AmbientOcclusion ao;
+  ao.update(g, patterns, 25.0f, rest, rest);
+  const Part& skin = g.parts()[0];
+  constexpr int kSlices = 64;  // sphereUnderSlab's rings: vertex 1 + (ring − 1) · 64 + i
+  double spread = 0.0;
+  double ringMeanDrop = 0.0;
+  int rings = 0;
+  double previousMean = 0.0;
+  for (int ring = 1; ring < 16; ++ring) {
+    double sum = 0.0;
+    double sum2 = 0.0;
+    for (int i = 0; i < kSlices; ++i) {
+      const double a = skin.ao[static_cast<std::size_t>(1 + (ring - 1) * kSlices + i)];
+      sum += a;
+      sum2 += a * a;
+    }
+    const double mean = sum / kSlices;
+    if (ring > 1) ringMeanDrop = std::max(ringMeanDrop, previousMean - mean);
+    previousMean = mean;
+    if (mean < 0.05 || mean > 0.95) continue;  // not partly occluded
+    spread += std::sqrt(std::max(0.0, (sum2 / kSlices) - (mean * mean)));
+    ++rings;
+  }
+  ASSERT_GE(rings, 5);
+  spread /= rings;
+  std::cout << "mean standard deviation of the occlusion along " << rings
+            << " partly occluded rings: " << spread << "\n";
+  // Below a quarter of one ray's step (1/8): no vertex stands out from its ring.
+  EXPECT_LT(spread, 0.25 / AmbientOcclusion::kRays);
+  // The open sky grows from the top (under the slab) down to the equator, ring by ring.
+  EXPECT_LT(ringMeanDrop, 0.25 / AmbientOcclusion::kRays);
+  EXPECT_LT(skin.ao[0], 0.8f);  // the top stays in the slab's shadow
+}
+
+/// A flat strip of `columns` × 3 vertices 1 mm apart in the xy plane, facing +z.
+struct Strip {
+  std::vector<glm::vec3> positions;
+  std::vector<glm::vec3> normals;
+  std::vector<glm::uvec3> triangles;
+};
+Strip flatStrip(int columns) {
+  Strip s;
+  for (int c = 0; c < columns; ++c) {
+    for (int r = 0; r < 3; ++r) {
+      s.positions.push_back({static_cast<float>(c), static_cast<float>(r), 0.0f});
+      s.normals.push_back({0.0f, 0.0f, 1.0f});
+    }
+  }
+  for (int c = 0; c + 1 < columns; ++c) {
+    for (int r = 0; r + 1 < 3; ++r) {
+      const auto a = static_cast<std::uint32_t>((c * 3) + r);
+      s.triangles.push_back({a, a + 3, a + 4});
+      s.triangles.push_back({a, a + 4, a + 1});
+    }
+  }
+  return s;
+}
+
+TEST(SmoothOverRings, RingsAreEachVertexsNeighboursOnce) {
+  const Strip s = flatStrip(3);
+  const VertexRings r = vertexRings(s.positions.size(), s.triangles);
+  ASSERT_EQ(r.start.size(), s.positions.size() + 1);
+  // The middle vertex (column 1, row 1) touches all 6 around it, in ascending order.
+  const std::vector<std::uint32_t> middle(r.neighbours.begin() + r.start[4],
+                                          r.neighbours.begin() + r.start[5]);
+  EXPECT_EQ(middle, (std::vector<std::uint32_t>{0, 1, 3, 5, 7, 8}));
+  EXPECT_EQ(r.neighbours.size(), 2U * 16U);  // a 3 × 3 grid with its diagonals: 16 edges
+}
+
+TEST(SmoothOverRings, AContactShadowStaysInPlaceAndSpreadsOnlyThePassesEdges) {
+  // Columns 0–9 in shadow (0), 10–19 open (1): a sharp contact shadow's edge.
+  constexpr int kColumns = 20;
+  const Strip s = flatStrip(kColumns);
+  const VertexRings rings = vertexRings(s.positions.size(), s.triangles);
+  std::vector<float> open(s.positions.size());
+  for (std::size_t v = 0; v < open.size(); ++v) open[v] = v / 3 < 10 ? 0.0f : 1.0f;
+  const std::vector<float> before = open;
+  smoothOverRings(rings, s.positions.data(), s.normals, open);
+  for (std::size_t v = 0; v < open.size(); ++v) {
+    const int column = static_cast<int>(v / 3);
+    const int edges = column < 10 ? 9 - column : column - 10;  // to the other side
+    if (edges >= kOcclusionSmoothingPasses) {
+      EXPECT_EQ(open[v], before[v]) << "column " << column;
+    }
+    // The edge stays where it was: the last shaded column darker than half, the first
+    // open one lighter.
+    if (column == 9) {
+      EXPECT_LT(open[v], 0.5f);
+    }
+    if (column == 10) {
+      EXPECT_GT(open[v], 0.5f);
+    }
+  }
+}
+
+TEST(SmoothOverRings, NothingCrossesAFoldOfARightAngleOrMore) {
+  // Columns 0–9 face +z in shadow, 10–19 face +x open: a crease like the lips' edge.
+  Strip s = flatStrip(20);
+  const VertexRings rings = vertexRings(s.positions.size(), s.triangles);
+  std::vector<float> open(s.positions.size());
+  for (std::size_t v = 0; v < open.size(); ++v) {
+    const bool second = v / 3 >= 10;
+    open[v] = second ? 1.0f : 0.0f;
+    if (second) s.normals[v] = {1.0f, 0.0f, 0.0f};
+  }
+  const std::vector<float> before = open;
+  smoothOverRings(rings, s.positions.data(), s.normals, open);
+  EXPECT_EQ(open, before);
 }
 
 }  // namespace
