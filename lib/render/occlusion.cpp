@@ -172,37 +172,44 @@ void smoothOverRings(const VertexRings& rings, const glm::vec3* positions,
   // The weights depend on the geometry only: once for every pass.
   std::vector<float> weights(rings.neighbours.size());
   std::vector<float> self(n, 0.0f);
-  for (std::size_t v = 0; v < n; ++v) {
-    const std::uint32_t b = rings.start[v];
-    const std::uint32_t e = rings.start[v + 1];
-    if (b == e) continue;
-    float meanLen = 0.0f;
-    for (std::uint32_t k = b; k < e; ++k) {
-      meanLen += glm::length(positions[rings.neighbours[k]] - positions[v]);
+  // Each vertex reads only its inputs and writes only its own entries: the same bits on
+  // any number of threads.
+  constexpr std::size_t kGrain = 2048;
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& range) {
+    for (std::size_t v = range.begin(); v != range.end(); ++v) {
+      const std::uint32_t b = rings.start[v];
+      const std::uint32_t e = rings.start[v + 1];
+      if (b == e) continue;
+      float meanLen = 0.0f;
+      for (std::uint32_t k = b; k < e; ++k) {
+        meanLen += glm::length(positions[rings.neighbours[k]] - positions[v]);
+      }
+      meanLen /= static_cast<float>(e - b);
+      const float minLen = std::max(0.25f * meanLen, 1e-6f);
+      float sum = 0.0f;
+      for (std::uint32_t k = b; k < e; ++k) {
+        const std::uint32_t j = rings.neighbours[k];
+        const float facing = std::max(0.0f, glm::dot(normals[v], normals[j]));
+        const float len = std::max(glm::length(positions[j] - positions[v]), minLen);
+        weights[k] = facing / len;
+        sum += weights[k];
+      }
+      self[v] = sum / static_cast<float>(e - b);
     }
-    meanLen /= static_cast<float>(e - b);
-    const float minLen = std::max(0.25f * meanLen, 1e-6f);
-    float sum = 0.0f;
-    for (std::uint32_t k = b; k < e; ++k) {
-      const std::uint32_t j = rings.neighbours[k];
-      const float facing = std::max(0.0f, glm::dot(normals[v], normals[j]));
-      const float len = std::max(glm::length(positions[j] - positions[v]), minLen);
-      weights[k] = facing / len;
-      sum += weights[k];
-    }
-    self[v] = sum / static_cast<float>(e - b);
-  }
+  });
   std::vector<float> next(n);
   for (int pass = 0; pass < kOcclusionSmoothingPasses; ++pass) {
-    for (std::size_t v = 0; v < n; ++v) {
-      float total = self[v];
-      float acc = self[v] * open[v];
-      for (std::uint32_t k = rings.start[v]; k < rings.start[v + 1]; ++k) {
-        acc += weights[k] * open[rings.neighbours[k]];
-        total += weights[k];
+    tbb::parallel_for(tbb::blocked_range<std::size_t>(0, n, kGrain), [&](const auto& range) {
+      for (std::size_t v = range.begin(); v != range.end(); ++v) {
+        float total = self[v];
+        float acc = self[v] * open[v];
+        for (std::uint32_t k = rings.start[v]; k < rings.start[v + 1]; ++k) {
+          acc += weights[k] * open[rings.neighbours[k]];
+          total += weights[k];
+        }
+        next[v] = total > 0.0f ? acc / total : open[v];
       }
-      next[v] = total > 0.0f ? acc / total : open[v];
-    }
+    });
     open.swap(next);
   }
 }

@@ -47,7 +47,7 @@ inline constexpr int kOcclusionSmoothingPasses = 2;
 /// same way counts more; across a fold of 90° or more, nothing) and i itself the mean of
 /// its neighbours' weights. Removes the vertex-to-vertex noise of kRays rays; a contact
 /// shadow keeps its place and spreads by at most kOcclusionSmoothingPasses edges. The
-/// result depends only on the inputs (fixed order, no threads).
+/// result depends only on the inputs (a fixed order per vertex), not on the threads.
 void smoothOverRings(const VertexRings& rings, const glm::vec3* positions,
                      std::span<const glm::vec3> normals, std::vector<float>& open);
 
