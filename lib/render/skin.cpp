@@ -60,6 +60,8 @@ constexpr float kPoreSlope = 0.16f;
 /// The lips' lines: across the lip about every 1/kLipLineFrequency mm.
 constexpr float kLipLineFrequency = 0.9f;
 constexpr float kLipLineSlope = 0.45f;
+/// Half the mouth's width at rest (the default face's cheilion, tools/facegen/landmarks.h).
+constexpr float kMouthHalfWidthMm = 27.0f;
 
 }  // namespace
 
@@ -248,17 +250,18 @@ SkinDetail skinDetail(const SkinLook& look, face::Material material, glm::vec3 r
   const float border = a[VertexAttribute::kLipBorder];
   if (material == face::Material::kLips) {
     // Fine vertical lines: grooves where the phase φ = f·x + a wavy offset is whole,
-    // groove(φ) = ((1 + cos 2πφ)/2)^k, each line's depth varied by a coarse noise so
-    // that they break up; k is smaller (the groove wider) where the pixel is larger, so
-    // a groove never falls between the samples.
+    // groove(φ) = ((1 + cos 2πφ)/2)^k; k is smaller (the groove wider) where the pixel
+    // is larger, so a groove never falls between the samples. Each line is broken into
+    // short segments of varying depth: the depth is a noise about one line apart across
+    // and ~1.5 mm along the lines, cut to 0 where it is low.
     const float mouth = a[VertexAttribute::kMouth];
     if (look.lipLines > 0.0f && mouth > 0.0f) {
       glm::vec3 gw, gm;
       const float warp = valueNoise(rest * 0.4f, 0x11b0U, &gw);
-      const glm::vec3 ms(0.7f, 0.35f, 0.7f);
+      const glm::vec3 ms(0.9f, 0.7f, 0.9f);
       const float mn = valueNoise(rest * ms, 0x11b1U, &gm);
-      const float m = 0.55f + 0.45f * mn;
-      const glm::vec3 gradM = 0.45f * ms * gm;
+      const float m = smoothstep(-0.45f, 0.55f, mn);
+      const glm::vec3 gradM = smoothstepSlope(-0.45f, 0.55f, mn) * ms * gm;
       const float phase = kLipLineFrequency * rest.x + 0.45f * warp;
       const glm::vec3 gradPhase = glm::vec3(kLipLineFrequency, 0.0f, 0.0f) + 0.45f * 0.4f * gw;
       const float fade = octaveFade(kLipLineFrequency, footprintMm);
@@ -273,6 +276,10 @@ SkinDetail skinDetail(const SkinLook& look, face::Material material, glm::vec3 r
       d.lostSlope2 += mouth * (1.0f - fade) * 0.25f * slope * slope;
       d.albedoScale *= 1.0f - mouth * std::min(1.0f, look.lipLines) * 0.08f * m * groove * fade;
     }
+    // A little darker towards the corners, where the lips turn in (the mouth's lips
+    // only: the lips material also lines the lids, where kMouth is 0).
+    const float corner = smoothstep(0.55f, 1.0f, std::abs(rest.x) / kMouthHalfWidthMm);
+    d.albedoScale *= 1.0f - 0.2f * mouth * corner;
     // A moist film, not a plastic one: its sheen weaker facing the eye and stronger
     // towards grazing (the film's Fresnel), and a little darker at the border.
     const float facing = std::clamp(glm::dot(normal, toEye), 0.0f, 1.0f);

@@ -286,5 +286,54 @@ TEST(Facegen, HairlineRecedesAtTheTemplesAndHasSideburns) {
   EXPECT_GT(hairlineY(1.7f), 18.0f);  // over the ear
 }
 
+/// The largest of f over the mouth's half-width, sampled every 0.1 mm.
+template <class F>
+float largestOverTheMouth(F f) {
+  float m = 0.0f;
+  for (float x = 0.0f; x <= kMouthHalfWidth; x += 0.1f) m = std::max(m, f(x));
+  return m;
+}
+
+// A man's lips stay full across the middle and taper late and quickly into the corners
+// (an ellipse's heights, 52-56 % of the largest at 80 % of the half-width and 38-40 %
+// at 90 %, end in a point), and are blunt at the corner itself.
+TEST(Facegen, VermilionHeightsTaperLateIntoBluntCorners) {
+  for (auto* height : {&upperVermilionHeight, &lowerVermilionHeight}) {
+    const float largest = largestOverTheMouth(height);
+    EXPECT_GE(height(0.8f * kMouthHalfWidth), 0.6f * largest);
+    EXPECT_GE(height(0.9f * kMouthHalfWidth), 0.44f * largest);
+    EXPECT_GE(height(kMouthHalfWidth), 1.0f);
+    EXPECT_LT(height(kMouthHalfWidth), 0.25f * largest);
+  }
+  // face-facts: upper vermilion 8-10 mm, lower 9-11 at the middle.
+  EXPECT_GE(largestOverTheMouth(&upperVermilionHeight), 8.0f);
+  EXPECT_LE(largestOverTheMouth(&upperVermilionHeight), 10.0f);
+  EXPECT_GE(lowerVermilionHeight(0.0f), 9.0f);
+  EXPECT_LE(lowerVermilionHeight(0.0f), 11.0f);
+  // A defined Cupid's bow: the peaks ~1.5 mm or more above the dip on the midline.
+  EXPECT_GE(upperVermilionHeight(5.0f) - upperVermilionHeight(0.0f), 1.5f);
+}
+
+// The vermilion stands proud most at the middle of each lip and little towards the
+// corners (not a pillow of one thickness), the upper lip's tubercle stands out on its
+// middle, and the corners are tucked in behind the muzzle.
+TEST(Facegen, LipProtrusionIsGradedAndTheCornersAreTuckedIn) {
+  auto upper = [](float x) { return lipOffset(x, lipLineY(x) + 0.4f * upperVermilionHeight(x)); };
+  auto lower = [](float x) { return lipOffset(x, lipLineY(x) - 0.45f * lowerVermilionHeight(x)); };
+  for (auto* crest : {+upper, +lower}) {
+    const float middle = crest(0.0f);
+    EXPECT_GT(middle, 2.0f);
+    EXPECT_LT(crest(0.5f * kMouthHalfWidth), 0.9f * middle);
+    EXPECT_LT(crest(0.9f * kMouthHalfWidth), 0.35f * middle);
+  }
+  // The tubercle: the upper lip's middle stands ~0.5 mm in front of its sides at 8 mm.
+  EXPECT_GT(upper(0.0f) - upper(8.0f), 0.4f);
+  // The commissures: the skin just beyond each corner set back behind the muzzle (a
+  // negative offset) above and below the lip line.
+  const float xCorner = kMouthHalfWidth + 1.5f, yCorner = lipLineY(xCorner);
+  EXPECT_LT(lipOffset(xCorner, yCorner + 0.3f), -0.5f);
+  EXPECT_LT(lipOffset(xCorner, yCorner - 0.3f), -0.5f);
+}
+
 }  // namespace
 }  // namespace faceanim::facegen

@@ -90,15 +90,27 @@ float mouthTaper(float x, float power) {
   return t >= 1.0f ? 0.0f : std::pow(1.0f - t * t, power);
 }
 
+}  // namespace
+
 float lipOffset(float x, float y) {
   const float dy = y - lipLineY(x);
+  // The vermilion stands proud most at the middle of each lip and little at the corners
+  // (a graded protrusion, not a pillow of one thickness); across its height it rises from
+  // the lip line to a crest ~40 % of the way up, eases back towards the border, and
+  // drops over the border. The corners (commissures) are tucked in: a shallow pit
+  // ~1 mm deep round each corner, on both lips so that they meet there.
+  const float commissure =
+      -1.2f * gauss(std::abs(x) - kMouthHalfWidth - 2.0f, 1.6f) * gauss(dy, 3.5f);
   if (dy >= 0.0f) {
     const float hb = upperVermilionHeight(x);
-    const float taper = mouthTaper(x, 0.45f);
-    const float rise = 0.5f + 0.5f * smoothstep(-0.5f, 3.5f, dy);
+    const float grade = mouthTaper(x, 0.9f);
+    const float rise = 0.55f + 0.45f * smoothstep(-0.5f, 0.4f * hb, dy);
+    const float ease = 1.0f - 0.3f * smoothstep(0.4f * hb, hb, dy);
     const float drop = 1.0f - smoothstep(hb - 1.2f, hb + 1.6f, dy);
-    const float vermilion = 2.8f * taper * rise * drop;
-    const float roll = 0.45f * taper * gauss(dy - hb, 0.8f);
+    const float vermilion = 2.8f * grade * rise * ease * drop;
+    // The tubercle: a small bead on the upper lip's middle, below the bow's dip.
+    const float tubercle = 0.6f * gauss(x, 3.2f) * gauss(dy - 0.3f * hb, 1.6f);
+    const float roll = 0.45f * mouthTaper(x, 0.6f) * gauss(dy - hb, 0.8f);
     // The upper lip's skin (philtrum) stands a little in front of the muzzle and slopes
     // back to the nose; the philtral columns run from the bow's peaks to the columella.
     const float skinFade = (1.0f - smoothstep(hb, hb + 15.0f, dy)) * smoothstep(hb - 2.0f, hb, dy);
@@ -108,18 +120,22 @@ float lipOffset(float x, float y) {
     const float colX = 5.0f - 1.6f * up;
     const float columns = 1.0f * skinFade * (gauss(std::abs(x) - colX, 1.7f)) -
                           0.35f * skinFade * gauss(x, 1.9f);
-    return vermilion + roll + skin + columns;
+    return vermilion + tubercle + roll + skin + columns + commissure;
   }
   const float hb = lowerVermilionHeight(x);
-  const float taper = mouthTaper(x, 0.5f);
+  // The lower lip fuller in its middle third.
+  const float grade = mouthTaper(x, 0.9f) * (0.9f + 0.12f * gauss(x, 7.0f));
   const float d = -dy;
-  const float rise = 0.55f + 0.45f * smoothstep(-0.5f, 4.5f, d);
+  const float rise = 0.55f + 0.45f * smoothstep(-0.5f, 0.45f * hb, d);
+  const float ease = 1.0f - 0.3f * smoothstep(0.45f * hb, hb, d);
   const float drop = 1.0f - smoothstep(hb - 2.5f, hb + 2.0f, d);
-  const float vermilion = 2.7f * taper * rise * drop;
+  const float vermilion = 2.75f * grade * rise * ease * drop;
   // The labiomental fold under the lower lip, then the chin.
   const float fold = -1.8f * mouthTaper(x * 0.75f, 1.0f) * gauss(d - hb - 4.5f, 3.0f);
-  return vermilion + fold;
+  return vermilion + fold + commissure;
 }
+
+namespace {
 
 // --- the nose ------------------------------------------------------------------------
 
@@ -153,17 +169,27 @@ float lipLineY(float x) {
   return kStomionY + 0.9f * t * t;
 }
 
+/// The vermilion's fall-off towards the corner: full across the middle, tapering late
+/// and quickly, (1 − t⁴)^0.7 with t = |x| / (half-width + 0.5): 0.72 at 80 % of the
+/// half-width and 0.52 at 90 % (an ellipse's (1 − t²)^0.55 is 0.57 and 0.43 there),
+/// ~0.15 at the corner, so that the lips end blunt, not in a point.
+float vermilionTaper(float x) {
+  const float t = std::min(std::abs(x) / (kMouthHalfWidth + 0.5f), 1.0f);
+  const float t2 = t * t;
+  return std::pow(1.0f - t2 * t2, 0.7f);
+}
+
 float upperVermilionHeight(float x) {
   const float ax = std::abs(x);
   // Cupid's bow: peaks at x = ±5 mm, a dip on the midline.
   const float bow = kUpperVermilion + 1.3f * gauss(ax - 5.0f, 2.2f) - 0.9f * gauss(ax, 1.8f);
-  const float t = std::min(ax / (kMouthHalfWidth + 0.5f), 1.0f);
-  return bow * std::pow(1.0f - t * t, 0.55f);
+  return bow * vermilionTaper(x);
 }
 
 float lowerVermilionHeight(float x) {
-  const float t = std::min(std::abs(x) / (kMouthHalfWidth + 0.5f), 1.0f);
-  return kLowerVermilion * std::pow(1.0f - t * t, 0.6f);
+  // Fuller in the middle third.
+  const float full = 0.93f + 0.1f * gauss(x, 7.0f);
+  return kLowerVermilion * full * vermilionTaper(x);
 }
 
 float headAzimuth(const vec3& p) { return std::atan2(p.x, p.z - kHeadAxisZ); }

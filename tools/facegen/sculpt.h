@@ -25,8 +25,15 @@ float headField(const glm::vec3& p);
 float lipLineY(float x);
 /// Upper vermilion height above the lip line at x (cupid's bow, tapering to the corner).
 float upperVermilionHeight(float x);
-/// Lower vermilion height below the lip line at x.
+/// Lower vermilion height below the lip line at x (fuller in the middle third).
 float lowerVermilionHeight(float x);
+/// The vermilion heights' fall-off from 1 at the middle towards the corner at x: full
+/// across the middle, tapering late and quickly (blunt at the corner, not pointed).
+float vermilionTaper(float x);
+/// The lips' offset (mm, along the face's front) added to the muzzle at front-view
+/// position (x, y): the vermilion's graded protrusion, the tubercle, the white roll,
+/// the philtrum, the labiomental fold and the tucked-in corners.
+float lipOffset(float x, float y);
 
 /// Height of the hairline at azimuth `azimuthRad` around the head's vertical axis
 /// (0 = front, ±π = back).
