@@ -107,9 +107,9 @@ float lipOffset(float x, float y) {
     const float rise = 0.55f + 0.45f * smoothstep(-0.5f, 0.4f * hb, dy);
     const float ease = 1.0f - 0.3f * smoothstep(0.4f * hb, hb, dy);
     const float drop = 1.0f - smoothstep(hb - 1.2f, hb + 1.6f, dy);
-    const float vermilion = 2.8f * grade * rise * ease * drop;
+    const float vermilion = 2.4f * grade * rise * ease * drop;
     // The tubercle: a small bead on the upper lip's middle, below the bow's dip.
-    const float tubercle = 0.6f * gauss(x, 3.2f) * gauss(dy - 0.3f * hb, 1.6f);
+    const float tubercle = 0.4f * gauss(x, 3.2f) * gauss(dy - 0.3f * hb, 1.6f);
     const float roll = 0.45f * mouthTaper(x, 0.6f) * gauss(dy - hb, 0.8f);
     // The upper lip's skin (philtrum) stands a little in front of the muzzle and slopes
     // back to the nose; the philtral columns run from the bow's peaks to the columella.
