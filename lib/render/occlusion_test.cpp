@@ -96,6 +96,21 @@ Scene slabScene(float occlusionMm) {
 
 using fixtures::sameBits;
 
+/// The per-vertex ambient occlusion of f's skin at rest (25 mm, the cage, with or
+/// without its fibres), as the renderer computes it.
+std::vector<float> restSkinOcclusion(const face::Face& f, bool fibres) {
+  SamplePatterns patterns;
+  patterns.prepare(4);
+  const deform::Pose rest = deform::restPose(f);
+  FaceGeometry g(f, 0, fibres);
+  g.setPose(rest);
+  g.commit();
+  AmbientOcclusion ao;
+  ao.update(g, patterns, 25.0f, rest, rest);
+  const Part& skin = g.parts()[0];
+  return {skin.ao.begin(), skin.ao.end()};
+}
+
 TEST(AmbientOcclusion, AnOccluderMovedAwayStopsOccludingAndComesBack) {
   const face::Face f = sphereUnderSlab();
   deform::Pose away = deform::restPose(f);
@@ -178,24 +193,14 @@ face::Face mattedSphere() {
 TEST(AmbientOcclusion, TheFibresDarkenTheSkinUnderThem) {
   const face::Face f = mattedSphere();
   ASSERT_GT(f.fibres.fibres.size(), 100U);
-  SamplePatterns patterns;
-  patterns.prepare(4);
-  const deform::Pose rest = deform::restPose(f);
-  auto topAo = [&](bool fibres) {
-    FaceGeometry g(f, 0, fibres);
-    g.setPose(rest);
-    g.commit();
-    AmbientOcclusion ao;
-    ao.update(g, patterns, 25.0f, rest, rest);
-    const Part& skin = g.parts()[0];
-    std::size_t top = 0;
-    for (std::size_t v = 0; v < skin.mesh->positions.size(); ++v) {
-      if (skin.mesh->positions[v].y > skin.mesh->positions[top].y) top = v;
-    }
-    return skin.ao[top];
-  };
-  EXPECT_FLOAT_EQ(topAo(false), 1.0f);  // a ball's top sees the whole sky
-  EXPECT_LT(topAo(true), 0.9f);
+  std::size_t top = 0;
+  for (std::size_t v = 0; v < f.skin.positions.size(); ++v) {
+    if (f.skin.positions[v].y > f.skin.positions[top].y) top = v;
+  }
+  const std::vector<float> bare = restSkinOcclusion(f, false);
+  ASSERT_EQ(bare.size(), f.skin.positions.size());
+  EXPECT_FLOAT_EQ(bare[top], 1.0f);  // a ball's top sees the whole sky
+  EXPECT_LT(restSkinOcclusion(f, true)[top], 0.9f);
 }
 
 TEST(AmbientOcclusion, PartlyOccludedSkinIsSmooth) {
@@ -203,15 +208,7 @@ TEST(AmbientOcclusion, PartlyOccludedSkinIsSmooth) {
   // rings of latitude has the same true occlusion, so the spread of the values along a
   // ring is the rays' noise alone, the speckle a viewer sees from vertex to vertex.
   const face::Face f = sphereUnderSlab();
-  SamplePatterns patterns;
-  patterns.prepare(4);
-  const deform::Pose rest = deform::restPose(f);
-  FaceGeometry g(f, 0, false);
-  g.setPose(rest);
-  g.commit();
-  AmbientOcclusion ao;
-  ao.update(g, patterns, 25.0f, rest, rest);
-  const Part& skin = g.parts()[0];
+  const std::vector<float> ao = restSkinOcclusion(f, false);
   constexpr int kSlices = 64;  // sphereUnderSlab's rings: vertex 1 + (ring − 1) · 64 + i
   double spread = 0.0;
   double ringMeanDrop = 0.0;
@@ -221,7 +218,7 @@ TEST(AmbientOcclusion, PartlyOccludedSkinIsSmooth) {
     double sum = 0.0;
     double sum2 = 0.0;
     for (int i = 0; i < kSlices; ++i) {
-      const double a = skin.ao[static_cast<std::size_t>(1 + (ring - 1) * kSlices + i)];
+      const double a = ao[static_cast<std::size_t>(1 + (ring - 1) * kSlices + i)];
       sum += a;
       sum2 += a * a;
     }
@@ -240,7 +237,7 @@ TEST(AmbientOcclusion, PartlyOccludedSkinIsSmooth) {
   EXPECT_LT(spread, 0.25 / AmbientOcclusion::kRays);
   // The open sky grows from the top (under the slab) down to the equator, ring by ring.
   EXPECT_LT(ringMeanDrop, 0.25 / AmbientOcclusion::kRays);
-  EXPECT_LT(skin.ao[0], 0.8f);  // the top stays in the slab's shadow
+  EXPECT_LT(ao[0], 0.8f);  // the top stays in the slab's shadow
 }
 
 /// A flat strip of `columns` × 3 vertices 1 mm apart in the xy plane, facing +z.
