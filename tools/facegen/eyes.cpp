@@ -147,9 +147,10 @@ BrowPlacement browPlacement(int k, float psi, float toSurface) {
   return {k == kBrowUpperLoop ? y6 : k == kBrowMiddleLoop ? y5 : y4, lift, toSurface};
 }
 
-/// The vertex of eye loop k at loop index m: on a sphere round the eyeball (the lids)
-/// near the margin, blending onto the sculpted skin outwards.
-vec3 eyeRingPoint(int k, int m) {
+/// The vertex of eye loop k at loop index m before the outer corner is rounded: on a
+/// sphere round the eyeball (the lids) near the margin, blending onto the sculpted skin
+/// outwards.
+vec3 eyeRingPointOnLids(int k, int m) {
   const float psi = eyeLoopPsi(m);
   const EyeRing& r = kEyeRings[k];
   vec2 xy = loopShape(k, psi);
@@ -198,6 +199,48 @@ vec3 eyeRingPoint(int k, int m) {
   const float minR = k == 0 ? 12.3f : 12.9f;
   const vec3 fromEye = p - kRightEyeCentre;
   if (glm::length(fromEye) < minR) p = kRightEyeCentre + glm::normalize(fromEye) * minR;
+  return p;
+}
+
+/// How much of the lateral canthus's rounding applies at loop angle ψ: 1 at the outer
+/// corner, fading out along both lids within ~7 mm of it.
+float lateralCanthus(float psi) {
+  return smoothstep(0.75f, 0.98f, -std::cos(psi));
+}
+
+/// How much of the upper lid's crease is smoothed away at loop angle ψ: none over the
+/// middle of the lid, all of it as the crease runs out towards the outer corner.
+float creaseRunOut(float psi) {
+  return std::sin(psi) > 0.0f ? smoothstep(0.3f, 0.9f, -std::cos(psi)) : 0.0f;
+}
+
+/// The height (z) at p of the straight line from a to b, by front-view distance from a.
+float zOnLine(const vec3& p, const vec3& a, const vec3& b) {
+  const auto front = [](const vec3& v) { return vec2(v.x, v.y); };
+  const float span = std::max(glm::length(front(b) - front(a)), 1e-3f);
+  const float t = std::clamp(glm::length(front(p) - front(a)) / span, 0.0f, 1.0f);
+  return a.z + t * (b.z - a.z);
+}
+
+/// The vertex of eye loop k at loop index m. At the outer corner the lids meet in a soft
+/// lateral canthus that fades into the temple: loops 1-3 there fall back from the margin
+/// to loop 4 in a straight line, instead of standing on the lid sphere's larger radii in
+/// front of the margin (a 1.2 mm ridge behind the corner that folded neighbouring
+/// triangles by up to 74 degrees, a notch in three-quarter view). The upper lid's crease
+/// runs out before the corner rather than ending in a 4 mm deep valley beside it.
+vec3 eyeRingPoint(int k, int m) {
+  vec3 p = eyeRingPointOnLids(k, m);
+  if (k < 1 || k > kLidCreaseLoop) return p;
+  const float psi = eyeLoopPsi(m);
+  const float corner = lateralCanthus(psi), runOut = creaseRunOut(psi);
+  if (corner <= 0.0f && runOut <= 0.0f) return p;
+  const vec3 margin = eyeRingPointOnLids(0, m), beyond = eyeRingPointOnLids(kLidCreaseLoop + 1, m);
+  p.z += corner * (zOnLine(p, margin, beyond) - p.z);
+  if (k == kLidCreaseLoop && runOut > 0.0f) {
+    vec3 lid = eyeRingPointOnLids(kLidCreaseLoop - 1, m);
+    lid.z += corner * (zOnLine(lid, margin, beyond) - lid.z);
+    p.z += runOut * (std::max(zOnLine(p, lid, beyond), p.z) - p.z);
+  }
   return p;
 }
 

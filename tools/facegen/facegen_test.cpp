@@ -224,6 +224,18 @@ TEST(Facegen, EyeAndBrowSkinHasNoCreases) {
   EXPECT_LT(brow, 65.0f) << at.x << " " << at.y << " " << at.z;
 }
 
+// The lids meet in a soft lateral canthus that fades into the temple, and the upper
+// lid's crease runs out before the corner: no two neighbouring triangles round the outer
+// corner turn more than 60 degrees. The lid loops standing on the lid sphere's larger
+// radii made a ridge in front of the margin there, and the crease ended in a valley
+// beside the corner (74 degrees, a notch behind the canthus in three-quarter view).
+TEST(Facegen, OuterEyeCornerIsRounded) {
+  const face::Face& f = surfaces();
+  glm::vec3 at{0.0f};
+  EXPECT_LT(worstDihedral(f, 38.0f, 56.0f, -8.0f, 12.0f, -15.0f, &at), 60.0f)
+      << at.x << " " << at.y << " " << at.z;
+}
+
 // The side of the head below the ear: behind the ramus the parotid fills the hollow up to
 // the mastoid and the sternocleidomastoid, so a horizontal section there is nearly flat.
 // Without it the sculpt had a trough up to 11 mm deep there (z ≈ −84, y −35 to −45),
