@@ -289,6 +289,21 @@ TEST(Facegen, NoseWingMeetsTheCheekInARoundedFold) {
       << at.x << " " << at.y << " " << at.z;
 }
 
+// The lower half of the nose (the alar base, the nostril sill, the columella and the
+// subnasale, the groove between the wing and the tip, with the top of the mouth's loops
+// under them) is carried by cells split in four and evened out along the surface, and
+// the sculpt blends the nose and its wings in widely enough, that no two neighbouring
+// triangles there turn more than 70°: the subdivision (which keeps folds over 75° sharp)
+// rounds it all. On the plain grid, whose rays graze the nose's floor, the subnasale
+// folded by 100°, the groove above each wing by 97° and the alar base by 79°: dark
+// pointed notches under the wings, dark dots above them.
+TEST(Facegen, NoseUndersideHasNoSharpFolds) {
+  const face::Face& f = surfaces();
+  glm::vec3 at{0.0f};
+  EXPECT_LT(worstDihedral(f, 0.0f, 24.0f, -52.0f, -20.0f, 3.0f, &at), 70.0f)
+      << at.x << " " << at.y << " " << at.z;
+}
+
 // Short hair: a temple recession either side of the forehead's hairline, the line
 // falling to the sideburns in front of the ears and rising again over them.
 TEST(Facegen, HairlineRecedesAtTheTemplesAndHasSideburns) {

@@ -278,7 +278,8 @@ Holes cutHoles(const HalfMesh& h, const Grid& g, const std::vector<vec2>& mouth,
   return holes;
 }
 
-void stitchMouth(HalfMesh& h, const Grid& g, const Holes& holes, const Ring& mouthOuter) {
+void stitchMouth(HalfMesh& h, const Grid& g, const Holes& holes, const Ring& mouthOuter,
+                 const EdgeMidpoints& split) {
   // An open chain from the top midline vertex round the right to the bottom one.
   auto [next, incoming] = holeBoundary(g, holes, Cell::kMouth);
   std::uint32_t start = 0;
@@ -293,6 +294,13 @@ void stitchMouth(HalfMesh& h, const Grid& g, const Holes& holes, const Ring& mou
   while (next.count(outer.back())) outer.push_back(next[outer.back()]);
   if (outer.size() != next.size() + 1 || !h.midline[outer.front()] || !h.midline[outer.back()])
     throw core::InternalError("facegen: the mouth hole's boundary does not run midline to midline");
+  std::vector<std::uint32_t> withMidpoints{outer.front()};
+  for (std::size_t k = 1; k < outer.size(); ++k) {
+    if (const auto it = split.find(std::minmax(outer[k - 1], outer[k])); it != split.end())
+      withMidpoints.push_back(it->second);
+    withMidpoints.push_back(outer[k]);
+  }
+  outer = std::move(withMidpoints);
   std::vector<std::uint32_t> ringChain;
   for (int m = kMouthTop; m <= kMouthBottom; ++m) ringChain.push_back(mouthOuter[m]);
   zipChains(h, ringChain, outer, kMouthSeamCentre);

@@ -27,11 +27,12 @@ void buildSkin(face::Face& face) {
   const EyeRings eye = buildEye(h, face.lids);
   // The holes for them in the grid; the grid's and the neck's triangles round them.
   const Holes holes = cutHoles(h, grid, mouthOutline(), eyeOutline(h, eye));
-  triangulateGrid(h, grid, holes, poles.top);
+  const GridRefinement refined = triangulateGrid(h, grid, holes, poles.top);
   triangulateNeck(h, grid, poles.bottom);
   // The seams between the holes' edges and the loops.
-  stitchMouth(h, grid, holes, mouthOuter);
+  stitchMouth(h, grid, holes, mouthOuter, refined.midpoints);
   stitchEye(h, grid, holes, eye.outer());
+  relaxNoseUnderside(h, grid, refined);
   // Closed parts of their own.
   addEar(h);
   addTongue(h);

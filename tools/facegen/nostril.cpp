@@ -1,12 +1,13 @@
 // The right nostril: a thin flat closed lens in the cavity's dark material across the
-// hollow of the nose's floor (sculpt.cpp; the grid's cells are too coarse to outline
-// the opening itself), so that from below the floor shows a dark teardrop and from
-// the front the lens, 0.05 mm thick at its rim, hides under the tip. Its long
+// hollow of the nose's floor (sculpt.cpp; even the split cells there, ~2.4 mm, are too
+// coarse to outline the opening itself), so that from below the floor shows a dark
+// teardrop and from the front the lens, 0.05 mm thick at its rim, hides under the tip. Its long
 // axis runs from beside the columella back and out towards the alar base.
 
-#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/mat3x3.hpp>
+#include <glm/matrix.hpp>
 #include <vector>
 
 #include "sculpt.h"
@@ -23,6 +24,7 @@ void addNostril(HalfMesh& h) {
   constexpr float kCx = kRightNostrilXZ.x, kCz = kRightNostrilXZ.y;  // centre in the floor's (x, z)
   constexpr float kHalfLen = 3.3f, kHalfWid = 1.9f;
   constexpr float kAngle = 0.45f;  // long axis turned out from the midline
+  constexpr float kBelowFloorMm = 0.35f;  // the lens's plane under the floor's
   auto floorY = [](float x, float z) {
     // Straight down from the nose's inside: the first exit through its floor.
     float y = -36.0f;
@@ -46,17 +48,32 @@ void addNostril(HalfMesh& h) {
     const vec2 o = kHalfLen * std::cos(a) * ax + wid * std::sin(a) * aw;
     outline.push_back(vec2(kCx, kCz) + o);
     innerXZ.push_back(vec2(kCx, kCz) + 0.55f * o);
-    rimY.push_back(floorY(outline.back().x, outline.back().y) - 0.25f);
-    innerY.push_back(floorY(innerXZ.back().x, innerXZ.back().y) - 0.25f);
+    rimY.push_back(floorY(outline.back().x, outline.back().y));
+    innerY.push_back(0.0f);
   }
-  // One plane through the floor round the opening (its median height): the lens shows
-  // where the hollow rises above it and hides inside the nose where the floor is lower
-  // (towards the subnasale), so no part of it can hang forward under the tip.
-  std::vector<float> sorted = rimY;
-  std::sort(sorted.begin(), sorted.end());
-  const float yc = sorted[sorted.size() / 2];
-  for (float& y : rimY) y = yc;
-  for (float& y : innerY) y = yc;
+  // One plane fitted (least squares) through the floor round the opening, kBelowFloorMm
+  // below it: the skin over the nose's underside (split and evened out, grid.cpp)
+  // follows the floor, so the lens lies just outside it round the rim and shows where
+  // the hollow rises above it; it stays under the floor's slope instead of cutting
+  // through it (a level plane at the median height did, in thin dark slivers).
+  glm::mat3 normal{0.0f};
+  vec3 rhs{0.0f};
+  for (int i = 0; i < kAround; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    const vec3 row{1.0f, outline[u].x - kCx, outline[u].y - kCz};
+    normal += glm::outerProduct(row, row);
+    rhs += rimY[u] * row;
+  }
+  const vec3 plane = glm::inverse(normal) * rhs;  // y = plane.x + plane.y·dx + plane.z·dz
+  auto planeY = [&](const vec2& xz) {
+    return plane.x + plane.y * (xz.x - kCx) + plane.z * (xz.y - kCz) - kBelowFloorMm;
+  };
+  for (int i = 0; i < kAround; ++i) {
+    const auto u = static_cast<std::size_t>(i);
+    rimY[u] = planeY(outline[u]);
+    innerY[u] = planeY(innerXZ[u]);
+  }
+  const float yc = planeY({kCx, kCz});
   std::vector<std::uint32_t> below, rim, above;
   for (int i = 0; i < kAround; ++i) {
     const auto u = static_cast<std::size_t>(i);

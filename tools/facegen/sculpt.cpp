@@ -149,9 +149,10 @@ float noseField(const vec3& p) {
   float d = cone(q, {0.0f, 7.0f, 11.0f}, {0.0f, -33.0f, 27.5f}, 5.0f, 8.0f);
   // Tip lobule, a little wider than the dorsum.
   d = smin(d, ellipsoid(q, {0.0f, -35.5f, 27.5f}, {8.5f, 7.0f, 8.5f}), 4.0f);
-  // Alae (wings): alar width 2 × 17.5 = 35; a tighter blend than the tip's so that each
-  // wing stays a distinct lobe.
-  d = smin(d, ellipsoid(q, kAlaCentre, kAlaRadii), 2.5f);
+  // Alae (wings): alar width 2 × 17.5 = 35; blended into the tip about as widely as the
+  // tip into the dorsum, so that the groove between the wing and the tip is a rounded
+  // valley (a 2.5 mm blend folded the mesh there by 95°, a dark dot in the front view).
+  d = smin(d, ellipsoid(q, kAlaCentre, kAlaRadii), 6.0f);
   // Columella down to the subnasale.
   d = smin(d, cone(q, {0.0f, -38.0f, 28.0f}, {0.0f, -42.0f, 18.0f}, 3.4f, 3.0f), 3.0f);
   return d;
@@ -262,15 +263,17 @@ float headField(const vec3& p) {
   // The ears are shells of their own (ear.cpp), sunk into the side of the head.
   // Eye sockets: the orbits recede around the eyeballs; the lids are shaped separately.
   d = ssub(d, ellipsoid(q, {kEyeX, 0.5f, 3.5f}, {16.5f, 12.5f, 11.0f}), 5.0f);
-  // The nose, blended into the face.
-  d = smin(d, noseField(p), 5.0f);
-  // Nostrils: shallow hollows in the nose's underside either side of the columella,
+  // The nose, blended into the face widely enough that the wing rounds into the cheek
+  // and the nostril sill into the upper lip (a 5 mm blend folded the mesh along the sill
+  // by 79°).
+  d = smin(d, noseField(p), 7.0f);
+  // Nostrils: hollows ~2 mm deep in the nose's underside either side of the columella,
   // set back under the tip lobule so that the front view does not see into them (the
   // mesher lines them with a dark lens, nostril.cpp). The alar crease round each wing is
-  // the wing's own blend: the grid's ~4.7 mm spacing over the nose cannot carry a narrower
-  // groove, whose samples folded the mesh behind the wing by over 85°, past the
-  // subdivision's crease angle, into a jagged edge.
-  d = ssub(d, ellipsoid(q, {7.0f, -43.8f, 21.0f}, {2.5f, 1.6f, 4.0f}), 1.5f);
+  // the wing's own blend: the ~2.4 mm cells over the nose's underside (grid.cpp) cannot
+  // carry a narrower groove, whose samples folded the mesh behind the wing by over 85°,
+  // past the subdivision's crease angle, into a jagged edge.
+  d = ssub(d, ellipsoid(q, {7.0f, -43.6f, 21.0f}, {2.6f, 2.4f, 4.0f}), 1.5f);
 
   // Offsets (positive = the surface moves out), only on the front of the face.
   const float front = smoothstep(-15.0f, 5.0f, p.z);

@@ -3,6 +3,8 @@
 #include <cstdint>
 #include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
+#include <map>
+#include <utility>
 #include <vector>
 
 #include "face/face.h"
@@ -120,13 +122,29 @@ struct Holes {
 /// and pinches filled so that each hole's edge is one simple loop.
 Holes cutHoles(const HalfMesh& h, const Grid& grid, const std::vector<glm::vec2>& mouth,
                const std::vector<glm::vec2>& eye);
-/// The head's grid quads that stay and the cap round the top pole (grid.cpp).
-void triangulateGrid(HalfMesh& h, const Grid& grid, const Holes& holes, std::uint32_t topPole);
+/// The grid edges split at their midpoint, by their end vertices (smaller index first).
+using EdgeMidpoints = std::map<std::pair<std::uint32_t, std::uint32_t>, std::uint32_t>;
+/// The grid's cells split in four over the nose's underside (grid.cpp): the midpoints of
+/// their edges and every vertex the split added.
+struct GridRefinement {
+  EdgeMidpoints midpoints;
+  std::vector<std::uint32_t> added;
+};
+/// The head's grid quads that stay, the cells split over the nose's underside and the cap
+/// round the top pole (grid.cpp).
+GridRefinement triangulateGrid(HalfMesh& h, const Grid& grid, const Holes& holes,
+                               std::uint32_t topPole);
+/// Evens out the grid's vertices over the nose's underside along the sculpt's surface
+/// (the grid's rays graze it, so its cells there are long and folded at the subnasale
+/// and the alar base); the vertices of the loops and seams round it stay (grid.cpp).
+void relaxNoseUnderside(HalfMesh& h, const Grid& grid, const GridRefinement& refined);
 /// The neck's rows, their seam to the head's lowest row and the cap round the bottom pole
 /// (neck.cpp).
 void triangulateNeck(HalfMesh& h, const Grid& grid, std::uint32_t bottomPole);
-/// Stitches the mouth's outermost ring into its hole.
-void stitchMouth(HalfMesh& h, const Grid& grid, const Holes& holes, const Ring& mouthOuter);
+/// Stitches the mouth's outermost ring into its hole, whose edge takes in the midpoints
+/// of the grid edges split on it.
+void stitchMouth(HalfMesh& h, const Grid& grid, const Holes& holes, const Ring& mouthOuter,
+                 const EdgeMidpoints& split);
 /// Stitches the eye's outermost ring into its hole and evens out the seam.
 void stitchEye(HalfMesh& h, const Grid& grid, const Holes& holes, const Ring& eyeOuter);
 
