@@ -265,8 +265,8 @@ float headField(const vec3& p) {
   d = ssub(d, ellipsoid(q, {kEyeX, 0.5f, 3.5f}, {16.5f, 12.5f, 11.0f}), 5.0f);
   // The nose, blended into the face widely enough that the wing rounds into the cheek
   // and the nostril sill into the upper lip (a 5 mm blend folded the mesh along the sill
-  // by 79°).
-  d = smin(d, noseField(p), 7.0f);
+  // by 79°, a 7 mm one by 69°).
+  d = smin(d, noseField(p), 8.0f);
   // Nostrils: hollows ~2 mm deep in the nose's underside either side of the columella,
   // set back under the tip lobule so that the front view does not see into them (the
   // mesher lines them with a dark lens, nostril.cpp). The alar crease round each wing is
