@@ -362,5 +362,28 @@ TEST(Facegen, LipProtrusionIsGradedAndTheCornersAreTuckedIn) {
   EXPECT_LT(lipOffset(xCorner, yCorner - 0.3f), -0.5f);
 }
 
+// Each mouth corner is a commissure, a pit where the lips meet with the skin standing up
+// round it, not the rounded end of a capsule: on the sculpt, the skin 3 mm round the
+// corner of the lip line stands on average 2.5 mm or more in front of it and nowhere
+// more than 0.5 mm behind it, and the skin 4 mm beyond it along the lip line is 2 mm
+// or more in front. (The capsule's end stood 0.7 mm behind its surround on average,
+// with the skin below and beyond it up to 3.8 mm further back, and level with the skin
+// beyond it.)
+TEST(Facegen, MouthCornersArePitsWhereTheLipsMeet) {
+  const float x0 = kMouthHalfWidth, y0 = lipLineY(x0);
+  const float corner = projectFront(x0, y0).z;
+  float sum = 0.0f, deepest = 1e9f;
+  constexpr int kAround = 16;
+  for (int i = 0; i < kAround; ++i) {
+    const float a = 2.0f * kPi * static_cast<float>(i) / kAround;
+    const float z = projectFront(x0 + 3.0f * std::cos(a), y0 + 3.0f * std::sin(a)).z;
+    sum += z;
+    deepest = std::min(deepest, z);
+  }
+  EXPECT_GE(sum / kAround - corner, 2.5f);
+  EXPECT_GT(deepest - corner, -0.5f);
+  EXPECT_GE(projectFront(x0 + 4.0f, lipLineY(x0 + 4.0f)).z - corner, 2.0f);
+}
+
 }  // namespace
 }  // namespace faceanim::facegen

@@ -19,6 +19,7 @@ std::uint32_t HalfMesh::add(vec3 p, bool mid, Part pt, int side, float cw) {
   part.push_back(pt);
   cavityWeight.push_back(cw);
   lipScale.push_back(1.0f);
+  lipDepthMm.push_back(0.0f);
   upperLid.push_back(0.0f);
   lowerLid.push_back(0.0f);
   onHairline.push_back(0);

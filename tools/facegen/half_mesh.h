@@ -26,6 +26,7 @@ struct HalfMesh {
   std::vector<float> cavityWeight;  ///< jaw weight of cavity vertices (−1: computed)
   std::vector<float>
       lipScale;  ///< the lips' inner rings are narrower: x / lipScale is on the lip line
+  std::vector<float> lipDepthMm;         ///< and set back: z + lipDepthMm is the lip line's depth
   std::vector<float> upperLid;           ///< share of the upper lid's turn (face::Lids)
   std::vector<float> lowerLid;           ///< share of the lower lid's turn
   std::vector<std::uint8_t> onHairline;  ///< a grid vertex moved onto the hairline

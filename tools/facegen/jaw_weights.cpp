@@ -41,8 +41,10 @@ void assignJawWeights(const HalfMesh& h, const std::vector<std::uint32_t>& src, 
         break;
       case Part::kSkin:
       case Part::kLipInner: {
-        // Depth behind the front of the closed lips.
-        const float behindLips = std::max(8.0f - p.z, 0.0f);
+        // Depth behind the front of the closed lips; the lips' inner surface takes its lip
+        // line's, so that its weights join the cavity's at the corners however deep the
+        // commissures are set back.
+        const float behindLips = std::max(8.0f - p.z - h.lipDepthMm[hv], 0.0f);
         // Height below the line of the closed lips, extended back and up to the joints.
         const float line = lipLineY(std::min(ax, kMouthHalfWidth)) + 0.36f * behindLips;
         const float below = line - p.y;

@@ -27,9 +27,11 @@ struct MouthRing {
   float skinLowerMm;  ///< below the lower vermilion border
 };
 
+// The vermilion's rings reach little beyond the lip line's end (0.4-1.2 mm), so that the
+// lips meet in the commissure's pit instead of wrapping round it in a rounded cap.
 constexpr MouthRing kMouthRings[] = {
-    {0.0f, 0.0f, 0.0f, 0.0f},  {0.7f, 0.3f, 0.0f, 0.0f},    {1.4f, 0.64f, 0.0f, 0.0f},
-    {2.0f, 1.0f, 0.0f, 0.0f},  {3.3f, 1.0f, 2.2f, 3.0f},    {5.5f, 1.0f, 5.0f, 7.5f},
+    {0.0f, 0.0f, 0.0f, 0.0f},  {0.4f, 0.3f, 0.0f, 0.0f},    {0.8f, 0.64f, 0.0f, 0.0f},
+    {1.2f, 1.0f, 0.0f, 0.0f},  {3.3f, 1.0f, 2.2f, 3.0f},    {5.5f, 1.0f, 5.0f, 7.5f},
     {8.5f, 1.0f, 8.5f, 12.5f}, {12.5f, 1.0f, 12.5f, 19.0f},
 };
 constexpr int kMouthRingCount = static_cast<int>(sizeof(kMouthRings) / sizeof(kMouthRings[0]));
@@ -115,6 +117,7 @@ std::vector<Ring> addInnerRings(HalfMesh& h, const Ring& lipLine) {
           h.add({p0.x * r.widthScale, p0.y + rise, p0.z - r.depthMm}, onMidline(m), Part::kLipInner,
                 lipSideOf(m));
       h.lipScale.back() = r.widthScale;
+      h.lipDepthMm.back() = r.depthMm;
     }
   for (int k = 0; k < kCavityCount; ++k)
     for (int m = kMouthTop; m <= kMouthBottom; ++m) {

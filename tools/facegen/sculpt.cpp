@@ -84,6 +84,9 @@ float neckField(const vec3& q) {
 
 // --- the lips (offsets in mm, added in front of the muzzle) ---------------------------
 
+/// How far the lips' meeting point at each corner is set back (the commissure's pit).
+constexpr float kCommissureDepthMm = 3.0f;
+
 /// 1 across the mouth, 0 at and beyond the corners.
 float mouthTaper(float x, float power) {
   const float t = std::abs(x) / (kMouthHalfWidth + 0.5f);
@@ -97,10 +100,15 @@ float lipOffset(float x, float y) {
   // The vermilion stands proud most at the middle of each lip and little at the corners
   // (a graded protrusion, not a pillow of one thickness); across its height it rises from
   // the lip line to a crest ~40 % of the way up, eases back towards the border, and
-  // drops over the border. The corners (commissures) are tucked in: a shallow pit
-  // ~1 mm deep round each corner, on both lips so that they meet there.
+  // drops over the border. The corners (commissures) are pits where the lips meet: set
+  // back kCommissureDepthMm at the corner itself, on both lips so that their ends tuck
+  // into it, with the skin beyond standing up round it (the modiolus). The pit is small
+  // (σ 1.8 mm), so that the muscles' insertions 3 mm above and below the corner stay
+  // nearly where they were (a taller one let SADNESS fold the skin under the corner).
+  const float ax = std::abs(x);
   const float commissure =
-      -1.2f * gauss(std::abs(x) - kMouthHalfWidth - 2.0f, 1.6f) * gauss(dy, 3.5f);
+      -kCommissureDepthMm * gauss(ax - kMouthHalfWidth - 0.5f, 1.8f) * gauss(dy, 1.8f) +
+      0.5f * gauss(ax - kMouthHalfWidth - 5.0f, 2.5f) * gauss(dy, 5.0f);
   if (dy >= 0.0f) {
     const float hb = upperVermilionHeight(x);
     const float grade = mouthTaper(x, 0.9f);
@@ -161,6 +169,8 @@ float noseField(const vec3& p) {
 }  // namespace
 
 float smoothstep(float e0, float e1, float x) {
+  // A step where the edges meet (a lip's height is 0 beyond the corner), not 0 / 0.
+  if (e1 == e0) return x < e0 ? 0.0f : 1.0f;
   const float t = std::clamp((x - e0) / (e1 - e0), 0.0f, 1.0f);
   return t * t * (3.0f - 2.0f * t);
 }
