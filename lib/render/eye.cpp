@@ -167,6 +167,50 @@ EyeLook eyeLook(const EyeShape& s, glm::vec3 o, glm::vec3 d, glm::vec3 hit, glm:
   return look;
 }
 
+namespace {
+
+/// VertexAttribute::kLashLine round `eye` (addEyeZones).
+void addLashLine(const face::Face& face, const face::Eye& eye, VertexAttributes& a) {
+  const std::vector<glm::vec3>& pos = face.skin.positions;
+  const float side = eye.centre.x < 0.0f ? -1.0f : 1.0f;
+  const float touch = eye.radiusMm + 0.5f;
+  // The margin: the skin's vertices on the eyeball in front of its centre; its corners
+  // the nearest to and the farthest from the midline.
+  std::vector<glm::vec3> margin;
+  glm::vec3 inner{0.0f}, outer{0.0f};
+  for (const glm::vec3& p : pos) {
+    if (glm::length(p - eye.centre) > touch || p.z < eye.centre.z) continue;
+    if (margin.empty() || side * p.x < side * inner.x) inner = p;
+    if (margin.empty() || side * p.x > side * outer.x) outer = p;
+    margin.push_back(p);
+  }
+  if (margin.size() < 3 || std::abs(outer.x - inner.x) < 1.0f) return;
+  // How far above the line between the corners a point lies.
+  const auto aboveCorners = [&](const glm::vec3& p) {
+    const float t = (p.x - inner.x) / (outer.x - inner.x);
+    return p.y - (inner.y + t * (outer.y - inner.y));
+  };
+  std::vector<glm::vec3> upper;
+  for (const glm::vec3& p : margin)
+    if (aboveCorners(p) > 0.3f) upper.push_back(p);
+  const float reach = kLashLineMm + kLashLineFadeMm;
+  for (std::size_t v = 0; v < pos.size(); ++v) {
+    const glm::vec3& p = pos[v];
+    if (p.z < eye.centre.z || glm::length(p - eye.centre) > eye.radiusMm + reach + 3.0f) continue;
+    float nearest = 1e9f;
+    for (const glm::vec3& q : upper) nearest = std::min(nearest, glm::length(p - q));
+    if (nearest >= reach) continue;
+    // Full over the lid, none at the corners (the margin there is neither lid's), and
+    // no lashes over the inner 3 mm of the fissure (the lacrimal part of the lid).
+    const float lid =
+        smoothstep(0.0f, 1.0f, aboveCorners(p)) * smoothstep(2.0f, 4.5f, side * (p.x - inner.x));
+    const float line = (1.0f - smoothstep(kLashLineMm, reach, nearest)) * lid;
+    if (line > 0.0f) a.set(v, VertexAttribute::kLashLine, line);
+  }
+}
+
+}  // namespace
+
 void addEyeZones(const face::Face& face, VertexAttributes& a) {
   const std::vector<glm::vec3>& pos = face.skin.positions;
   if (a.empty() || pos.empty()) return;
@@ -194,6 +238,7 @@ void addEyeZones(const face::Face& face, VertexAttributes& a) {
                              (1.0f - smoothstep(off, off + 1.0f, d));
       if (caruncle > 0.0f) a.set(v, VertexAttribute::kCaruncle, caruncle);
     }
+    addLashLine(face, eye, a);
   }
 }
 

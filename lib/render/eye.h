@@ -75,8 +75,11 @@ glm::vec3 irisPattern(const EyeShape& s, float r, float theta);
 /// the margin's inner edge and the conjunctiva behind it) fading to 0 1.1 mm off it;
 /// VertexAttribute::kLidMargin on the lower lids too, 1 within 1.9 mm of the sphere (the
 /// margin from the eyeball to the lid's front edge and the lash line) fading to 0 at
-/// 2.6 mm; and VertexAttribute::kCaruncle, 1 within 1 mm of each eye's inner corner (the skin's
-/// vertex on the eyeball nearest the midline), fading to 0 at 3.5 mm. Measured on the rest pose, so
+/// 2.6 mm; VertexAttribute::kCaruncle, 1 within 1 mm of each eye's inner corner (the skin's
+/// vertex on the eyeball nearest the midline), fading to 0 at 3.5 mm; and
+/// VertexAttribute::kLashLine on the upper lids, 1 within kLashLineMm of the margin (the
+/// skin's vertices touching the eyeball above the line between the corners) fading to 0
+/// kLashLineFadeMm further up, tapering out towards both corners. Measured on the rest pose, so
 /// the zones move with the lids.
 void addEyeZones(const face::Face& face, VertexAttributes& a);
 
@@ -96,6 +99,30 @@ inline constexpr glm::vec3 kWetMarginTint{0.62f, 0.54f, 0.66f};
 /// redden it like a backlit ear, though the margin is a thin moist membrane over the
 /// firm tarsal plate that glows no more than the skin round it.
 inline constexpr float kWetMarginScattering = 0.2f;
+
+/// The upper lid's lash line (VertexAttribute::kLashLine): up to kLashLineMm from the
+/// margin it is full, then it fades out over kLashLineFadeMm; there the albedo is
+/// multiplied by kLashLineTint. The lash roots stand two or three rows deep on the front
+/// of the margin and their bases overlap into a dark band a millimetre or two high, which
+/// the lashes' ribbons, 0.12 mm wide at the root (a fifth of a pixel at 640×480 in the
+/// default portrait), cannot make on their own: at 4 samples a pixel they read as a
+/// dotted fringe. With the band the lid ends in a solid dark line at any size, and in a
+/// close-up the lashes stand out of it one by one.
+inline constexpr float kLashLineMm = 1.8f;
+inline constexpr float kLashLineFadeMm = 1.4f;
+inline constexpr glm::vec3 kLashLineTint{0.2f, 0.18f, 0.17f};
+
+/// Whether the lash line applies to `m`: the skin and the lash line's own strip on the
+/// margin (the brow material); not the conjunctiva behind the margin.
+inline bool isLashLineMaterial(face::Material m) {
+  return m == face::Material::kSkin || m == face::Material::kBrow;
+}
+
+/// `look` darkened by the lash line `lashLine` (VertexAttribute::kLashLine, 0..1).
+inline SurfaceLook lashLineLook(SurfaceLook look, float lashLine) {
+  look.albedo *= glm::vec3(1.0f) + lashLine * (kLashLineTint - glm::vec3(1.0f));
+  return look;
+}
 
 /// Whether the eye zones apply to `m`: the skin and the lips material, which also lines
 /// the lids' inner margins (the conjunctiva).

@@ -172,6 +172,37 @@ TEST(Eye, TearLineOnTheLowerLidsAndCarunclesAtTheInnerCorners) {
   }
 }
 
+// The lash line: on the upper lids only, along the margin from near the inner corner to
+// near the outer one, a band a millimetre or two high in front of the eyeball.
+TEST(Eye, LashLineRunsAlongTheUpperLidsMargin) {
+  const face::Face& f = defaultFace();
+  const VertexAttributes a = skinAttributes(f);
+  ASSERT_FALSE(a.empty());
+  for (std::size_t e = 0; e < 2; ++e) {
+    SCOPED_TRACE(e);
+    const face::Eye& eye = f.eyes[e];
+    int full = 0;
+    float lo = 1e9f, hi = -1e9f;  // its extent across, |x|
+    for (std::uint32_t v = 0; v < f.skin.positions.size(); ++v) {
+      const glm::vec3& p = f.skin.positions[v];
+      if ((p.x < 0.0f) != (eye.centre.x < 0.0f)) continue;
+      const float line = a.interpolate({v, v, v}, {1.0f, 0.0f, 0.0f})[VertexAttribute::kLashLine];
+      if (line <= 0.0f) continue;
+      EXPECT_GT(p.y, eye.centre.y - 1.0f) << v;  // the upper lid
+      EXPECT_GT(p.z, eye.centre.z) << v;
+      EXPECT_LT(glm::length(p - eye.centre), eye.radiusMm + kLashLineMm + kLashLineFadeMm + 2.0f)
+          << v;
+      if (line > 0.5f) {
+        ++full;
+        lo = std::min(lo, std::abs(p.x));
+        hi = std::max(hi, std::abs(p.x));
+      }
+    }
+    EXPECT_GT(full, 20);
+    EXPECT_GT(hi - lo, 20.0f);  // most of the fissure's ~28 mm
+  }
+}
+
 /// The lids shadow the eyeball: a shadow ray from the sclera just under the upper lid
 /// towards a light above meets the lid; from the middle of the eye towards the viewer
 /// it does not.

@@ -3,17 +3,21 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
 #include <glm/geometric.hpp>
 #include <string>
+#include <vector>
 
 #include "core/error.h"
 #include "deform/deform.h"
 #include "deform/fibres.h"
 #include "deform/normals.h"
 #include "face/face_io.h"
+#include "render/camera.h"
 #include "render/geometry.h"
 #include "render/renderer.h"
+#include "render/skin.h"
 #include "render/subdivision.h"
 #include "tests/fixtures/render_checks.h"
 #include "tests/fixtures/test_face.h"
@@ -260,6 +264,106 @@ TEST(FibresRender, EachKindHasItsOwnColourAndSpecular) {
                       "\"lash_specular\"?)"),
             std::string::npos)
       << sceneError("[fibres]\nlash_speculr = 0.1\n");
+}
+
+/// Over the right eye's iris in `s` (the default portrait's camera), per image column:
+/// the mean luminance of `img` in the two rows just above the upper lid's margin, where
+/// the lashes' bases stand in front of the lid; and the mean luminance of the bare lid
+/// (rendered without the fibres) 6 to 8 rows above the margin, 3.4-4.5 mm up. The
+/// margin's row in a column is the lowest above the eye's centre whose centre ray hits
+/// the skin.
+struct LashLine {
+  std::vector<float> band;  ///< per column
+  float bareLid = 0.0f;
+};
+LashLine lashLine(const face::Face& f, const Scene& s, const Image& img) {
+  Scene bare = s;
+  bare.fibres.enabled = false;
+  Renderer r(f, bare);
+  const Image lid = r.render(deform::restPose(f));
+  const CameraRays rays(s.camera, s.width, s.height);
+  float cx = 0.0f, cy = 0.0f;
+  EXPECT_TRUE(rays.project(f.eyes[0].centre, cx, cy));
+  const auto luminance = [](const Image& im, int x, int y) {
+    const float* p = im.at(x, y);
+    return 0.2126f * p[0] + 0.7152f * p[1] + 0.0722f * p[2];
+  };
+  LashLine out;
+  int n = 0;
+  for (int x = static_cast<int>(cx) - 6; x <= static_cast<int>(cx) + 6; ++x) {
+    int margin = -1;
+    for (int y = static_cast<int>(cy); y > static_cast<int>(cy) - 30 && margin < 0; --y) {
+      const Ray ray = rays.ray(static_cast<float>(x) + 0.5f, static_cast<float>(y) + 0.5f);
+      const std::optional<Hit> h = r.intersect(ray.origin, ray.direction);
+      if (h && isSkinMaterial(h->material)) margin = y;
+    }
+    EXPECT_GE(margin, 10) << x;
+    if (margin < 10) continue;
+    out.band.push_back(0.5f * (luminance(img, x, margin - 1) + luminance(img, x, margin - 2)));
+    for (int d = 6; d <= 8; ++d) out.bareLid += luminance(lid, x, margin - d);
+    n += 3;
+  }
+  if (n > 0) out.bareLid /= static_cast<float>(n);
+  return out;
+}
+
+// At the default size and samples (640x480, 4 a pixel) the upper lid ends in a solid
+// dark lash line, not a dotted fringe: the lashes' bases, drawn at least about a pixel
+// across (kLashMinPixelRadius), overlap over the margin's darkened lash line (kLashLine)
+// in every column. Drawn at their own 0.12-0.15 mm, the lashes let the lid show through
+// between them and the margin had its skin's colour: the band's lightest column was 0.75
+// of the bare lid and its mean 0.38 (now 0.21 and 0.11).
+TEST(FibresRender, UpperLashLineIsSolidAtTheDefaultSize) {
+  const face::Face f = face::loadFace(face::defaultFacePath());
+  const Scene s = defaultScene();
+  ASSERT_EQ(s.width, 640);
+  ASSERT_EQ(s.spp, 4);
+  Renderer r(f, s);
+  const Image img = r.render(deform::restPose(f));
+  const LashLine line = lashLine(f, s, img);
+  ASSERT_GE(line.band.size(), 12u);
+  ASSERT_GT(line.bareLid, 0.1f);
+  float mean = 0.0f;
+  for (float b : line.band) mean += b / static_cast<float>(line.band.size());
+  EXPECT_LT(*std::max_element(line.band.begin(), line.band.end()), 0.3f * line.bareLid);
+  EXPECT_LT(mean, 0.2f * line.bareLid);
+}
+
+// The lashes' footprint: far from the camera an upper lash is drawn thicker (its taper
+// kept), a lower one is not; near it, or with no footprint, each keeps its own radius.
+TEST(FibresRender, UpperLashesAreDrawnAtLeastTheirFootprintWide) {
+  const face::Face f = face::loadFace(face::defaultFacePath());
+  FaceGeometry g(f, 1, true);
+  g.setPose(deform::restPose(f));
+  const std::vector<glm::vec4> own = g.fibreControlPoints();
+  const glm::vec3 camera(0.0f, 0.0f, 500.0f);
+  const float perMm = 0.001f;  // 0.5 mm at 500 mm: well over a lash's radius
+  EXPECT_TRUE(g.setLashFootprint(camera, perMm));
+  EXPECT_FALSE(g.setLashFootprint(camera, perMm));
+  const std::vector<glm::vec4>& wide = g.fibreControlPoints();
+  int upper = 0, lower = 0;
+  for (std::size_t i = 0; i < f.fibres.fibres.size(); ++i) {
+    const std::size_t c = i * deform::kFibreControlPoints;
+    if (f.fibres.fibres[i].kind != face::FibreKind::kLash) {
+      EXPECT_EQ(wide[c].w, own[c].w) << i;
+      continue;
+    }
+    if (own[c + 3].y > own[c].y) {
+      ++upper;
+      const float want = perMm * glm::length(glm::vec3(own[c]) - camera);
+      EXPECT_NEAR(wide[c].w, want, 1e-4f) << i;
+      EXPECT_NEAR(wide[c + 3].w / wide[c].w, own[c + 3].w / own[c].w, 1e-4f) << i;
+    } else {
+      ++lower;
+      EXPECT_EQ(wide[c].w, own[c].w) << i;
+    }
+  }
+  EXPECT_GT(upper, 180);
+  EXPECT_GT(lower, 20);
+  // Off again: every fibre its own radius.
+  EXPECT_TRUE(g.setLashFootprint(camera, 0.0f));
+  for (std::size_t i = 0; i < own.size(); ++i)
+    EXPECT_EQ(g.fibreControlPoints()[i].w, own[i].w) << i;
 }
 
 }  // namespace

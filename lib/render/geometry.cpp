@@ -166,9 +166,31 @@ void FaceGeometry::updateFibres() {
         {reinterpret_cast<const glm::vec3*>(skinVertices_), skinSubdivision_.vertexCount()},
         parts_[static_cast<std::size_t>(skinPart_)].normals, fibreCurves_);
   }
+  if (lashRadiusPerMm_ > 0.0f) {
+    const float lashRoot = face_.fibres.rootRadius(face::FibreKind::kLash);
+    for (std::size_t i = 0; i < face_.fibres.fibres.size(); ++i) {
+      if (face_.fibres.fibres[i].kind != face::FibreKind::kLash) continue;
+      glm::vec4* cp = &fibreCurves_[i * deform::kFibreControlPoints];
+      // The upper lid's lashes only (their tips curl up above the root): the lower
+      // lid's are few and fine and make no line.
+      if (cp[3].y <= cp[0].y) continue;
+      const float wanted = lashRadiusPerMm_ * glm::length(glm::vec3(cp[0]) - lashCamera_);
+      if (wanted <= lashRoot) continue;
+      for (std::size_t j = 0; j < deform::kFibreControlPoints; ++j) cp[j].w *= wanted / lashRoot;
+    }
+  }
   std::memcpy(fibreVertices_, fibreCurves_.data(), fibreCurves_.size() * sizeof(glm::vec4));
   rtcUpdateGeometryBuffer(fibreGeom_, RTC_BUFFER_TYPE_VERTEX, 0);
   rtcCommitGeometry(fibreGeom_);
+}
+
+bool FaceGeometry::setLashFootprint(glm::vec3 camera, float radiusPerMm) {
+  if (camera == lashCamera_ && radiusPerMm == lashRadiusPerMm_) return false;
+  lashCamera_ = camera;
+  lashRadiusPerMm_ = radiusPerMm;
+  if (fibreGeom_ == nullptr || !fibresOn_) return false;
+  updateFibres();
+  return true;
 }
 
 void FaceGeometry::setFibresEnabled(bool enabled) {

@@ -67,6 +67,11 @@ class FaceGeometry {
   /// shown. commit() before tracing.
   void setFibresEnabled(bool enabled);
   bool fibresEnabled() const { return fibresOn_; }
+  /// Draws every upper lash (its tip above its root) at least `radiusPerMm` times its root's
+  /// distance from `camera` thick at the root (its taper kept; hair.h, kLashMinPixelRadius), so
+  /// that lashes far thinner than a pixel still merge into a lash line; 0: their own radius.
+  /// Returns whether that changed the fibres (then commit() before tracing).
+  bool setLashFootprint(glm::vec3 camera, float radiusPerMm);
   /// This pose's fibre control points (deform::fibreCurves: 4 per fibre, w the radius;
   /// on a subdivided skin deform::fibreCurvesOn, rooted on the traced limit surface);
   /// empty while the fibres are hidden.
@@ -154,6 +159,8 @@ class FaceGeometry {
   glm::vec4* fibreVertices_ = nullptr;
   bool fibresOn_ = false;
   std::vector<glm::vec4> fibreCurves_;
+  glm::vec3 lashCamera_{0.0f};  ///< setLashFootprint
+  float lashRadiusPerMm_ = 0.0f;
   std::vector<glm::vec3> skinCage_;     ///< the pose's skin (not subdivided), for the fibres
   std::vector<glm::vec3> skinNormals_;  ///< its normals, for the fibres' frames
   /// When subdivided, each fibre's root on the traced limit surface (empty otherwise).

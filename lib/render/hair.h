@@ -20,6 +20,14 @@ struct FibreLook {
   float shiftDeg = 5.0f;   ///< how far the lobes are tilted: the cuticle scales' angle
 };
 
+/// The lashes' least root radius in pixels (render::FaceGeometry::setLashFootprint):
+/// 0.12 mm across at the root, a lash is a fifth of a pixel wide at 640×480 in the
+/// default portrait, and 4 samples a pixel catch the lashes as a dotted fringe where a
+/// person sees their bases merge into a dark line. Drawn at least 0.65 of a pixel across
+/// there (tapering as before), they overlap into that line near the root; in a close-up,
+/// where a pixel is a tenth of a millimetre, they keep their own width.
+inline constexpr float kLashMinPixelRadius = 0.33f;
+
 /// The per-frame constants of the fibre model: the lobes' exponents.
 inline constexpr float kFibrePrimaryExponent = 80.0f;
 inline constexpr float kFibreSecondaryExponent = 20.0f;

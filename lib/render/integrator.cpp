@@ -91,6 +91,7 @@ SurfaceLook Integrator::lookOf(face::Material material, const SurfaceAttributes&
   // The eyes' wet margins and caruncles (eye.h), on the skin and the conjunctiva.
   if (isEyeZoneMaterial(material))
     look = eyeZoneLook(look, a[VertexAttribute::kLidMargin], a[VertexAttribute::kCaruncle]);
+  if (isLashLineMaterial(material)) look = lashLineLook(look, a[VertexAttribute::kLashLine]);
   return look;
 }
 

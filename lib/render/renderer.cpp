@@ -2,13 +2,16 @@
 
 #include <tbb/task_arena.h>
 
-#include <limits>
-
+#include <algorithm>
+#include <cmath>
 #include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+#include <limits>
 
 #include "deform/normals.h"
 #include "render/device.h"
 #include "render/geometry.h"
+#include "render/hair.h"
 #include "render/integrator.h"
 #include "render/occlusion.h"
 #include "render/sampling.h"
@@ -59,10 +62,28 @@ struct Renderer::Impl {
   }
 };
 
+namespace {
+
+/// The lashes' least root radius per millimetre from the camera (hair.h).
+float lashRadiusPerMm(const Scene& s) {
+  return kLashMinPixelRadius * 2.0f * std::tan(0.5f * glm::radians(s.camera.fovDeg)) /
+         static_cast<float>(std::max(1, s.height));
+}
+
+/// Gives `g` the scene's lash footprint; commits when that changed the fibres.
+void setLashFootprint(FaceGeometry& g, const Scene& s) {
+  if (g.setLashFootprint(s.camera.position, lashRadiusPerMm(s))) g.commit();
+}
+
+}  // namespace
+
 Renderer::Renderer(const face::Face& face, const Scene& scene)
     : scene_(scene), impl_(std::make_unique<Impl>(face)) {
   impl_->pose = impl_->rest;
-  impl_->arenaFor(scene_.threads).execute([&] { impl_->build(scene_.skin.subdivisionLevels, scene_.fibres.enabled); });
+  impl_->arenaFor(scene_.threads).execute([&] {
+    impl_->build(scene_.skin.subdivisionLevels, scene_.fibres.enabled);
+    setLashFootprint(*impl_->geometry, scene_);
+  });
 }
 
 Renderer::~Renderer() = default;
@@ -78,6 +99,7 @@ void Renderer::setScene(const Scene& scene) {
     });
     impl_->occlusion.invalidateRest();
   }
+  impl_->arenaFor(scene_.threads).execute([&] { setLashFootprint(*impl_->geometry, scene_); });
 }
 
 void Renderer::setPose(const deform::Pose& pose) {

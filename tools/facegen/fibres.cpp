@@ -343,9 +343,9 @@ void lashes(const face::Face& face, const std::vector<vec3>& normals,
     // Candidates spread over the margin strip (between the lining's edge, where the lid
     // meets the eyeball, and the lid's front); only those on its front third are kept,
     // the two or three rows of lashes at the anterior lid margin: about 135 a lid above,
-    // 60 below.
+    // 37 below (the lower lashes sparse, so that they read as strands, not a band).
     std::vector<Root> roots =
-        spreadRoots(face, normals, up ? upper : lower, up ? 800 : 330, FibreKind::kLash, rng);
+        spreadRoots(face, normals, up ? upper : lower, up ? 800 : 210, FibreKind::kLash, rng);
     for (Root& r : roots) {
       const glm::uvec3 tri = face.skin.triangles[r.fibre.triangle];
       const float b1 = r.fibre.bary.x, b2 = r.fibre.bary.y;
@@ -370,7 +370,7 @@ void lashes(const face::Face& face, const std::vector<vec3>& normals,
       Fibre& f = r.fibre;
       // Upper lashes 8–12 mm over the middle of the lid, shorter to the corners; the
       // lower ones about half that.
-      f.lengthMm = (up ? 6.5f + 5.0f * std::sqrt(mid) : 3.8f + 2.6f * std::sqrt(mid)) *
+      f.lengthMm = (up ? 6.5f + 5.0f * std::sqrt(mid) : 3.4f + 2.2f * std::sqrt(mid)) *
                    rng.range(0.9f, 1.08f);
       const float sinE = std::clamp(glm::dot(d0, n), -1.0f, 1.0f);
       f.elevationDeg = std::max(8.0f, std::asin(sinE) * (180.0f / kPi));
@@ -462,7 +462,7 @@ void buildFibres(face::Face& face) {
   scalpHair(face, normals, restOnly, fibres.fibres);
   brows(face, normals, withLids, fibres.fibres);
   lashes(face, normals, withLids, fibres.fibres);
-  fibres.rootRadiusMm = {0.09f, 0.05f, 0.06f};
+  fibres.rootRadiusMm = {0.09f, 0.05f, 0.075f};
   fibres.tipRadiusMm = {0.045f, 0.02f, 0.015f};
 }
 
