@@ -122,6 +122,20 @@ glm::vec3 bezierPoint(const glm::vec4 cp[kFibreControlPoints], float u) {
          3.0f * v * u * u * glm::vec3(cp[2]) + u * u * u * glm::vec3(cp[3]);
 }
 
+glm::vec4 tracedFibreVertex(const glm::vec4 cp[kFibreControlPoints], std::size_t j) {
+  const float u = static_cast<float>(j) / static_cast<float>(kFibreSegments);
+  const float v = 1.0f - u;
+  return v * v * v * cp[0] + 3.0f * v * v * u * cp[1] + 3.0f * v * u * u * cp[2] +
+         u * u * u * cp[3];
+}
+
+glm::vec3 tracedFibrePoint(const glm::vec4 cp[kFibreControlPoints], float u) {
+  const float x = std::clamp(u, 0.0f, 1.0f) * static_cast<float>(kFibreSegments);
+  const std::size_t j = std::min(static_cast<std::size_t>(x), kFibreSegments - 1);
+  const float t = x - static_cast<float>(j);
+  return glm::vec3((1.0f - t) * tracedFibreVertex(cp, j) + t * tracedFibreVertex(cp, j + 1));
+}
+
 glm::vec3 bezierTangent(const glm::vec4 cp[kFibreControlPoints], float u) {
   const float v = 1.0f - u;
   return 3.0f * (v * v * glm::vec3(cp[1] - cp[0]) + 2.0f * v * u * glm::vec3(cp[2] - cp[1]) +

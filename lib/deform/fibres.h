@@ -15,6 +15,10 @@ namespace faceanim::deform {
 
 /// Control points per fibre: one cubic Bézier segment.
 inline constexpr std::size_t kFibreControlPoints = 4;
+/// The straight segments the renderer traces each fibre's Bézier as (Embree's flat
+/// linear curves cost a third less per camera ray than its flat Bézier curves;
+/// docs/render.md, "Fibres"): through the curve's points at u = j / kFibreSegments.
+inline constexpr std::size_t kFibreSegments = 3;
 
 /// The root's frame of `fibre` on the skin `positions` / `normals` (one per
 /// face.skin vertex): the root point p, the unit normal n, the unit tangent t (the
@@ -67,6 +71,12 @@ void fibreCurvesOn(const face::Face& face, std::span<const FibreAnchor> anchors,
 
 /// The point at parameter u ∈ [0, 1] of a cubic Bézier (xyz of the control points).
 glm::vec3 bezierPoint(const glm::vec4 cp[kFibreControlPoints], float u);
+/// Vertex j ∈ [0, kFibreSegments] of the traced fibre: the Bézier's point at
+/// u = j / kFibreSegments, its radius (w) blended by the same Bernstein weights.
+glm::vec4 tracedFibreVertex(const glm::vec4 cp[kFibreControlPoints], std::size_t j);
+/// The traced fibre's point at parameter u ∈ [0, 1]: on its straight segments, which
+/// u divides evenly.
+glm::vec3 tracedFibrePoint(const glm::vec4 cp[kFibreControlPoints], float u);
 /// Its derivative d/du at u.
 glm::vec3 bezierTangent(const glm::vec4 cp[kFibreControlPoints], float u);
 

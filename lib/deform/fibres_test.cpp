@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <glm/geometric.hpp>
+#include <limits>
 #include <string>
 
 #include "core/face_state.h"
@@ -38,7 +40,8 @@ bool checked(const face::Face& f, std::size_t i) {
 }
 
 /// Checks, for `pose`, that every fibre's root is its triangle's point and its frame is
-/// orthonormal, and that no checked fibre comes inside the skin past its first fifth.
+/// orthonormal, and that no checked fibre, as traced (straight segments), comes inside
+/// the skin past its first fifth.
 void expectAttachedAndOutside(const face::Face& f, const Pose& pose, const std::string& what) {
   std::vector<glm::vec4> cps;
   fibreCurves(f, pose.skinPositions, pose.skinNormals, cps);
@@ -61,7 +64,7 @@ void expectAttachedAndOutside(const face::Face& f, const Pose& pose, const std::
     if (!checked(f, i)) continue;
     for (int k = 2; k <= 10; ++k) {
       const float u = 0.1f * static_cast<float>(k);
-      const float d = dist.signedDistance(bezierPoint(cp, u));
+      const float d = dist.signedDistance(tracedFibrePoint(cp, u));
       if (d < -0.05f) {
         if (++inside <= 5)
           ADD_FAILURE() << what << ": " << face::fibreKindName(fb.kind) << " fibre " << i << " is "
@@ -281,6 +284,76 @@ TEST(Fibres, ArcMatchesItsParameters) {
   EXPECT_NEAR(glm::length(glm::vec3(cp[3]) - glm::vec3(10, 0, 0)), 0.0f, 1e-3f);
   // The curve's middle lies on the circle (the cubic's error is small).
   EXPECT_NEAR(glm::length(bezierPoint(cp, 0.5f) - glm::vec3(5, 0, 0)), 5.0f, 0.03f);
+}
+
+TEST(Fibres, TracedFibreRunsStraightThroughPointsOfItsCurve) {
+  // A half turn of radius 5: the traced vertices lie on the Bézier at u = j / segments,
+  // with its radius; between them the traced fibre is straight.
+  FibreFrame fr;
+  face::Fibre fb;
+  fb.elevationDeg = 90.0f;
+  fb.curvaturePerMm = 0.2f;
+  fb.lengthMm = 3.14159265f * 5.0f;
+  glm::vec4 cp[kFibreControlPoints];
+  fibreCurve(fb, 0.1f, 0.05f, fr, cp);
+  for (std::size_t j = 0; j <= kFibreSegments; ++j) {
+    const float u = static_cast<float>(j) / static_cast<float>(kFibreSegments);
+    const glm::vec4 v = tracedFibreVertex(cp, j);
+    EXPECT_LT(glm::length(glm::vec3(v) - bezierPoint(cp, u)), 1e-5f) << j;
+    EXPECT_LT(glm::length(tracedFibrePoint(cp, u) - bezierPoint(cp, u)), 1e-4f) << j;
+    EXPECT_GE(v.w, 0.05f - 1e-6f);
+    EXPECT_LE(v.w, 0.1f + 1e-6f);
+  }
+  EXPECT_FLOAT_EQ(tracedFibreVertex(cp, 0).w, 0.1f);
+  EXPECT_FLOAT_EQ(tracedFibreVertex(cp, kFibreSegments).w, 0.05f);
+  // Half-way along the first segment: the chord's midpoint, inside the circle.
+  const float h = 0.5f / static_cast<float>(kFibreSegments);
+  const glm::vec3 mid =
+      0.5f * (glm::vec3(tracedFibreVertex(cp, 0)) + glm::vec3(tracedFibreVertex(cp, 1)));
+  EXPECT_LT(glm::length(tracedFibrePoint(cp, h) - mid), 1e-4f);
+  EXPECT_LT(glm::length(mid - glm::vec3(5, 0, 0)), 5.0f);
+}
+
+/// The distance from p to the segment ab.
+float distanceToSegment(glm::vec3 p, glm::vec3 a, glm::vec3 b) {
+  const glm::vec3 ab = b - a;
+  const float t = std::clamp(glm::dot(p - a, ab) / std::max(glm::dot(ab, ab), 1e-12f), 0.0f, 1.0f);
+  return glm::length(p - (a + t * ab));
+}
+
+/// The largest distance, over the bundled face's fibres of `kind` at rest, from a point
+/// of a fibre's Bézier to its traced segments, as a fraction of the fibre's length.
+float largestTracingError(FibreKind kind) {
+  const face::Face& f = bundled();
+  const Pose pose = deform(f, core::FaceState{});
+  std::vector<glm::vec4> cps;
+  fibreCurves(f, pose.skinPositions, pose.skinNormals, cps);
+  float worst = 0.0f;
+  for (std::size_t i = 0; i < f.fibres.fibres.size(); ++i) {
+    if (f.fibres.fibres[i].kind != kind) continue;
+    const glm::vec4* cp = &cps[i * kFibreControlPoints];
+    for (int k = 0; k <= 60; ++k) {
+      const glm::vec3 p = bezierPoint(cp, static_cast<float>(k) / 60.0f);
+      float d = std::numeric_limits<float>::max();
+      for (std::size_t j = 0; j < kFibreSegments; ++j)
+        d = std::min(d, distanceToSegment(p, glm::vec3(tracedFibreVertex(cp, j)),
+                                          glm::vec3(tracedFibreVertex(cp, j + 1))));
+      worst = std::max(worst, d / f.fibres.fibres[i].lengthMm);
+    }
+  }
+  return worst;
+}
+
+TEST(Fibres, TracedSegmentsStayNearTheCurve) {
+  // A chord across a third of a bend of θ radians stands off the arc by θ/24 of its
+  // length, θ/72 of the fibre's: 1.9 % for the lashes' curl of up to 80°, the tightest
+  // (a 10 mm lash: 0.2 mm). Held to 2 %.
+  for (const FibreKind kind : {FibreKind::kHair, FibreKind::kBrow, FibreKind::kLash}) {
+    const float e = largestTracingError(kind);
+    std::printf("%s: largest tracing error %.2f %% of the length\n",
+                std::string(face::fibreKindName(kind)).c_str(), static_cast<double>(100.0f * e));
+    EXPECT_LT(e, 0.02f) << face::fibreKindName(kind);
+  }
 }
 
 TEST(Fibres, SurfaceDistanceIsSigned) {

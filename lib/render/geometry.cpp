@@ -15,6 +15,8 @@
 
 namespace faceanim::render {
 
+using deform::kFibreSegments;
+
 namespace {
 
 /// A triangle geometry holding a copy of `mesh`'s triangles and positions.
@@ -115,24 +117,28 @@ FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels, bo
   }
   if (!face.fibres.empty() && !face.skin.triangles.empty()) {
     const std::size_t n = face.fibres.fibres.size();
-    fibreGeom_ = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE);
+    fibreGeom_ = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_FLAT_LINEAR_CURVE);
     fibreVertices_ = static_cast<glm::vec4*>(
         rtcSetNewGeometryBuffer(fibreGeom_, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT4,
-                                sizeof(glm::vec4), n * deform::kFibreControlPoints));
-    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
-        fibreGeom_, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT, sizeof(unsigned), n));
+                                sizeof(glm::vec4), n * (kFibreSegments + 1)));
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(fibreGeom_, RTC_BUFFER_TYPE_INDEX, 0,
+                                                               RTC_FORMAT_UINT, sizeof(unsigned),
+                                                               n * kFibreSegments));
     if (fibreVertices_ == nullptr || idx == nullptr) {
       rtcReleaseGeometry(fibreGeom_);
       fibreGeom_ = nullptr;
       Device::get().check("allocating fibre buffers");
       throw core::InternalError("Embree returned no fibre buffer");
     }
-    for (std::size_t i = 0; i < n; ++i)
-      idx[i] = static_cast<unsigned>(i * deform::kFibreControlPoints);
+    // Segment j of fibre i starts at its vertex j: primID = i·kFibreSegments + j.
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = 0; j < kFibreSegments; ++j)
+        idx[i * kFibreSegments + j] = static_cast<unsigned>(i * (kFibreSegments + 1) + j);
+    }
     geometries_.push_back(fibreGeom_);
     // Rebuilt each frame (the curves' bounds change more than a refit suits).
     rtcSetGeometryBuildQuality(fibreGeom_, RTC_BUILD_QUALITY_LOW);
-    std::memset(fibreVertices_, 0, n * deform::kFibreControlPoints * sizeof(glm::vec4));
+    std::memset(fibreVertices_, 0, n * (kFibreSegments + 1) * sizeof(glm::vec4));
     // The fibres keep their directions from the cage (the deformed mesh) and, when the
     // skin is subdivided, root on the limit surface that is traced.
     if (subdivided()) {
@@ -179,7 +185,13 @@ void FaceGeometry::updateFibres() {
       for (std::size_t j = 0; j < deform::kFibreControlPoints; ++j) cp[j].w *= wanted / lashRoot;
     }
   }
-  std::memcpy(fibreVertices_, fibreCurves_.data(), fibreCurves_.size() * sizeof(glm::vec4));
+  const std::size_t n = fibreCurves_.size() / deform::kFibreControlPoints;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j <= kFibreSegments; ++j) {
+      fibreVertices_[i * (kFibreSegments + 1) + j] =
+          deform::tracedFibreVertex(&fibreCurves_[i * deform::kFibreControlPoints], j);
+    }
+  }
   rtcUpdateGeometryBuffer(fibreGeom_, RTC_BUFFER_TYPE_VERTEX, 0);
   rtcCommitGeometry(fibreGeom_);
 }
@@ -333,9 +345,11 @@ glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary) {
 }
 
 Hit FaceGeometry::fibreSurface(const RTCRayHit& rh, glm::vec3* shadowOrigin) const {
-  const glm::vec4* cp =
-      &fibreCurves_[static_cast<std::size_t>(rh.hit.primID) * deform::kFibreControlPoints];
-  const float u = rh.hit.u;
+  // The segment's fibre, and the Bézier's parameter at the hit.
+  const std::size_t fibre = rh.hit.primID / kFibreSegments;
+  const float u = (static_cast<float>(rh.hit.primID % kFibreSegments) + rh.hit.u) /
+                  static_cast<float>(kFibreSegments);
+  const glm::vec4* cp = &fibreCurves_[fibre * deform::kFibreControlPoints];
   const glm::vec3 dir(rh.ray.dir_x, rh.ray.dir_y, rh.ray.dir_z);
   glm::vec3 t = deform::bezierTangent(cp, u);
   const float tl = glm::length(t);
@@ -352,7 +366,7 @@ Hit FaceGeometry::fibreSurface(const RTCRayHit& rh, glm::vec3* shadowOrigin) con
   h.geometricNormal = n;
   h.material = face::Material::kHair;
   h.fibre = true;
-  h.fibreKind = face_.fibres.fibres[rh.hit.primID].kind;
+  h.fibreKind = face_.fibres.fibres[fibre].kind;
   h.tangent = t;
   // The fibres near the root lie under the others: less of the sky reaches them.
   h.ao = 0.35f + 0.65f * u;

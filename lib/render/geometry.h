@@ -152,8 +152,9 @@ class FaceGeometry {
   std::array<int, 2> eyePart_{-1, -1};
   std::array<RTCGeometry, 2> eyeInst_{nullptr, nullptr};
   RTCGeometry lowerTeethInst_ = nullptr;
-  /// The fibres: one flat cubic Bézier curve each (RTC_GEOMETRY_TYPE_FLAT_BEZIER_CURVE),
-  /// its control points recomputed from the skin at every pose while shown.
+  /// The fibres: deform::kFibreSegments flat linear segments each
+  /// (RTC_GEOMETRY_TYPE_FLAT_LINEAR_CURVE) through points of its cubic Bézier (fibreCurves_),
+  /// recomputed from the skin at every pose while shown.
   RTCGeometry fibreGeom_ = nullptr;
   unsigned fibreTopId_ = RTC_INVALID_GEOMETRY_ID;
   glm::vec4* fibreVertices_ = nullptr;

@@ -145,7 +145,7 @@ struct CheckPose {
 };
 
 /// The smallest signed distance to the skin of `pose` along the fibre from fromU on,
-/// at u = 0.05·i.
+/// as it is traced (straight segments, deform::tracedFibrePoint), at u = 0.05·i.
 float clearance(const face::Face& face, const Fibre& fb, const CheckPose& pose, float fromU) {
   glm::vec4 cp[deform::kFibreControlPoints];
   deform::fibreCurve(fb, 0.0f, 0.0f, deform::fibreFrame(face, fb, pose.positions, pose.normals),
@@ -161,8 +161,8 @@ float clearance(const face::Face& face, const Fibre& fb, const CheckPose& pose, 
   for (int i = 1; i <= 20; ++i) {
     const float u = 0.05f * static_cast<float>(i);
     if (u + 1e-4f < fromU) continue;
-    m = std::min(m, pose.distance->signedDistance(deform::bezierPoint(cp, u)));
-    m = std::min(m, pose.tracedDistance->signedDistance(deform::bezierPoint(tracedCp, u)));
+    m = std::min(m, pose.distance->signedDistance(deform::tracedFibrePoint(cp, u)));
+    m = std::min(m, pose.tracedDistance->signedDistance(deform::tracedFibrePoint(tracedCp, u)));
   }
   return m;
 }
