@@ -15,7 +15,9 @@
 #include "deform/normals.h"
 #include "face/face_io.h"
 #include "render/camera.h"
+#include "render/device.h"
 #include "render/geometry.h"
+#include "render/integrator.h"
 #include "render/renderer.h"
 #include "render/skin.h"
 #include "render/subdivision.h"
@@ -364,6 +366,74 @@ TEST(FibresRender, UpperLashesAreDrawnAtLeastTheirFootprintWide) {
   EXPECT_TRUE(g.setLashFootprint(camera, 0.0f));
   for (std::size_t i = 0; i < own.size(); ++i)
     EXPECT_EQ(g.fibreControlPoints()[i].w, own[i].w) << i;
+}
+
+/// One pixel's four shadow rays towards a soft light: each from `origins[k]` along
+/// `dirs[k]` for 10 mm, each bringing one unit of light; traced by the Integrator's
+/// shadow pass over the geometry of `f` at rest, as smallScene() builds it (fibreMiddle).
+struct ShadowPixel {
+  TileScratch s;
+  ShadowPixel(const face::Face& f, const std::array<glm::vec3, 4>& origins,
+              const std::array<glm::vec3, 4>& dirs) {
+    Scene scene = smallScene();
+    Light key;
+    key.kind = LightKind::kDirectional;
+    key.direction = glm::vec3(0.0f, 1.0f, 0.0f);
+    key.angleDeg = 5.0f;  // soft: its penumbrae are refined
+    scene.lights = {key};
+    FaceGeometry g(f, scene.skin.subdivisionLevels, true);
+    g.setPose(deform::restPose(f));
+    g.commit();
+    SamplePatterns patterns;
+    patterns.prepare(scene.spp);
+    EXPECT_GT(patterns.penumbraRays(), 1U);
+    const Integrator integrator(scene, g, patterns);
+    s.reset(4);
+    s.pixelSeeds = {1U};
+    s.pixelRotations = {0U};
+    s.tileWidth = 1;
+    for (std::uint32_t k = 0; k < 4; ++k) {
+      s.shadowRays.push_back(makeRay(origins[k], dirs[k], 10.0f, k));
+      s.pending.push_back(glm::vec3(1.0f));
+      s.pendingSample.push_back(k);
+      s.pendingLight.push_back(0);
+      s.pendingNormal.push_back(glm::vec3(0.0f, 1.0f, 0.0f));
+      s.pendingFacet.push_back(glm::vec3(0.0f));
+      s.pendingScatter.push_back(0);
+    }
+    integrator.traceShadows(s);
+  }
+};
+
+TEST(FibresRender, AShadowOnlyAFibreCastsIsNotRefinedAsAPenumbra) {
+  // Two of the pixel's rays cross the fibre, two pass beside it; no solid is in the way.
+  // The fibre's shadow stays one ray per sample (the hair's shadow is no penumbra to
+  // refine), so the crossing samples get no light and the others all of it.
+  const face::Face f = hairySphere();
+  const glm::vec3 mid = fibreMiddle(f, deform::restPose(f));
+  const glm::vec3 across(1.0f, 0.0f, 0.0f);
+  const glm::vec3 a = mid - 5.0f * across, beside = a + glm::vec3(0.0f, 0.0f, 4.0f);
+  ShadowPixel p(f, {a, beside, a, beside}, {across, across, across, across});
+  for (std::uint32_t k = 0; k < 4; ++k) EXPECT_EQ(p.s.refined[k], 0) << k;
+  EXPECT_EQ(p.s.colour[0], glm::vec3(0.0f));
+  EXPECT_EQ(p.s.colour[1], glm::vec3(1.0f));
+  EXPECT_EQ(p.s.colour[2], glm::vec3(0.0f));
+  EXPECT_EQ(p.s.colour[3], glm::vec3(1.0f));
+}
+
+TEST(FibresRender, ARefinedSampleBehindAFibreStaysDark) {
+  // Two rays run into the sphere (a solid penumbra: the pixel is refined); of the two
+  // that miss it, one crosses the fibre. The refinement's rays towards the light miss
+  // the fibre, but the sample's own ray found it in the way: that sample stays dark.
+  const face::Face f = hairySphere();
+  const glm::vec3 mid = fibreMiddle(f, deform::restPose(f));
+  const glm::vec3 across(1.0f, 0.0f, 0.0f), down(0.0f, -1.0f, 0.0f);
+  const glm::vec3 a = mid - 5.0f * across, beside = a + glm::vec3(0.0f, 0.0f, 4.0f);
+  const glm::vec3 above(0.0f, 55.0f, 0.0f);  // 5 mm over the sphere's top, rays down into it
+  ShadowPixel p(f, {a, beside, above, above}, {across, across, down, down});
+  for (std::uint32_t k = 0; k < 4; ++k) EXPECT_EQ(p.s.refined[k], 1) << k;
+  EXPECT_EQ(p.s.colour[0], glm::vec3(0.0f));
+  EXPECT_GT(p.s.colour[1].x, 0.5f);
 }
 
 }  // namespace

@@ -152,12 +152,24 @@ FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels, bo
     deform::computeVertexNormals(face.skin.positions, face.skin.triangles, skinNormals_);
     fibresOn_ = fibres;
     updateFibres();
-    fibreTopId_ = rtcAttachGeometry(top_, fibreGeom_);
+    if (!fibresOn_) rtcCommitGeometry(fibreGeom_);  // empty until shown
+    // The fibres' own scene, placed in the top scene by an identity instance: one BVH of
+    // the curves serves the camera rays (top_) and the shadow rays' fibre pass
+    // (fibreScene()).
     fibresOnly_ = rtcNewScene(device_);
     rtcSetSceneBuildQuality(fibresOnly_, RTC_BUILD_QUALITY_LOW);
     rtcAttachGeometry(fibresOnly_, fibreGeom_);
+    rtcCommitScene(fibresOnly_);
+    fibreInst_ = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
+    rtcSetGeometryInstancedScene(fibreInst_, fibresOnly_);
+    rtcSetGeometryTimeStepCount(fibreInst_, 1);
+    const glm::mat4 identity(1.0f);
+    rtcSetGeometryTransform(fibreInst_, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &identity[0][0]);
+    rtcCommitGeometry(fibreInst_);
+    geometries_.push_back(fibreInst_);
+    fibreTopId_ = rtcAttachGeometry(top_, fibreInst_);
     if (partOfTopGeom_.size() <= fibreTopId_) partOfTopGeom_.resize(fibreTopId_ + 1, -1);
-    if (!fibresOn_) rtcDisableGeometry(fibreGeom_);
+    if (!fibresOn_) rtcDisableGeometry(fibreInst_);
   }
   Device::get().check("building the scene");
 }
@@ -210,10 +222,10 @@ void FaceGeometry::setFibresEnabled(bool enabled) {
   fibresOn_ = enabled;
   if (enabled) {
     updateFibres();
-    rtcEnableGeometry(fibreGeom_);
+    rtcEnableGeometry(fibreInst_);
   } else {
     fibreCurves_.clear();
-    rtcDisableGeometry(fibreGeom_);
+    rtcDisableGeometry(fibreInst_);
   }
 }
 
@@ -328,16 +340,10 @@ void FaceGeometry::setPose(const deform::Pose& pose) {
 }
 
 void FaceGeometry::commit() {
+  if (fibresOnly_ != nullptr && fibresOn_) rtcCommitScene(fibresOnly_);  // before its instance
   rtcCommitScene(top_);
   rtcCommitScene(occluders_);
   Device::get().check("committing the scene");
-}
-
-RTCScene FaceGeometry::commitFibreScene() {
-  if (fibresOnly_ == nullptr || !fibresOn_) return nullptr;
-  rtcCommitScene(fibresOnly_);
-  Device::get().check("committing the fibres");
-  return fibresOnly_;
 }
 
 glm::vec3 shadingNormal(const Part& part, glm::uvec3 tri, glm::vec3 bary) {

@@ -81,9 +81,9 @@ class FaceGeometry {
   /// The scene without the fibres, for the per-vertex ambient occlusion (occlusion.h):
   /// the same skin, teeth and eyes as scene(), committed with it.
   RTCScene occlusionScene() const { return occluders_; }
-  /// A scene of the fibres alone at the current pose, committed on this call (not by
-  /// commit()); nullptr when there are none or they are hidden.
-  RTCScene commitFibreScene();
+  /// The scene of the fibres alone at the current pose (committed by commit()); nullptr
+  /// when there are none or they are hidden.
+  RTCScene fibreScene() const { return fibresOn_ ? fibresOnly_ : nullptr; }
   std::vector<Part>& parts() { return parts_; }
   const std::vector<Part>& parts() const { return parts_; }
 
@@ -94,8 +94,7 @@ class FaceGeometry {
   }
   /// Whether a ray hit a fibre.
   bool hitFibre(const RTCRayHit& rh) const {
-    return fibreGeom_ != nullptr && rh.hit.instID[0] == RTC_INVALID_GEOMETRY_ID &&
-           rh.hit.geomID == fibreTopId_;
+    return fibreGeom_ != nullptr && rh.hit.instID[0] == fibreTopId_;
   }
 
   /// The surface at a hit, in world space. `shadowOrigin`, when given, receives where
@@ -132,7 +131,7 @@ class FaceGeometry {
   RTCDevice device_ = nullptr;
   RTCScene top_ = nullptr;
   RTCScene occluders_ = nullptr;   ///< top_ without the fibres
-  RTCScene fibresOnly_ = nullptr;  ///< the fibres alone (commitFibreScene)
+  RTCScene fibresOnly_ = nullptr;  ///< the fibres alone (fibreScene), instanced in top_
   std::vector<RTCScene> childScenes_;
   std::vector<RTCGeometry> geometries_;
   std::vector<Part> parts_;
@@ -156,6 +155,7 @@ class FaceGeometry {
   /// (RTC_GEOMETRY_TYPE_FLAT_LINEAR_CURVE) through points of its cubic Bézier (fibreCurves_),
   /// recomputed from the skin at every pose while shown.
   RTCGeometry fibreGeom_ = nullptr;
+  RTCGeometry fibreInst_ = nullptr;  ///< fibresOnly_'s instance in top_
   unsigned fibreTopId_ = RTC_INVALID_GEOMETRY_ID;
   glm::vec4* fibreVertices_ = nullptr;
   bool fibresOn_ = false;

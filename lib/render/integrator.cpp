@@ -46,6 +46,9 @@ void TileScratch::reset(std::size_t count) {
   exitPending.clear();
   exitSample.clear();
   exitDist.clear();
+  fibreRays.clear();
+  fibreOwner.clear();
+  fibreLit.clear();
   pixelCell.clear();
 }
 
@@ -495,31 +498,58 @@ void Integrator::traceShadows(TileScratch& s) const {
       }
     }
   }
+  // With fibres, shadow rays are traced in two passes: the solid geometry first (the
+  // occlusion scene), whose disagreements alone decide the penumbra refinement, then
+  // the fibres, for the rays that got through or were refined. A single ray through
+  // both gives the same answer; but traced together, the hair's shadow made nearly
+  // every pixel under it a "penumbra" and refined it with rays through the hair.
+  const RTCScene fibres = geometry_.fibreScene();
+  const RTCScene solids = fibres != nullptr ? geometry_.occlusionScene() : geometry_.scene();
+  auto fibreLit = [&](std::size_t r) { return fibres == nullptr || s.fibreLit[r] != 0; };
   if (!s.shadowRays.empty()) {
+    if (fibres != nullptr) s.fibreRays.assign(s.shadowRays.begin(), s.shadowRays.end());
     // Not flagged coherent: Embree 3.13.5's coherent stream path never returned on
     // some tiles' mix of shadow rays (rays that each trace fine alone; seen on the
     // mouth close-up once terminator rays re-start where they leave the mesh).
     RTCIntersectContext sctx;
     rtcInitIntersectContext(&sctx);
-    rtcOccluded1M(geometry_.scene(), &sctx, s.shadowRays.data(), static_cast<unsigned>(s.shadowRays.size()),
+    rtcOccluded1M(solids, &sctx, s.shadowRays.data(), static_cast<unsigned>(s.shadowRays.size()),
                   sizeof(RTCRay));
     refinePenumbrae(s);
+    if (fibres != nullptr) {
+      std::size_t kept = 0;
+      for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
+        if (s.shadowRays[r].tfar < 0.0f && !s.refined[r]) continue;
+        s.fibreRays[kept++] = s.fibreRays[r];
+        s.fibreOwner.push_back(static_cast<std::uint32_t>(r));
+      }
+      s.fibreLit.assign(s.shadowRays.size(), 0);
+      if (kept > 0) {
+        RTCIntersectContext fctx;
+        rtcInitIntersectContext(&fctx);
+        rtcOccluded1M(fibres, &fctx, s.fibreRays.data(), static_cast<unsigned>(kept),
+                      sizeof(RTCRay));
+      }
+      for (std::size_t i = 0; i < kept; ++i)
+        s.fibreLit[s.fibreOwner[i]] = s.fibreRays[i].tfar >= 0.0f ? 1 : 0;
+    }
     for (std::size_t r = 0; r < s.shadowRays.size(); ++r) {
-      if (!s.refined[r] && s.shadowRays[r].tfar >= 0.0f)
+      if (!s.refined[r] && s.shadowRays[r].tfar >= 0.0f && fibreLit(r))
         s.colour[s.pendingSample[r]] += s.pending[r];
     }
   }
   if (!s.penumbraRays.empty()) {
     RTCIntersectContext pctx;
     rtcInitIntersectContext(&pctx);
-    rtcOccluded1M(geometry_.scene(), &pctx, s.penumbraRays.data(),
+    rtcOccluded1M(solids, &pctx, s.penumbraRays.data(),
                   static_cast<unsigned>(s.penumbraRays.size()), sizeof(RTCRay));
     // On skin the fraction that arrives becomes the scattered shadow edge (skin.h).
     s.penumbraLit.assign(s.shadowRays.size(), 0);
     s.penumbraTotal.assign(s.shadowRays.size(), 0);
     for (std::size_t r = 0; r < s.penumbraRays.size(); ++r) {
-      const bool lit = s.penumbraRays[r].tfar >= 0.0f;
       const std::uint32_t owner = s.penumbraOwner[r];
+      // The solids' share of the light, through the fibres as the sample's own ray found them.
+      const bool lit = s.penumbraRays[r].tfar >= 0.0f && fibreLit(owner);
       if (s.pendingScatter[owner]) {
         s.penumbraLit[owner] = static_cast<std::uint16_t>(s.penumbraLit[owner] + (lit ? 1 : 0));
         s.penumbraTotal[owner] = static_cast<std::uint16_t>(s.penumbraTotal[owner] + 1);

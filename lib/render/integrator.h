@@ -53,6 +53,12 @@ struct TileScratch {
   std::vector<std::uint32_t> penumbraSample;
   std::vector<std::uint32_t> penumbraOwner;               ///< the shadow ray each refines
   std::vector<std::uint16_t> penumbraLit, penumbraTotal;  ///< per shadow ray, scattered ones
+  /// The shadow rays again, for the fibres' pass (traceShadows): those the solid
+  /// geometry let through or that the refinement replaced; and per shadow ray, whether
+  /// the fibres let it through.
+  std::vector<RTCRay> fibreRays;
+  std::vector<std::uint32_t> fibreOwner;
+  std::vector<std::uint8_t> fibreLit;
   std::vector<std::uint8_t> lightSeen;    ///< per pixel and light: shadow rays lit (1), dark (2)
   std::vector<std::uint8_t> lightRefine;  ///< per pixel and light: refine its penumbra
   int tileWidth = 0;                      ///< pixels per row of the tile
@@ -91,7 +97,9 @@ class Integrator {
   /// `rot0` are the pixel's seed and dither rotation (pixelSeed, pixelRotation).
   void shadePixel(TileScratch& s, std::size_t first, std::uint32_t seed, std::uint32_t rot0) const;
 
-  /// Traces the queued shadow rays and adds the light of those that reach it.
+  /// Traces the queued shadow rays and adds the light of those that reach it: first
+  /// against the solid geometry, whose disagreements alone decide the penumbra
+  /// refinement, then the rays that got through against the fibres.
   void traceShadows(TileScratch& s) const;
 
  private:

@@ -269,7 +269,7 @@ void AmbientOcclusion::traceRest(FaceGeometry& geometry, const SamplePatterns& p
                                  const deform::Pose& current) {
   geometry.setPose(rest);
   geometry.commit();
-  RTCScene fibres = geometry.commitFibreScene();
+  RTCScene fibres = geometry.fibreScene();
   const glm::mat4 worldToHead = glm::inverse(rest.head);
   rest_.assign(geometry.parts().size(), {});
   for (std::size_t i = 0; i < geometry.parts().size(); ++i) {
