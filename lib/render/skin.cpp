@@ -58,10 +58,8 @@ constexpr std::array<Octave, 3> kSkinOctaves{{
 constexpr float kPoreFrequency = 2.2f;
 constexpr float kPoreSlope = 0.16f;
 /// The lips' lines: across the lip about every 1/kLipLineFrequency mm.
-constexpr float kLipLineFrequency = 0.9f;
-constexpr float kLipLineSlope = 0.45f;
-/// Half the mouth's width at rest (the default face's cheilion, tools/facegen/landmarks.h).
-constexpr float kMouthHalfWidthMm = 27.0f;
+constexpr float kLipLineFrequency = 1.5f;
+constexpr float kLipLineSlope = 0.3f;
 
 }  // namespace
 
@@ -191,10 +189,12 @@ void addSkinAttributes(const face::Face& face, VertexAttributes& a) {
     }
   }
   std::vector<glm::vec3> border;
+  float mouthHalfWidth = 0.0f;
   for (std::size_t v = 0; v < n; ++v) {
     // The mouth's lips only (the lips material also lines the lids' inner margins).
-    if (onLips[v] && offLips[v] && (skin.positions[v].y - mid.y) / sep < -0.7f)
-      border.push_back(skin.positions[v]);
+    if (!onLips[v] || (skin.positions[v].y - mid.y) / sep >= -0.7f) continue;
+    mouthHalfWidth = std::max(mouthHalfWidth, std::abs(skin.positions[v].x - mid.x));
+    if (offLips[v]) border.push_back(skin.positions[v]);
   }
   constexpr float kBorderMm = 2.0f;
   for (std::size_t v = 0; v < n; ++v) {
@@ -215,6 +215,10 @@ void addSkinAttributes(const face::Face& face, VertexAttributes& a) {
       nearest = std::min(nearest, glm::length(skin.positions[v] - b));
     a.set(v, VertexAttribute::kLipBorder, 1.0f - smoothstep(0.0f, kBorderMm, nearest));
     a.set(v, VertexAttribute::kMouth, 1.0f - smoothstep(-0.75f, -0.65f, q.y));
+    if (mouthHalfWidth > 0.0f) {
+      const float fromMidline = std::abs(skin.positions[v].x - mid.x) / mouthHalfWidth;
+      a.set(v, VertexAttribute::kLipCorner, smoothstep(0.55f, 1.0f, fromMidline));
+    }
   }
 }
 
@@ -253,15 +257,16 @@ SkinDetail skinDetail(const SkinLook& look, face::Material material, glm::vec3 r
     // groove(φ) = ((1 + cos 2πφ)/2)^k; k is smaller (the groove wider) where the pixel
     // is larger, so a groove never falls between the samples. Each line is broken into
     // short segments of varying depth: the depth is a noise about one line apart across
-    // and ~1.5 mm along the lines, cut to 0 where it is low.
-    const float mouth = a[VertexAttribute::kMouth];
+    // and ~1 mm along the lines, cut to 0 where it is low (about half of it), and the
+    // lines fade out over the 2 mm next to the vermilion border.
+    const float mouth = a[VertexAttribute::kMouth] * (1.0f - border);
     if (look.lipLines > 0.0f && mouth > 0.0f) {
       glm::vec3 gw, gm;
       const float warp = valueNoise(rest * 0.4f, 0x11b0U, &gw);
-      const glm::vec3 ms(0.9f, 0.7f, 0.9f);
+      const glm::vec3 ms(1.5f, 1.0f, 1.5f);
       const float mn = valueNoise(rest * ms, 0x11b1U, &gm);
-      const float m = smoothstep(-0.45f, 0.55f, mn);
-      const glm::vec3 gradM = smoothstepSlope(-0.45f, 0.55f, mn) * ms * gm;
+      const float m = smoothstep(-0.1f, 0.7f, mn);
+      const glm::vec3 gradM = smoothstepSlope(-0.1f, 0.7f, mn) * ms * gm;
       const float phase = kLipLineFrequency * rest.x + 0.45f * warp;
       const glm::vec3 gradPhase = glm::vec3(kLipLineFrequency, 0.0f, 0.0f) + 0.45f * 0.4f * gw;
       const float fade = octaveFade(kLipLineFrequency, footprintMm);
@@ -274,12 +279,12 @@ SkinDetail skinDetail(const SkinLook& look, face::Material material, glm::vec3 r
       grad -= mouth * fade * depth * (m * dGroove * gradPhase + groove * gradM);
       const float slope = look.lipLines * kLipLineSlope;
       d.lostSlope2 += mouth * (1.0f - fade) * 0.25f * slope * slope;
-      d.albedoScale *= 1.0f - mouth * std::min(1.0f, look.lipLines) * 0.08f * m * groove * fade;
+      d.albedoScale *= 1.0f - mouth * std::min(1.0f, look.lipLines) * 0.05f * m * groove * fade;
     }
     // A little darker towards the corners, where the lips turn in (the mouth's lips
     // only: the lips material also lines the lids, where kMouth is 0).
-    const float corner = smoothstep(0.55f, 1.0f, std::abs(rest.x) / kMouthHalfWidthMm);
-    d.albedoScale *= 1.0f - 0.2f * mouth * corner;
+    const float corner = a[VertexAttribute::kLipCorner];
+    d.albedoScale *= 1.0f - 0.2f * a[VertexAttribute::kMouth] * corner;
     // A moist film, not a plastic one: its sheen weaker facing the eye and stronger
     // towards grazing (the film's Fresnel), and a little darker at the border.
     const float facing = std::clamp(glm::dot(normal, toEye), 0.0f, 1.0f);

@@ -88,8 +88,11 @@ std::vector<float> vertexCurvature(const face::TriMesh& mesh);
 /// Adds the skin's shading attributes to `a` (sized for `face`'s skin): kCurvature, the
 /// beard zone (kBeard: the jaw, chin and upper lip, in eye separations as the skin
 /// zones are), the vermilion border (kLipBorder: 1 on the skin vertices touching the
-/// mouth's lip triangles, fading out over 2 mm) and the mouth (kMouth: the lips
-/// material also lines the lids' margins, which get no lip lines).
+/// mouth's lip triangles, fading out over 2 mm), the mouth (kMouth: the lips
+/// material also lines the lids' margins, which get no lip lines) and the way to the
+/// mouth's corners (kLipCorner: smoothstep(0.55, 1, |x| / the half-width), the
+/// half-width being the farthest of the mouth's lip vertices from the midline between
+/// the eyes, so that another face's mouth darkens at its own corners).
 void addSkinAttributes(const face::Face& face, VertexAttributes& a);
 
 /// Deterministic 3D value noise in [−1, 1] with its gradient (quintic fade, Quilez's

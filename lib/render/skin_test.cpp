@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <glm/geometric.hpp>
@@ -201,6 +202,93 @@ TEST(SkinDetail, FadesWhereThePixelCannotResolveIt) {
   }
   EXPECT_GT(nearTilt, 0.0f);
   EXPECT_LT(farTilt, 1e-4f * nearTilt + 1e-9f);
+}
+
+// The lips' lines are fine and shallow, and fade out at the vermilion border: at a
+// close-up's pixel (0.05 mm) their grooves' walls tilt the lips' normal by under 22°
+// (19° now; the deeper, wider-spaced lines that looked like bark tilted it by 34°), by
+// something along the lip's middle, and not at all on the border itself.
+TEST(SkinDetail, LipLinesAreShallowAndFadeAtTheVermilionBorder) {
+  SkinLook look;
+  SurfaceAttributes middle, onBorder;
+  middle[VertexAttribute::kMouth] = 1.0f;
+  onBorder[VertexAttribute::kMouth] = 1.0f;
+  onBorder[VertexAttribute::kLipBorder] = 1.0f;
+  const glm::vec3 n(0, 0, 1);
+  float largest = 0.0f, onBorderTilt = 0.0f;
+  for (int i = 0; i < 400; ++i) {
+    const glm::vec3 rest(-20.0f + 0.1f * static_cast<float>(i),
+                         -72.0f + 0.013f * static_cast<float>(i), 18.0f);
+    const SkinDetail d =
+        skinDetail(look, face::Material::kLips, rest, n, n, glm::mat3(1.0f), middle, 0.05f);
+    largest = std::max(largest, std::acos(std::clamp(glm::dot(d.normal, n), -1.0f, 1.0f)));
+    const SkinDetail b =
+        skinDetail(look, face::Material::kLips, rest, n, n, glm::mat3(1.0f), onBorder, 0.05f);
+    onBorderTilt = std::max(onBorderTilt, 1.0f - glm::dot(b.normal, n));
+  }
+  EXPECT_GT(largest, glm::radians(1.0f));
+  EXPECT_LT(largest, glm::radians(22.0f));
+  EXPECT_EQ(onBorderTilt, 0.0f);
+}
+
+// The lips darken towards the mouth's corners by the face's own mouth (kLipCorner):
+// on the bundled face and on the same face 20 % wider, 0 on the lips' middle and 1 on
+// the lip vertex farthest from the midline; on the wider face a point at the bundled
+// corner's |x| is not yet at the corner.
+TEST(SkinAttributes, LipCornersComeFromTheFacesOwnMouth) {
+  face::Face f = face::loadFace(face::defaultFacePath());
+  auto corner = [](const face::Face& face, std::size_t& far) {
+    VertexAttributes a;
+    a.resize(face.skin.positions.size());
+    addSkinAttributes(face, a);
+    far = 0;
+    float farX = -1.0f;
+    for (std::size_t t = 0; t < face.skin.triangles.size(); ++t) {
+      if (face.skin.materials[t] != face::Material::kLips) continue;
+      for (unsigned v :
+           {face.skin.triangles[t].x, face.skin.triangles[t].y, face.skin.triangles[t].z}) {
+        const glm::vec3 p = face.skin.positions[v];
+        if (p.y < -40.0f && std::abs(p.x) > farX) {
+          farX = std::abs(p.x);
+          far = v;
+        }
+      }
+    }
+    return a;
+  };
+  std::size_t far = 0, wideFar = 0;
+  const VertexAttributes a = corner(f, far);
+  EXPECT_FLOAT_EQ(a.get(far, VertexAttribute::kLipCorner), 1.0f);
+  const float bundledX = std::abs(f.skin.positions[far].x);
+  face::Face wide = f;
+  for (glm::vec3& p : wide.skin.positions) p.x *= 1.2f;
+  const VertexAttributes w = corner(wide, wideFar);
+  EXPECT_FLOAT_EQ(w.get(wideFar, VertexAttribute::kLipCorner), 1.0f);
+  for (std::size_t v = 0; v < f.skin.positions.size(); ++v) {
+    const glm::vec3 p = f.skin.positions[v];
+    if (p.y < -60.0f && p.y > -80.0f && std::abs(p.x) < 10.0f) {
+      EXPECT_EQ(a.get(v, VertexAttribute::kLipCorner), 0.0f) << v;
+    }
+  }
+  // On the wide face the lip vertex nearest the bundled corner's |x| lies at ~1/1.2 of
+  // its half-width, short of the corner (a constant half-width would call it 1).
+  std::size_t nearest = 0;
+  float best = 1e9f;
+  for (std::size_t t = 0; t < wide.skin.triangles.size(); ++t) {
+    if (wide.skin.materials[t] != face::Material::kLips) continue;
+    for (unsigned v :
+         {wide.skin.triangles[t].x, wide.skin.triangles[t].y, wide.skin.triangles[t].z}) {
+      const glm::vec3 p = wide.skin.positions[v];
+      if (p.y < -40.0f && std::abs(std::abs(p.x) - bundledX) < best) {
+        best = std::abs(std::abs(p.x) - bundledX);
+        nearest = v;
+      }
+    }
+  }
+  EXPECT_LT(best, 1.0f);
+  EXPECT_LT(w.get(nearest, VertexAttribute::kLipCorner), 0.8f);
+  {}
+  EXPECT_GT(bundledX, 25.0f);
 }
 
 /// A skin sphere in the default scene, small.

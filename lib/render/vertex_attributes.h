@@ -28,6 +28,7 @@ enum class VertexAttribute : std::uint8_t {
   kLipBorder,  ///< the vermilion border, 1 on it fading out over 2 mm (skin.h)
   kMouth,      ///< 1 around the mouth (its lips get their lines, skin.h), 0 above the nose
   kLashLine,   ///< the upper lid's lash line, the margin to just past the lashes' roots (eye.h)
+  kLipCorner,  ///< 0 within 55 % of the mouth's half-width, 1 at its corners (skin.h)
   kCount
 };
 
