@@ -104,7 +104,7 @@ inline constexpr float kWetMarginScattering = 0.2f;
 /// margin it is full, then it fades out over kLashLineFadeMm; there the albedo is
 /// multiplied by kLashLineTint. The lash roots stand two or three rows deep on the front
 /// of the margin and their bases overlap into a dark band a millimetre or two high, which
-/// the lashes' ribbons, 0.12 mm wide at the root (a fifth of a pixel at 640×480 in the
+/// the lashes' ribbons, 0.15 mm wide at the root (a quarter of a pixel at 640×480 in the
 /// default portrait), cannot make on their own: at 4 samples a pixel they read as a
 /// dotted fringe. With the band the lid ends in a solid dark line at any size, and in a
 /// close-up the lashes stand out of it one by one.

@@ -312,9 +312,9 @@ LashLine lashLine(const face::Face& f, const Scene& s, const Image& img) {
 // At the default size and samples (640x480, 4 a pixel) the upper lid ends in a solid
 // dark lash line, not a dotted fringe: the lashes' bases, drawn at least about a pixel
 // across (kLashMinPixelRadius), overlap over the margin's darkened lash line (kLashLine)
-// in every column. Drawn at their own 0.12-0.15 mm, the lashes let the lid show through
-// between them and the margin had its skin's colour: the band's lightest column was 0.75
-// of the bare lid and its mean 0.38 (now 0.21 and 0.11).
+// in every column. Drawn at their own width (0.15 mm at the root) over a margin of the
+// skin's colour, the lashes let the lid show through between them: the band's lightest
+// column was 0.75 of the bare lid and its mean 0.38 (now 0.21 and 0.11).
 TEST(FibresRender, UpperLashLineIsSolidAtTheDefaultSize) {
   const face::Face f = face::loadFace(face::defaultFacePath());
   const Scene s = defaultScene();

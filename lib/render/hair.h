@@ -21,7 +21,7 @@ struct FibreLook {
 };
 
 /// The lashes' least root radius in pixels (render::FaceGeometry::setLashFootprint):
-/// 0.12 mm across at the root, a lash is a fifth of a pixel wide at 640×480 in the
+/// 0.15 mm across at the root, a lash is a quarter of a pixel wide at 640×480 in the
 /// default portrait, and 4 samples a pixel catch the lashes as a dotted fringe where a
 /// person sees their bases merge into a dark line. Drawn at least 0.65 of a pixel across
 /// there (tapering as before), they overlap into that line near the root; in a close-up,
