@@ -68,6 +68,17 @@ glm::mat3 restGradientMap(const std::array<glm::vec3, 3>& rest,
   return glm::transpose(glm::inverse(posedFrame)) * glm::transpose(restFrame);
 }
 
+/// A committed instance of `child` at the identity transform.
+RTCGeometry identityInstance(RTCDevice device, RTCScene child) {
+  RTCGeometry inst = rtcNewGeometry(device, RTC_GEOMETRY_TYPE_INSTANCE);
+  rtcSetGeometryInstancedScene(inst, child);
+  rtcSetGeometryTimeStepCount(inst, 1);
+  const glm::mat4 identity(1.0f);
+  rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &identity[0][0]);
+  rtcCommitGeometry(inst);
+  return inst;
+}
+
 }  // namespace
 
 FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels, bool fibres)
@@ -160,12 +171,7 @@ FaceGeometry::FaceGeometry(const face::Face& face, int skinSubdivisionLevels, bo
     rtcSetSceneBuildQuality(fibresOnly_, RTC_BUILD_QUALITY_LOW);
     rtcAttachGeometry(fibresOnly_, fibreGeom_);
     rtcCommitScene(fibresOnly_);
-    fibreInst_ = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
-    rtcSetGeometryInstancedScene(fibreInst_, fibresOnly_);
-    rtcSetGeometryTimeStepCount(fibreInst_, 1);
-    const glm::mat4 identity(1.0f);
-    rtcSetGeometryTransform(fibreInst_, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &identity[0][0]);
-    rtcCommitGeometry(fibreInst_);
+    fibreInst_ = identityInstance(device_, fibresOnly_);
     geometries_.push_back(fibreInst_);
     fibreTopId_ = rtcAttachGeometry(top_, fibreInst_);
     if (partOfTopGeom_.size() <= fibreTopId_) partOfTopGeom_.resize(fibreTopId_ + 1, -1);
@@ -266,12 +272,7 @@ RTCGeometry FaceGeometry::addInstance(const face::TriMesh& mesh, RTCScene& child
     rtcCommitScene(child);
   }
   part = addPart(mesh, mesh.positions.data(), true);
-  RTCGeometry inst = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_INSTANCE);
-  rtcSetGeometryInstancedScene(inst, child);
-  rtcSetGeometryTimeStepCount(inst, 1);
-  const glm::mat4 identity(1.0f);
-  rtcSetGeometryTransform(inst, 0, RTC_FORMAT_FLOAT4X4_COLUMN_MAJOR, &identity[0][0]);
-  rtcCommitGeometry(inst);
+  RTCGeometry inst = identityInstance(device_, child);
   geometries_.push_back(inst);
   attachTop(inst, part);
   return inst;
