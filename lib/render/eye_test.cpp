@@ -135,6 +135,18 @@ TEST(Eye, CorneaReflectsALightAroundTheMirrorDirection) {
   EXPECT_EQ(corneaReflection(m, k, n, {0, 0, -1}, v, glm::vec3(1.0f)), glm::vec3(0.0f));
 }
 
+/// Calls fn(v, p, s) for every skin vertex v of `f` on `eye`'s side of the face, at p,
+/// with its attributes s (from `a`).
+template <class Fn>
+void forEachSkinVertexBeside(const face::Face& f, const VertexAttributes& a, const face::Eye& eye,
+                             Fn fn) {
+  for (std::uint32_t v = 0; v < f.skin.positions.size(); ++v) {
+    const glm::vec3& p = f.skin.positions[v];
+    if ((p.x < 0.0f) != (eye.centre.x < 0.0f)) continue;
+    fn(v, p, a.interpolate({v, v, v}, {1.0f, 0.0f, 0.0f}));
+  }
+}
+
 TEST(Eye, TearLineOnTheLowerLidsAndCarunclesAtTheInnerCorners) {
   const face::Face& f = defaultFace();
   const VertexAttributes a = skinAttributes(f);
@@ -143,10 +155,7 @@ TEST(Eye, TearLineOnTheLowerLidsAndCarunclesAtTheInnerCorners) {
     SCOPED_TRACE(e);
     const face::Eye& eye = f.eyes[e];
     int tears = 0, caruncles = 0, margins = 0;
-    for (std::uint32_t v = 0; v < f.skin.positions.size(); ++v) {
-      const glm::vec3& p = f.skin.positions[v];
-      if ((p.x < 0.0f) != (eye.centre.x < 0.0f)) continue;
-      const SurfaceAttributes s = a.interpolate({v, v, v}, {1.0f, 0.0f, 0.0f});
+    forEachSkinVertexBeside(f, a, eye, [&](std::uint32_t v, const glm::vec3& p, const SurfaceAttributes& s) {
       if (s[VertexAttribute::kTear] > 0.5f) {
         ++tears;
         EXPECT_LT(p.y, eye.centre.y) << v;  // the lower lid
@@ -165,7 +174,7 @@ TEST(Eye, TearLineOnTheLowerLidsAndCarunclesAtTheInnerCorners) {
         ++caruncles;
         EXPECT_LT(std::abs(p.x), std::abs(eye.centre.x) - 10.0f) << v;  // the inner corner
       }
-    }
+    });
     EXPECT_GT(tears, 10);
     EXPECT_GT(margins, tears);
     EXPECT_GT(caruncles, 0);
@@ -183,11 +192,9 @@ TEST(Eye, LashLineRunsAlongTheUpperLidsMargin) {
     const face::Eye& eye = f.eyes[e];
     int full = 0;
     float lo = 1e9f, hi = -1e9f;  // its extent across, |x|
-    for (std::uint32_t v = 0; v < f.skin.positions.size(); ++v) {
-      const glm::vec3& p = f.skin.positions[v];
-      if ((p.x < 0.0f) != (eye.centre.x < 0.0f)) continue;
-      const float line = a.interpolate({v, v, v}, {1.0f, 0.0f, 0.0f})[VertexAttribute::kLashLine];
-      if (line <= 0.0f) continue;
+    forEachSkinVertexBeside(f, a, eye, [&](std::uint32_t v, const glm::vec3& p, const SurfaceAttributes& s) {
+      const float line = s[VertexAttribute::kLashLine];
+      if (line <= 0.0f) return;
       EXPECT_GT(p.y, eye.centre.y - 1.0f) << v;  // the upper lid
       EXPECT_GT(p.z, eye.centre.z) << v;
       EXPECT_LT(glm::length(p - eye.centre), eye.radiusMm + kLashLineMm + kLashLineFadeMm + 2.0f)
@@ -197,7 +204,7 @@ TEST(Eye, LashLineRunsAlongTheUpperLidsMargin) {
         lo = std::min(lo, std::abs(p.x));
         hi = std::max(hi, std::abs(p.x));
       }
-    }
+    });
     EXPECT_GT(full, 20);
     EXPECT_GT(hi - lo, 20.0f);  // most of the fissure's ~28 mm
   }
