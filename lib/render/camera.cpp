@@ -1,10 +1,15 @@
 #include "render/camera.h"
 
+#include <algorithm>
 #include <cmath>
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
 namespace faceanim::render {
+
+float pixelAngle(const Camera& camera, int height) {
+  return 2.0f * std::tan(0.5f * glm::radians(camera.fovDeg)) / static_cast<float>(std::max(1, height));
+}
 
 CameraRays::CameraRays(const Camera& camera, int width, int height)
     : origin_(camera.position),

@@ -13,6 +13,10 @@ struct Ray {
   glm::vec3 direction{0.0f, 0.0f, -1.0f};
 };
 
+/// The angle a pixel of an image `height` pixels tall subtends at `camera` (radians, near the
+/// image's centre): the pixel's width in millimetres at 1 mm from the camera.
+float pixelAngle(const Camera& camera, int height);
+
 /// Turns image positions into rays for a pinhole camera (Camera, vertical field of view).
 class CameraRays {
  public:

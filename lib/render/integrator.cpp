@@ -5,6 +5,7 @@
 #include <glm/geometric.hpp>
 #include <glm/trigonometric.hpp>
 
+#include "render/camera.h"
 #include "render/device.h"
 #include "render/hair.h"
 #include "render/terminator.h"
@@ -60,8 +61,7 @@ Integrator::Integrator(const Scene& scene, const FaceGeometry& geometry,
       spp_(patterns.spp()),
       centreShaded_(centreShaded),
       lights_(prepareLights(scene.lights)) {
-  pixelAngle_ = 2.0f * std::tan(0.5f * glm::radians(scene.camera.fovDeg)) /
-                static_cast<float>(std::max(1, scene.height));
+  pixelAngle_ = pixelAngle(scene.camera, scene.height);
   if (scene.skin.look.scattering) ScatteringTable::get();  // built once, before the tiles
   for (std::size_t mi = 0; mi < constants_.size(); ++mi) constants_[mi] = shadeConstants(scene.materials[mi]);
 }

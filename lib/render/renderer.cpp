@@ -2,13 +2,11 @@
 
 #include <tbb/task_arena.h>
 
-#include <algorithm>
-#include <cmath>
 #include <glm/geometric.hpp>
-#include <glm/trigonometric.hpp>
 #include <limits>
 
 #include "deform/normals.h"
+#include "render/camera.h"
 #include "render/device.h"
 #include "render/geometry.h"
 #include "render/hair.h"
@@ -66,8 +64,7 @@ namespace {
 
 /// The lashes' least root radius per millimetre from the camera (hair.h).
 float lashRadiusPerMm(const Scene& s) {
-  return kLashMinPixelRadius * 2.0f * std::tan(0.5f * glm::radians(s.camera.fovDeg)) /
-         static_cast<float>(std::max(1, s.height));
+  return kLashMinPixelRadius * pixelAngle(s.camera, s.height);
 }
 
 /// Gives `g` the scene's lash footprint; commits when that changed the fibres.
